@@ -1,0 +1,181 @@
+// Copyright (c) 2026 CGAL Polycube contributors.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// Command-line options of `polycut` (a small hand-written parser, unit-tested in
+// test/Polycube/test_polycut_command.cpp).
+
+#ifndef POLYCUT_OPTIONS_H
+#define POLYCUT_OPTIONS_H
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+namespace polycut {
+
+enum class Stage { GRAPHCUT, LABEL };
+
+inline const char* stage_name(Stage s) { return s == Stage::GRAPHCUT ? "graphcut" : "label"; }
+
+struct Options
+{
+  std::string input;
+  std::string output_directory; // empty: polycut_out/<input stem>
+  double compactness = 3.;
+  Stage stage = Stage::LABEL;
+  std::string hill_climbing = "fast";
+  std::string energy_weighting = "area_length";
+  unsigned threads = 0; // 0: all cores
+  bool quiet = false;
+};
+
+enum class Parse_outcome { RUN, HELP, VERSION, ERROR };
+
+inline const char* usage()
+{
+  return
+"usage: polycut INPUT [-o OUTDIR] [--compactness C] [--stage graphcut|label]\n"
+"               [--hill-climbing fast|restartable|none] [--energy-weighting none|area_length]\n"
+"               [--threads N] [--quiet] [--help] [--version]\n"
+"\n"
+"Computes a PolyCube labeling of the closed triangle mesh INPUT (OFF, OBJ, PLY or STL) with the\n"
+"PolyCut method (Livesu et al., SIGGRAPH Asia 2013): every triangle gets one of the six axis\n"
+"directions 0:+X 1:-X 2:+Y 3:-Y 4:+Z 5:-Z.\n"
+"\n"
+"options:\n"
+"  -o, --output DIR        folder for the results (default: polycut_out/<input stem>); created if needed\n"
+"  --compactness C         compactness factor c of Eq. 1, C > 0 (default 3; larger = fewer charts)\n"
+"  --stage S               last stage to run (default: label, the last implemented stage):\n"
+"                            graphcut  the pure graph-cut labeling of section 3.1 (no corner splitting)\n"
+"                            label     the whole topological step implemented so far\n"
+"                                      (graph cut + corner splitting)\n"
+"  --hill-climbing M       hill-climbing strategy of section 3.2: fast, restartable or none (default fast);\n"
+"                          recorded in report.json; the search itself is not implemented yet\n"
+"  --energy-weighting W    none: Eq. 1 as printed (plain sums); area_length (default): fidelity terms\n"
+"                          weighted by face area / mean area, compactness by edge length / mean length\n"
+"  --threads N             worker threads (default: all cores); results do not depend on it\n"
+"  -q, --quiet             no progress on stderr (errors are still printed)\n"
+"  -h, --help              print this help and exit\n"
+"  --version               print the version and exit\n"
+"\n"
+"outputs in OUTDIR: initial_labels.txt (graph-cut labeling), labels.txt (final labeling, one label\n"
+"per input face), segmentation.ply (mesh coloured by label: X blue, Y red, Z grey, - darker),\n"
+"turning_points.xyz, report.json (input, parameters, labeling statistics, timings).\n"
+"exit status: 0 on success, 1 on bad input or failure, 2 on a usage error.\n";
+}
+
+namespace detail {
+inline bool parse_double(const std::string& s, double& out)
+{
+  if(s.empty())
+    return false;
+  char* end = nullptr;
+  errno = 0;
+  const double d = std::strtod(s.c_str(), &end);
+  if(errno != 0 || end == s.c_str() || *end != '\0' || !std::isfinite(d))
+    return false;
+  out = d;
+  return true;
+}
+inline bool parse_unsigned(const std::string& s, unsigned& out)
+{
+  if(s.empty() || s.size() > 6)
+    return false;
+  for(char c : s)
+    if(c < '0' || c > '9')
+      return false;
+  out = static_cast<unsigned>(std::stoul(s));
+  return true;
+}
+} // namespace detail
+
+/// parses `args` (without the program name); on ERROR, `error` holds one line
+inline Parse_outcome parse_options(const std::vector<std::string>& args, Options& opt, std::string& error)
+{
+  for(std::size_t i = 0; i < args.size(); ++i)
+  {
+    std::string a = args[i], value;
+    bool has_inline_value = false;
+    if(a.size() > 2 && a[0] == '-' && a[1] == '-')
+    {
+      const std::size_t eq = a.find('=');
+      if(eq != std::string::npos)
+      {
+        value = a.substr(eq + 1);
+        a = a.substr(0, eq);
+        has_inline_value = true;
+      }
+    }
+    auto need_value = [&](std::string& v) -> bool {
+      if(has_inline_value) { v = value; return true; }
+      if(i + 1 >= args.size()) { error = "option " + a + " needs a value"; return false; }
+      v = args[++i];
+      return true;
+    };
+    std::string v;
+    if(a == "-h" || a == "--help")
+      return Parse_outcome::HELP;
+    else if(a == "--version")
+      return Parse_outcome::VERSION;
+    else if(a == "-q" || a == "--quiet")
+      opt.quiet = true;
+    else if(a == "-o" || a == "--output")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      if(v.empty()) { error = "option " + a + " needs a non-empty folder name"; return Parse_outcome::ERROR; }
+      opt.output_directory = v;
+    }
+    else if(a == "--compactness")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      if(!detail::parse_double(v, opt.compactness) || opt.compactness <= 0.)
+      { error = "--compactness expects a positive number, got '" + v + "'"; return Parse_outcome::ERROR; }
+    }
+    else if(a == "--stage")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      if(v == "graphcut") opt.stage = Stage::GRAPHCUT;
+      else if(v == "label") opt.stage = Stage::LABEL;
+      else if(v == "polycube" || v == "hex" || v == "all")
+      { error = "--stage " + v + " is not implemented yet (implemented: graphcut, label)"; return Parse_outcome::ERROR; }
+      else { error = "--stage expects graphcut or label, got '" + v + "'"; return Parse_outcome::ERROR; }
+    }
+    else if(a == "--hill-climbing")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      if(v != "fast" && v != "restartable" && v != "none")
+      { error = "--hill-climbing expects fast, restartable or none, got '" + v + "'"; return Parse_outcome::ERROR; }
+      opt.hill_climbing = v;
+    }
+    else if(a == "--energy-weighting")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      if(v != "none" && v != "area_length")
+      { error = "--energy-weighting expects none or area_length, got '" + v + "'"; return Parse_outcome::ERROR; }
+      opt.energy_weighting = v;
+    }
+    else if(a == "--threads")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      if(!detail::parse_unsigned(v, opt.threads) || opt.threads == 0)
+      { error = "--threads expects a positive integer, got '" + v + "'"; return Parse_outcome::ERROR; }
+    }
+    else if(a.size() > 1 && a[0] == '-')
+    { error = "unknown option " + a + " (see polycut --help)"; return Parse_outcome::ERROR; }
+    else
+    {
+      if(!opt.input.empty())
+      { error = "more than one input file given ('" + opt.input + "' and '" + a + "')"; return Parse_outcome::ERROR; }
+      opt.input = a;
+    }
+  }
+  if(opt.input.empty())
+  { error = "no input mesh given (see polycut --help)"; return Parse_outcome::ERROR; }
+  return Parse_outcome::RUN;
+}
+
+} // namespace polycut
+
+#endif // POLYCUT_OPTIONS_H

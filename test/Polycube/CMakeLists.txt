@@ -1,0 +1,27 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Where the shared research meshes live (tests skip, saying so, when it is absent).
+get_filename_component(POLYCUBE_SHARED_DIR_DEFAULT "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+set(POLYCUBE_SHARED_DIR "${POLYCUBE_SHARED_DIR_DEFAULT}" CACHE PATH "Folder holding data/meshes and data/bad")
+
+# Few executables on purpose: every CGAL translation unit costs 35-60 s and ~1.5 GB to compile.
+function(polycube_add_test name)
+  add_executable(${name} ${name}.cpp ${ARGN})
+  target_link_libraries(${name} PRIVATE Polycube GTest::gtest_main)
+  # keep CGAL preconditions/assertions on in Release
+  target_compile_definitions(${name} PRIVATE CGAL_DEBUG
+    POLYCUBE_SHARED_DIR="${POLYCUBE_SHARED_DIR}"
+    POLYCUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    POLYCUT_EXECUTABLE="$<TARGET_FILE:polycut>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+
+foreach(t test_graph_cut test_input test_segmentation test_labeling test_polycut_command)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
+    polycube_add_test(${t})
+  endif()
+endforeach()
+if(TARGET test_polycut_command)
+  add_dependencies(test_polycut_command polycut)
+endif()

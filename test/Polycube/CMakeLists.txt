@@ -25,3 +25,9 @@ endforeach()
 if(TARGET test_polycut_command)
   add_dependencies(test_polycut_command polycut)
 endif()
+
+# A project of a user's own finds the installed package with find_package(CGAL_Polycube).
+add_test(NAME find_package_consumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSRC=${PROJECT_SOURCE_DIR}/examples/find_package
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/find_package -P ${PROJECT_SOURCE_DIR}/cmake/test_find_package.cmake)
+set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

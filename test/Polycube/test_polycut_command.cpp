@@ -1,0 +1,458 @@
+// Tests of the `polycut` command: its option parser (unit) and the built executable (end to end):
+// outputs, report.json keys, labels round trip, and every malformed input of ../shared/data/bad.
+// No CGAL header here: this translation unit stays cheap to compile.
+
+#include "../../src/polycut/options.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cctype>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// a minimal JSON reader, independent of the writer in src/polycut/json.h
+struct Value
+{
+  enum Kind { NUL, BOOL, NUMBER, STRING, ARRAY, OBJECT } kind = NUL;
+  bool b = false;
+  double number = 0.;
+  std::string string;
+  std::vector<Value> array;
+  std::map<std::string, Value> object;
+  bool has(const std::string& k) const { return kind == OBJECT && object.count(k) > 0; }
+  const Value& operator[](const std::string& k) const { return object.at(k); }
+};
+
+class Parser
+{
+public:
+  explicit Parser(const std::string& s) : s_(s) {}
+  Value parse()
+  {
+    Value v = value();
+    ws();
+    if(i_ != s_.size())
+      throw std::runtime_error("trailing characters");
+    return v;
+  }
+
+private:
+  void ws()
+  {
+    while(i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_])))
+      ++i_;
+  }
+  char peek()
+  {
+    ws();
+    if(i_ >= s_.size())
+      throw std::runtime_error("unexpected end");
+    return s_[i_];
+  }
+  void expect(char c)
+  {
+    if(peek() != c)
+      throw std::runtime_error(std::string("expected ") + c + " at " + std::to_string(i_));
+    ++i_;
+  }
+  std::string str()
+  {
+    expect('"');
+    std::string out;
+    while(i_ < s_.size() && s_[i_] != '"')
+    {
+      if(s_[i_] == '\\')
+      {
+        ++i_;
+        if(i_ >= s_.size())
+          break;
+        const char c = s_[i_];
+        out += c == 'n' ? '\n' : c == 't' ? '\t' : c == 'r' ? '\r' : c;
+        if(c == 'u')
+          i_ += 4;
+      }
+      else
+        out += s_[i_];
+      ++i_;
+    }
+    expect('"');
+    return out;
+  }
+  Value value()
+  {
+    Value v;
+    const char c = peek();
+    if(c == '{')
+    {
+      v.kind = Value::OBJECT;
+      ++i_;
+      if(peek() == '}') { ++i_; return v; }
+      for(;;)
+      {
+        const std::string k = str();
+        expect(':');
+        v.object[k] = value();
+        if(peek() == ',') { ++i_; continue; }
+        expect('}');
+        return v;
+      }
+    }
+    if(c == '[')
+    {
+      v.kind = Value::ARRAY;
+      ++i_;
+      if(peek() == ']') { ++i_; return v; }
+      for(;;)
+      {
+        v.array.push_back(value());
+        if(peek() == ',') { ++i_; continue; }
+        expect(']');
+        return v;
+      }
+    }
+    if(c == '"') { v.kind = Value::STRING; v.string = str(); return v; }
+    if(s_.compare(i_, 4, "true") == 0) { v.kind = Value::BOOL; v.b = true; i_ += 4; return v; }
+    if(s_.compare(i_, 5, "false") == 0) { v.kind = Value::BOOL; i_ += 5; return v; }
+    if(s_.compare(i_, 4, "null") == 0) { i_ += 4; return v; }
+    std::size_t used = 0;
+    v.number = std::stod(s_.substr(i_, 40), &used);
+    if(used == 0)
+      throw std::runtime_error("bad number");
+    v.kind = Value::NUMBER;
+    i_ += used;
+    return v;
+  }
+  const std::string& s_;
+  std::size_t i_ = 0;
+};
+
+Value read_json(const fs::path& p)
+{
+  std::ifstream is(p);
+  std::stringstream ss;
+  ss << is.rdbuf();
+  return Parser(ss.str()).parse();
+}
+
+// ---------------------------------------------------------------------------------------------
+struct Run
+{
+  int status = -1;
+  std::string output; // stdout + stderr
+};
+
+Run run_polycut(const std::string& args)
+{
+  const std::string cmd = std::string("\"") + POLYCUT_EXECUTABLE + "\" " + args + " 2>&1";
+  Run r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if(!p)
+    return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while((n = fread(buf.data(), 1, buf.size(), p)) > 0)
+    r.output.append(buf.data(), n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+  return r;
+}
+
+fs::path temp_dir(const std::string& name)
+{
+  fs::path d = fs::temp_directory_path() / ("polycut_test_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::vector<int> read_int_lines(const fs::path& p)
+{
+  std::vector<int> v;
+  std::ifstream is(p);
+  int x;
+  while(is >> x)
+    v.push_back(x);
+  return v;
+}
+
+const std::string shared_dir = POLYCUBE_SHARED_DIR;
+const std::string default_mesh = std::string(POLYCUBE_SOURCE_DIR) + "/examples/data/elephant.off";
+
+} // namespace
+
+// ---------------------------------------------------------------------------------------------
+// option parser
+
+TEST(PolycutOptions, DefaultsAndValues)
+{
+  polycut::Options o;
+  std::string err;
+  ASSERT_EQ(polycut::parse_options({"in.off"}, o, err), polycut::Parse_outcome::RUN);
+  EXPECT_EQ(o.input, "in.off");
+  EXPECT_EQ(o.compactness, 3.);
+  EXPECT_EQ(o.stage, polycut::Stage::LABEL);
+  EXPECT_EQ(o.hill_climbing, "fast");
+  EXPECT_FALSE(o.quiet);
+
+  polycut::Options p;
+  ASSERT_EQ(polycut::parse_options({"-o", "out", "--compactness=4.5", "--stage", "graphcut", "--hill-climbing",
+                                    "restartable", "--threads", "2", "-q", "m.obj", "--energy-weighting", "none"},
+                                   p, err),
+            polycut::Parse_outcome::RUN)
+    << err;
+  EXPECT_EQ(p.output_directory, "out");
+  EXPECT_DOUBLE_EQ(p.compactness, 4.5);
+  EXPECT_EQ(p.stage, polycut::Stage::GRAPHCUT);
+  EXPECT_EQ(p.hill_climbing, "restartable");
+  EXPECT_EQ(p.threads, 2u);
+  EXPECT_TRUE(p.quiet);
+  EXPECT_EQ(p.input, "m.obj");
+  EXPECT_EQ(p.energy_weighting, "none");
+}
+
+TEST(PolycutOptions, HelpVersionAndErrors)
+{
+  std::string err;
+  polycut::Options o;
+  EXPECT_EQ(polycut::parse_options({"--help"}, o, err), polycut::Parse_outcome::HELP);
+  EXPECT_EQ(polycut::parse_options({"x.off", "-h"}, o, err), polycut::Parse_outcome::HELP);
+  EXPECT_EQ(polycut::parse_options({"--version"}, o, err), polycut::Parse_outcome::VERSION);
+
+  const std::vector<std::vector<std::string> > bad = {
+    {},                                   // no input
+    {"a.off", "b.off"},                   // two inputs
+    {"a.off", "--compactness"},           // missing value
+    {"a.off", "--compactness", "-1"},     // not positive
+    {"a.off", "--compactness", "3x"},     // not a number
+    {"a.off", "--compactness", "nan"},    // not finite
+    {"a.off", "--stage", "foo"},          // unknown stage
+    {"a.off", "--stage", "hex"},          // not implemented yet
+    {"a.off", "--hill-climbing", "slow"}, // unknown mode
+    {"a.off", "--threads", "0"},          // not positive
+    {"a.off", "--threads", "two"},
+    {"a.off", "--frobnicate"},            // unknown option
+    {"a.off", "-o", ""},                  // empty folder
+  };
+  for(const auto& args : bad)
+  {
+    polycut::Options q;
+    std::string e;
+    EXPECT_EQ(polycut::parse_options(args, q, e), polycut::Parse_outcome::ERROR) << "args: " << args.size();
+    EXPECT_FALSE(e.empty());
+    EXPECT_EQ(e.find('\n'), std::string::npos) << "one line: " << e;
+  }
+}
+
+TEST(PolycutOptions, HelpExplainsEveryOption)
+{
+  const std::string u = polycut::usage();
+  for(const char* opt : {"-o", "--compactness", "--stage", "graphcut", "label", "--hill-climbing", "--threads",
+                         "--quiet", "--help", "--version", "--energy-weighting", "labels.txt", "report.json"})
+    EXPECT_NE(u.find(opt), std::string::npos) << opt;
+}
+
+// ---------------------------------------------------------------------------------------------
+// the executable
+
+TEST(PolycutCommand, HelpAndVersion)
+{
+  Run h = run_polycut("--help");
+  EXPECT_EQ(h.status, 0);
+  EXPECT_NE(h.output.find("usage: polycut"), std::string::npos);
+  Run v = run_polycut("--version");
+  EXPECT_EQ(v.status, 0);
+  EXPECT_NE(v.output.find("polycut (CGAL Polycube)"), std::string::npos);
+  Run u = run_polycut("--no-such-option x.off");
+  EXPECT_EQ(u.status, 2);
+}
+
+namespace {
+
+void check_run(const std::string& mesh, const fs::path& out, const std::string& extra, bool expect_final = true)
+{
+  Run r = run_polycut("\"" + mesh + "\" -o \"" + out.string() + "\" " + extra);
+  ASSERT_EQ(r.status, 0) << r.output;
+  for(const char* f : {"labels.txt", "initial_labels.txt", "segmentation.ply", "report.json"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+
+  const Value rep = read_json(out / "report.json");
+  for(const char* k : {"version", "input", "parameters", "labeling", "timing_s"})
+    EXPECT_TRUE(rep.has(k)) << k;
+  const Value& in = rep["input"];
+  for(const char* k : {"path", "vertices", "faces", "genus", "components", "bbox_diagonal", "repairs"})
+    EXPECT_TRUE(in.has(k)) << k;
+  const std::size_t faces = std::size_t(in["faces"].number);
+  EXPECT_GT(faces, 0u);
+  EXPECT_GT(in["bbox_diagonal"].number, 0.);
+  for(const char* k : {"compactness", "fidelity_sigma", "compactness_sigma", "energy_weighting", "hill_climbing"})
+    EXPECT_TRUE(rep["parameters"].has(k)) << k;
+  const Value& lab = rep["labeling"];
+  ASSERT_TRUE(lab.has("initial"));
+  for(const char* k : {"charts", "corners", "turning_points", "invalid_charts", "energy"})
+    EXPECT_TRUE(lab["initial"].has(k)) << k;
+  if(expect_final)
+  {
+    ASSERT_TRUE(lab.has("final"));
+    for(const char* k : {"charts", "corners", "turning_points", "invalid_charts", "opposite_adjacencies",
+                         "corner_valence_histogram", "valid", "all_monotone", "energy"})
+      EXPECT_TRUE(lab["final"].has(k)) << k;
+    EXPECT_EQ(lab["final"]["opposite_adjacencies"].number, 0.);
+  }
+  for(const char* k : {"load", "graphcut", "total"})
+    EXPECT_TRUE(rep["timing_s"].has(k)) << k;
+
+  // labels: one per face, in 0..5; segmentation.ply carries the same labels
+  const std::vector<int> labels = read_int_lines(out / "labels.txt");
+  ASSERT_EQ(labels.size(), faces);
+  for(int l : labels)
+    ASSERT_TRUE(l >= 0 && l <= 5);
+  std::set<int> used(labels.begin(), labels.end());
+  EXPECT_EQ(used.size(), 6u) << "a closed mesh needs all six labels";
+  EXPECT_EQ(read_int_lines(out / "initial_labels.txt").size(), faces);
+
+  std::ifstream ply(out / "segmentation.ply");
+  std::string line;
+  std::size_t nv = 0, nf = 0;
+  while(std::getline(ply, line) && line != "end_header")
+  {
+    std::sscanf(line.c_str(), "element vertex %zu", &nv);
+    std::sscanf(line.c_str(), "element face %zu", &nf);
+  }
+  EXPECT_EQ(nf, faces);
+  EXPECT_EQ(nv, std::size_t(in["vertices"].number));
+  for(std::size_t i = 0; i < nv && std::getline(ply, line); ++i) {}
+  for(std::size_t i = 0; i < nf && std::getline(ply, line); ++i)
+  {
+    int n, a, b, c, red, green, blue, l;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%d %d %d %d %d %d %d %d", &n, &a, &b, &c, &red, &green, &blue, &l), 8);
+    ASSERT_EQ(l, labels[i]) << "face " << i;
+  }
+}
+
+} // namespace
+
+TEST(PolycutCommand, EmbeddedDefaultMesh)
+{
+  check_run(default_mesh, temp_dir("default"), "--quiet");
+}
+
+TEST(PolycutCommand, GraphcutStageStopsBeforeCornerSplitting)
+{
+  const fs::path out = temp_dir("graphcut");
+  check_run(default_mesh, out, "--stage graphcut --quiet");
+  // at stage graphcut the final labeling is the pure graph cut
+  EXPECT_EQ(read_int_lines(out / "labels.txt"), read_int_lines(out / "initial_labels.txt"));
+  const Value rep = read_json(out / "report.json");
+  EXPECT_EQ(rep["parameters"]["stage"].string, "graphcut");
+}
+
+TEST(PolycutCommand, CompactnessIsRecordedAndChangesTheResult)
+{
+  const fs::path a = temp_dir("c1"), b = temp_dir("c10");
+  check_run(default_mesh, a, "--compactness 1 --quiet");
+  check_run(default_mesh, b, "--compactness 10 --quiet");
+  const Value ra = read_json(a / "report.json"), rb = read_json(b / "report.json");
+  EXPECT_EQ(ra["parameters"]["compactness"].number, 1.);
+  EXPECT_EQ(rb["parameters"]["compactness"].number, 10.);
+  EXPECT_GE(ra["labeling"]["initial"]["charts"].number, rb["labeling"]["initial"]["charts"].number);
+}
+
+TEST(PolycutCommand, ProgressOnStderrAndQuiet)
+{
+  const fs::path out = temp_dir("progress");
+  Run loud = run_polycut("\"" + default_mesh + "\" -o \"" + out.string() + "\"");
+  ASSERT_EQ(loud.status, 0) << loud.output;
+  for(const char* stage : {"load", "graphcut", "write", "results in"})
+    EXPECT_NE(loud.output.find(stage), std::string::npos) << stage;
+  Run quiet = run_polycut("\"" + default_mesh + "\" -o \"" + out.string() + "\" --quiet");
+  ASSERT_EQ(quiet.status, 0);
+  EXPECT_TRUE(quiet.output.empty()) << quiet.output;
+}
+
+TEST(PolycutCommand, SharedMeshes)
+{
+  for(const char* name : {"fandisk.off", "torus.off"})
+  {
+    const std::string mesh = shared_dir + "/data/meshes/" + name;
+    if(!fs::exists(mesh))
+      GTEST_SKIP() << mesh << " is absent (the shared data folder is not next to the project)";
+    SCOPED_TRACE(name);
+    check_run(mesh, temp_dir(name), "--quiet");
+  }
+}
+
+TEST(PolycutCommand, MissingInputAndUnwritableOutput)
+{
+  Run r = run_polycut("/no/such/mesh.off");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("error"), std::string::npos);
+  Run w = run_polycut("\"" + default_mesh + "\" -o /proc/polycut_cannot_write_here --quiet");
+  EXPECT_EQ(w.status, 1) << w.output;
+  EXPECT_NE(w.output.find("output folder"), std::string::npos) << w.output;
+}
+
+// Every malformed input of ../shared/data/bad: the outcome its README table asks for.
+TEST(PolycutCommand, BadInputs)
+{
+  const fs::path bad = fs::path(shared_dir) / "data" / "bad";
+  if(!fs::exists(bad / "README.md"))
+    GTEST_SKIP() << bad << " is absent (the shared data folder is not next to the project)";
+  // files that must be refused
+  const std::vector<std::string> errors = {
+    "empty.off", "garbage.off", "truncated.off", "index_out_of_range.off", "negative_index.off",
+    "nan_coordinate.off", "inf_coordinate.off", "open_mesh.off", "nonmanifold_edge.off", "nonmanifold_vertex.off",
+    "single_triangle.off", "tetrahedron.off", "zero_volume_pillow.off", "two_components.off", "huge_counts.off",
+    "huge_counts2.off", "binary_garbage.stl", "not_a_ply.ply", "wrong_extension.xyz"};
+  // files that are repaired (with a warning) and then give a normal result
+  const std::vector<std::string> repaired = {"quads_cube.off", "inconsistent_orientation.off", "inward_oriented.off",
+                                             "unwelded_soup.off"};
+  for(const std::string& f : errors)
+  {
+    SCOPED_TRACE(f);
+    const fs::path out = temp_dir("bad_" + f);
+    Run r = run_polycut("\"" + (bad / f).string() + "\" -o \"" + out.string() + "\"");
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("polycut: error: "), std::string::npos) << r.output;
+    // one clear line
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_FALSE(fs::exists(out / "labels.txt"));
+  }
+  for(const std::string& f : repaired)
+  {
+    SCOPED_TRACE(f);
+    const fs::path out = temp_dir("rep_" + f);
+    Run r = run_polycut("\"" + (bad / f).string() + "\" -o \"" + out.string() + "\"");
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("warning"), std::string::npos) << r.output;
+    ASSERT_TRUE(fs::exists(out / "report.json"));
+    const Value rep = read_json(out / "report.json");
+    EXPECT_FALSE(rep["input"]["repairs"].array.empty());
+  }
+  // outcomes the table leaves open: never a crash, an error or a result
+  for(const std::string& f : {"repeated_index_face.off", "zero_area_faces.off", "self_intersecting.off"})
+  {
+    SCOPED_TRACE(f);
+    const fs::path out = temp_dir("open_" + f);
+    Run r = run_polycut("\"" + (bad / f).string() + "\" -o \"" + out.string() + "\"");
+    EXPECT_TRUE(r.status == 0 || r.status == 1) << r.output;
+    if(r.status == 1)
+      EXPECT_NE(r.output.find("polycut: error: "), std::string::npos) << r.output;
+    else
+      EXPECT_TRUE(fs::exists(out / "labels.txt"));
+  }
+}

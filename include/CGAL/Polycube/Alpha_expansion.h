@@ -1,0 +1,585 @@
+// Copyright (c) 2026 CGAL Polycube contributors.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// Author(s) : CGAL Polycube team
+
+#ifndef CGAL_POLYCUBE_ALPHA_EXPANSION_H
+#define CGAL_POLYCUBE_ALPHA_EXPANSION_H
+
+#include <CGAL/Polycube/Multilabel_energy.h>
+#include <CGAL/Polycube/internal/graph_cut_flow_graph.h>
+
+#include <CGAL/assertions.h>
+#include <CGAL/use.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace CGAL {
+namespace Polycube {
+
+/*!
+ * \ingroup PkgPolycubeRef
+ * Options of `Alpha_expansion::solve()`.
+ */
+struct Alpha_expansion_options
+{
+  /// the maximal number of cycles over all labels.
+  std::size_t max_cycles = 100;
+  /// a move is accepted only if it lowers the energy `E` by more than
+  /// `relative_tolerance * max(|E|, 1) + 64 * DBL_EPSILON * H`, where `H` is the finite cost that stands for
+  /// `+infinity` inside the flow graph (see `Alpha_expansion`). The solve has converged when `L` consecutive
+  /// moves (one per label) are all rejected.
+  double relative_tolerance = 1e-10;
+  /// when the start labeling has an infinite energy: if `true`, start from the constant labeling of lowest finite
+  /// energy instead (ties: the smallest label); if `false`, or if no constant labeling is feasible, the solve
+  /// returns `Alpha_expansion_status::INFEASIBLE_START` and leaves the labels unchanged.
+  bool find_feasible_start = true;
+};
+
+/*!
+ * \ingroup PkgPolycubeRef
+ * The outcome of `Alpha_expansion::solve()`.
+ */
+enum class Alpha_expansion_status
+{
+  CONVERGED,          ///< no expansion move lowers the energy any more (within the tolerance).
+  MAX_CYCLES_REACHED, ///< stopped after `Alpha_expansion_options::max_cycles` cycles; the labeling is feasible and no worse than the start.
+  INFEASIBLE_START,   ///< the start labeling has an infinite energy and no feasible start was found; labels are unchanged.
+  NON_SUBMODULAR_MOVE ///< a move was not submodular (e.g.\ a non-metric pair table); the labels are the last (feasible) labeling before that move.
+};
+
+/*!
+ * \ingroup PkgPolycubeRef
+ * The result of `Alpha_expansion::solve()`.
+ */
+struct Alpha_expansion_result
+{
+  /// the outcome.
+  Alpha_expansion_status status = Alpha_expansion_status::INFEASIBLE_START;
+  /// the energy of the output labeling, by direct evaluation (`+infinity` if infeasible). For a solve over a
+  /// subset of active nodes, only the terms that depend on an active node are counted (unary terms of active
+  /// nodes, pairwise terms with at least one active node); the full energy differs from it by a constant.
+  double energy = std::numeric_limits<double>::infinity();
+  /// the number of cycles over the labels that were started.
+  std::size_t cycles = 0;
+  /// the number of expansion moves computed (one max flow each).
+  std::size_t moves = 0;
+  /// the number of expansion moves that lowered the energy and were applied.
+  std::size_t accepted_moves = 0;
+  /// a human-readable explanation of the status.
+  std::string message;
+
+  /// returns `true` if the status is `CONVERGED` or `MAX_CYCLES_REACHED`, i.e.\ the labels are feasible and
+  /// the solve ran as designed.
+  bool is_success() const
+  {
+    return status == Alpha_expansion_status::CONVERGED || status == Alpha_expansion_status::MAX_CYCLES_REACHED;
+  }
+};
+
+/*!
+ * \ingroup PkgPolycubeRef
+ * What `Alpha_expansion` reports to the move callback after each expansion move (see `Alpha_expansion::set_move_callback()`).
+ */
+struct Alpha_expansion_move_info
+{
+  /// the cycle (starting at 1) in which the move took place.
+  std::size_t cycle = 0;
+  /// the expanded label.
+  std::size_t alpha = 0;
+  /// the energy before the move (active part for subset solves).
+  double energy_before = 0.;
+  /// the constant term of the binary energy of the move.
+  double constant = 0.;
+  /// the max flow (= min cut) value.
+  double flow = 0.;
+  /// `constant + flow`: the energy of `labels`, as predicted by the graph cut.
+  double energy_after = 0.;
+  /// the number of nodes that switch to `alpha` in this move.
+  std::size_t changed_nodes = 0;
+  /// `true` if the move is applied.
+  bool accepted = false;
+  /// the full labeling with the move applied (whether or not it is accepted); valid during the callback only.
+  const std::vector<std::size_t>* labels = nullptr;
+};
+
+/*!
+ * \ingroup PkgPolycubeRef
+ * minimizes a `Multilabel_energy` by alpha-expansion (Boykov, Veksler and Zabih 2001), each move being a binary
+ * graph cut built as in Kolmogorov and Zabih (2004) and solved by `boost::boykov_kolmogorov_max_flow()`.
+ *
+ * Inside the flow graph, every `+infinity` cost (unary or pairwise) is replaced by the finite hard cost
+ * `H = 2 S + 1`, where `S` is the sum, over the terms of the solved problem, of their largest finite absolute value
+ * (for a pair: weight times the largest finite absolute entry of its table). `H` is not multiplied by the pair
+ * weight. Any labeling using a forbidden term then costs more than the current feasible one, so the
+ * result is feasible whenever the start is. A move whose pairwise term `B + C - A - D` is negative (below
+ * `-1e-10` times the largest of `|A|, |B|, |C|, |D|`) is not submodular: the solve stops and reports it
+ * (a metric table, such as Potts with forbidden pairs, from a feasible start, never triggers it).
+ *
+ * The flow graph is a static compressed-sparse-row graph whose topology (the variable nodes, their terminal
+ * edges and one edge pair per pairwise term) is built once per set of active nodes; each move only rewrites its
+ * capacities. The topology of the full problem is built by the constructor and reused by every full solve. The solver
+ * is deterministic: labels are expanded in the order `0, ..., L-1`, cycle after cycle.
+ *
+ * The unary costs and the pair weights of the energy may change between solves; its pairs may not.
+ */
+class Alpha_expansion
+{
+public:
+  /// the type of the callback called after each move.
+  typedef std::function<void(const Alpha_expansion_move_info&)> Move_callback;
+
+  /// creates a solver for `energy`, which it keeps by reference, and builds the flow graph of the full problem.
+  explicit Alpha_expansion(const Multilabel_energy& energy)
+    : energy_(energy), n_(energy.number_of_nodes()), l_(energy.number_of_labels()), np_(energy.number_of_pairs())
+  {
+    // node -> incident pairs (CSR)
+    node_pair_first_.assign(n_ + 1, 0);
+    const std::vector<std::uint32_t>& pp = energy_.pair_first_nodes();
+    const std::vector<std::uint32_t>& pq = energy_.pair_second_nodes();
+    for(std::size_t i = 0; i < np_; ++i)
+    {
+      ++node_pair_first_[pp[i] + 1];
+      ++node_pair_first_[pq[i] + 1];
+    }
+    for(std::size_t v = 0; v < n_; ++v)
+      node_pair_first_[v + 1] += node_pair_first_[v];
+    node_pairs_.resize(2 * np_);
+    std::vector<std::uint32_t> fill(node_pair_first_.begin(), node_pair_first_.end() - 1);
+    for(std::size_t i = 0; i < np_; ++i)
+    {
+      node_pairs_[fill[pp[i]]++] = static_cast<std::uint32_t>(i);
+      node_pairs_[fill[pq[i]]++] = static_cast<std::uint32_t>(i);
+    }
+    stamp_.assign(n_, 0);
+    local_of_.assign(n_, 0);
+
+    std::vector<std::uint32_t> all(n_);
+    std::iota(all.begin(), all.end(), std::uint32_t(0));
+    build_view(full_, all.data(), all.size());
+  }
+
+  /// sets a function called after every expansion move (for tests and debugging); an empty function disables it.
+  void set_move_callback(const Move_callback& callback) { callback_ = callback; }
+
+  /// minimizes the energy over all nodes, starting from `labels`, which receives the result.
+  /// \pre `labels.size() == energy.number_of_nodes()`, every label is `< energy.number_of_labels()`, and the
+  /// pairs of the energy are those it had when the solver was created.
+  Alpha_expansion_result solve(std::vector<std::size_t>& labels,
+                               const Alpha_expansion_options& options = Alpha_expansion_options())
+  {
+    check_input(labels);
+    return run(full_, labels, options);
+  }
+
+  /// minimizes the energy over the nodes of `active_nodes`, all other nodes keeping their label in `labels`:
+  /// the pairwise terms between an active and a fixed node act as unary terms of the active node, and the
+  /// terms between fixed nodes are ignored. The cost of the call is proportional to the number of active nodes
+  /// and of their incident pairs, not to the number of nodes. `Alpha_expansion_result::energy` counts only the
+  /// terms that depend on an active node.
+  /// \pre same as `solve(labels, options)`; the active nodes are distinct nodes.
+  Alpha_expansion_result solve(std::vector<std::size_t>& labels, const std::vector<std::size_t>& active_nodes,
+                               const Alpha_expansion_options& options = Alpha_expansion_options())
+  {
+    check_input(labels);
+    subset_nodes_.resize(active_nodes.size());
+    for(std::size_t i = 0; i < active_nodes.size(); ++i)
+    {
+      CGAL_precondition(active_nodes[i] < n_);
+      subset_nodes_[i] = static_cast<std::uint32_t>(active_nodes[i]);
+    }
+    build_view(subset_, subset_nodes_.data(), subset_nodes_.size());
+    return run(subset_, labels, options);
+  }
+
+  /// returns the finite cost standing for `+infinity` in the last solve.
+  double hard_cost() const { return hard_; }
+
+private:
+  struct Internal_pair { std::uint32_t pair, i, j, edge; };   // i, j: local indices of the pair's first and second node
+  struct Boundary_pair { std::uint32_t pair, i, fixed; bool active_is_first; };
+  struct View
+  {
+    std::vector<std::uint32_t> nodes;        // local -> global
+    std::vector<Internal_pair> internal;
+    std::vector<Boundary_pair> boundary;
+    std::vector<std::uint32_t> edge_s;       // local i -> edge s->i
+    internal::Flow_graph graph;
+  };
+
+  void check_input(const std::vector<std::size_t>& labels) const
+  {
+    CGAL_precondition(labels.size() == n_);
+    CGAL_precondition_msg(energy_.number_of_pairs() == np_ && energy_.number_of_nodes() == n_,
+                          "the pairs of the energy changed after the solver was created");
+#ifndef CGAL_NO_PRECONDITIONS
+    for(std::size_t p = 0; p < n_; ++p)
+      CGAL_precondition(labels[p] < l_);
+#endif
+    CGAL_USE(labels);
+  }
+
+  // builds the local problem over `nodes` and its flow graph (buffers are reused)
+  void build_view(View& v, const std::uint32_t* nodes, std::size_t m)
+  {
+    CGAL_precondition(m + 2 < (std::size_t(1) << 32));
+    ++current_stamp_;
+    if(current_stamp_ == 0) // wrapped around
+    {
+      std::fill(stamp_.begin(), stamp_.end(), 0u);
+      current_stamp_ = 1;
+    }
+    v.nodes.assign(nodes, nodes + m);
+    for(std::size_t i = 0; i < m; ++i)
+    {
+      CGAL_precondition_msg(stamp_[nodes[i]] != current_stamp_, "duplicate active node");
+      stamp_[nodes[i]] = current_stamp_;
+      local_of_[nodes[i]] = static_cast<std::uint32_t>(i);
+    }
+    const std::vector<std::uint32_t>& pp = energy_.pair_first_nodes();
+    const std::vector<std::uint32_t>& pq = energy_.pair_second_nodes();
+    v.internal.clear();
+    v.boundary.clear();
+    for(std::size_t i = 0; i < m; ++i)
+    {
+      const std::uint32_t p = nodes[i];
+      for(std::uint32_t k = node_pair_first_[p]; k < node_pair_first_[p + 1]; ++k)
+      {
+        const std::uint32_t pair = node_pairs_[k];
+        const bool first = (pp[pair] == p);
+        const std::uint32_t q = first ? pq[pair] : pp[pair];
+        if(stamp_[q] == current_stamp_)
+        {
+          if(first)
+            v.internal.push_back(Internal_pair{pair, static_cast<std::uint32_t>(i), local_of_[q], 0});
+        }
+        else
+          v.boundary.push_back(Boundary_pair{pair, static_cast<std::uint32_t>(i), q, first});
+      }
+    }
+    // flow graph: locals 0..m-1, source m, sink m+1
+    const std::uint32_t s = static_cast<std::uint32_t>(m), t = s + 1;
+    internal::Flow_graph& g = v.graph;
+    g.reset(t + 1);
+    for(std::uint32_t i = 0; i < s; ++i)
+      g.count_out_edges(i, 2);
+    g.count_out_edges(s, s);
+    g.count_out_edges(t, s);
+    for(const Internal_pair& ip : v.internal)
+    {
+      g.count_out_edges(ip.i, 1);
+      g.count_out_edges(ip.j, 1);
+    }
+    g.finish_counting();
+    v.edge_s.resize(m);
+    for(std::uint32_t i = 0; i < s; ++i)
+    {
+      const std::uint32_t e_it = g.add_edge_pair(i, t);   // i->t first in i's out-edges (BK looks it up)
+      CGAL_assertion(e_it == g.first_out(i));
+      CGAL_USE(e_it);
+      v.edge_s[i] = g.add_edge_pair(s, i);               // s->i, and i->s second in i's out-edges
+    }
+    for(Internal_pair& ip : v.internal)
+      ip.edge = g.add_edge_pair(ip.i, ip.j);
+    CGAL_assertion(g.is_complete());
+  }
+
+  double value(double v, double w) const { return v == std::numeric_limits<double>::infinity() ? hard_ : w * v; }
+
+  // energy of the part of the problem that depends on the view's nodes (+inf if infeasible)
+  double view_energy(const View& v, const std::vector<std::size_t>& labels) const
+  {
+    double e = 0.;
+    for(std::uint32_t p : v.nodes)
+      e += energy_.unary_costs(p)[labels[p]];
+    for(const Internal_pair& ip : v.internal)
+      e += energy_.pair_cost(ip.pair, labels[v.nodes[ip.i]], labels[v.nodes[ip.j]]);
+    for(const Boundary_pair& bp : v.boundary)
+    {
+      const std::size_t la = labels[v.nodes[bp.i]], lf = labels[bp.fixed];
+      e += bp.active_is_first ? energy_.pair_cost(bp.pair, la, lf) : energy_.pair_cost(bp.pair, lf, la);
+    }
+    return e;
+  }
+
+  double compute_hard_cost(const View& v) const
+  {
+    double sum = 0.;
+    for(std::uint32_t p : v.nodes)
+    {
+      const double* d = energy_.unary_costs(p);
+      double mx = 0.;
+      for(std::size_t l = 0; l < l_; ++l)
+        if(std::isfinite(d[l]))
+          mx = (std::max)(mx, std::abs(d[l]));
+      sum += mx;
+    }
+    const std::vector<double>& w = energy_.pair_weights();
+    const std::vector<std::uint32_t>& t = energy_.pair_tables();
+    for(const Internal_pair& ip : v.internal)
+      sum += w[ip.pair] * energy_.pair_table_max_abs_finite(t[ip.pair]);
+    for(const Boundary_pair& bp : v.boundary)
+      sum += w[bp.pair] * energy_.pair_table_max_abs_finite(t[bp.pair]);
+    return 2. * sum + 1.;
+  }
+
+  static std::string status_message(Alpha_expansion_status s)
+  {
+    switch(s)
+    {
+      case Alpha_expansion_status::CONVERGED: return "converged: no expansion move lowers the energy";
+      case Alpha_expansion_status::MAX_CYCLES_REACHED: return "stopped after the maximal number of cycles";
+      case Alpha_expansion_status::INFEASIBLE_START: return "the start labeling is infeasible and no feasible start was found";
+      default: return "non-submodular move";
+    }
+  }
+
+  Alpha_expansion_result run(View& v, std::vector<std::size_t>& labels, const Alpha_expansion_options& options)
+  {
+    Alpha_expansion_result result;
+    const std::size_t m = v.nodes.size();
+    const double inf = std::numeric_limits<double>::infinity();
+
+    // --- feasible start
+    double e_cur = view_energy(v, labels);
+    if(!(e_cur < inf))
+    {
+      if(!options.find_feasible_start)
+      {
+        result.status = Alpha_expansion_status::INFEASIBLE_START;
+        result.message = "the start labeling has an infinite energy (find_feasible_start is off)";
+        return result;
+      }
+      saved_.resize(m);
+      for(std::size_t i = 0; i < m; ++i)
+        saved_[i] = labels[v.nodes[i]];
+      double best = inf;
+      std::size_t best_label = 0;
+      for(std::size_t c = 0; c < l_; ++c)
+      {
+        for(std::uint32_t p : v.nodes)
+          labels[p] = c;
+        const double e = view_energy(v, labels);
+        if(e < best)
+        {
+          best = e;
+          best_label = c;
+        }
+      }
+      if(!(best < inf))
+      {
+        for(std::size_t i = 0; i < m; ++i)
+          labels[v.nodes[i]] = saved_[i];
+        result.status = Alpha_expansion_status::INFEASIBLE_START;
+        result.message = "the start labeling has an infinite energy and no constant labeling is feasible";
+        return result;
+      }
+      for(std::uint32_t p : v.nodes)
+        labels[p] = best_label;
+      e_cur = best;
+    }
+
+    hard_ = compute_hard_cost(v);
+    if(m == 0 || l_ < 2)
+    {
+      result.status = Alpha_expansion_status::CONVERGED;
+      result.energy = e_cur;
+      result.message = status_message(result.status);
+      return result;
+    }
+
+    internal::Flow_graph& g = v.graph;
+    double* cap = g.capacities();
+    const std::uint32_t s = static_cast<std::uint32_t>(m), t = s + 1;
+    cs_.resize(m);
+    ct_.resize(m);
+    changed_.clear();
+    changed_.reserve(m);
+    const std::vector<double>& tables = energy_.table_data();
+    const std::vector<double>& weights = energy_.pair_weights();
+    const std::vector<std::uint32_t>& ptab = energy_.pair_tables();
+    const std::size_t L = l_;
+    const double H = hard_;
+    const double round_off = 64. * std::numeric_limits<double>::epsilon() * H;
+
+    std::size_t failures = 0;
+    bool converged = false;
+    bool non_submodular = false;
+    std::string non_submodular_message;
+    while(!converged && !non_submodular && result.cycles < options.max_cycles)
+    {
+      ++result.cycles;
+      for(std::size_t alpha = 0; alpha < L; ++alpha)
+      {
+        // --- capacities
+        double constant = 0.;
+        for(std::size_t i = 0; i < m; ++i)
+        {
+          const std::uint32_t p = v.nodes[i];
+          const double* d = energy_.unary_costs(p);
+          const double da = d[alpha], df = d[labels[p]];
+          cs_[i] = (da == inf) ? H : da;
+          ct_[i] = df; // finite: the current labeling is feasible
+        }
+        for(const Boundary_pair& bp : v.boundary)
+        {
+          const double* tab = tables.data() + std::size_t(ptab[bp.pair]) * L * L;
+          const double w = weights[bp.pair];
+          const std::size_t la = labels[v.nodes[bp.i]], lf = labels[bp.fixed];
+          double keep, take;
+          if(bp.active_is_first) { keep = tab[la * L + lf]; take = tab[alpha * L + lf]; }
+          else                   { keep = tab[lf * L + la]; take = tab[lf * L + alpha]; }
+          ct_[bp.i] += (keep == inf) ? H : w * keep;
+          cs_[bp.i] += (take == inf) ? H : w * take;
+        }
+        for(const Internal_pair& ip : v.internal)
+        {
+          const double* tab = tables.data() + std::size_t(ptab[ip.pair]) * L * L;
+          const double w = weights[ip.pair];
+          const std::size_t fp = labels[v.nodes[ip.i]], fq = labels[v.nodes[ip.j]];
+          const double ta = tab[fp * L + fq], tb = tab[fp * L + alpha], tc = tab[alpha * L + fq],
+                       td = tab[alpha * L + alpha];
+          const double A = (ta == inf) ? H : w * ta, B = (tb == inf) ? H : w * tb,
+                       C = (tc == inf) ? H : w * tc, D = (td == inf) ? H : w * td;
+          // E(x_p, x_q) = A + a x_p + b x_q + c1 (1 - x_p) x_q + c2 x_p (1 - x_q), c1 + c2 = B + C - A - D.
+          // Splitting the pairwise part over both directed edges keeps the hard cost H out of the
+          // terminal edges and of the constant, where it would cancel catastrophically.
+          double S = B + C - A - D;
+          if(S < 0.)
+          {
+            const double scale = (std::max)((std::max)(std::abs(A), std::abs(B)), (std::max)(std::abs(C), std::abs(D)));
+            if(S < -1e-10 * scale)
+            {
+              std::ostringstream os;
+              os << "non-submodular move: expanding label " << alpha << " on pair " << ip.pair << " (nodes "
+                 << v.nodes[ip.i] << ", " << v.nodes[ip.j] << ", labels " << fp << ", " << fq
+                 << "): B + C - A - D = " << S << " < 0";
+              non_submodular_message = os.str();
+              non_submodular = true;
+              break;
+            }
+            S = 0.;
+          }
+          // c2 = clamp(C - A, 0, S); each coefficient is a difference of two terms (no long cancellations)
+          double a, b, c1, c2;
+          if(C - A <= 0.)     { c2 = 0.; c1 = S; a = C - A; b = D - C; }
+          else if(C - A >= S) { c2 = S; c1 = 0.; a = D - B; b = B - A; }
+          else                { c2 = C - A; c1 = B - D; a = 0.; b = D - A; }
+          constant += A;
+          if(a >= 0.) cs_[ip.i] += a; else { constant += a; ct_[ip.i] -= a; }
+          if(b >= 0.) cs_[ip.j] += b; else { constant += b; ct_[ip.j] -= b; }
+          cap[ip.edge] = c1;                // p->q: cut when p keeps its label and q takes alpha
+          cap[g.reverse(ip.edge)] = c2;     // q->p: cut when p takes alpha and q keeps its label
+        }
+        if(non_submodular)
+          break;
+        for(std::size_t i = 0; i < m; ++i)
+        {
+          const double mn = (std::min)(cs_[i], ct_[i]);
+          constant += mn;
+          cap[v.edge_s[i]] = cs_[i] - mn;
+          cap[g.first_out(static_cast<std::uint32_t>(i))] = ct_[i] - mn;
+        }
+
+        // --- cut
+        const double flow = g.max_flow(s, t);
+#ifdef CGAL_POLYCUBE_DEBUG_GRAPH_CUT
+        std::cerr << "alpha " << alpha << " flow " << flow << " cut " << g.cut_capacity() << std::endl;
+#endif
+        ++result.moves;
+        const double e_new = constant + flow;
+        changed_.clear();
+        for(std::size_t i = 0; i < m; ++i)
+        {
+          const std::uint32_t p = v.nodes[i];
+          if(!g.is_source_side(static_cast<std::uint32_t>(i)) && labels[p] != alpha)
+            changed_.push_back(p);
+        }
+        saved_label_.clear();
+        for(std::uint32_t p : changed_)
+        {
+          saved_label_.push_back(labels[p]);
+          labels[p] = alpha;
+        }
+        const double tol = options.relative_tolerance * (std::max)(std::abs(e_cur), 1.) + round_off;
+        const bool accepted = !changed_.empty() && e_new < e_cur - tol;
+        if(callback_)
+        {
+          Alpha_expansion_move_info info;
+          info.cycle = result.cycles;
+          info.alpha = alpha;
+          info.energy_before = e_cur;
+          info.constant = constant;
+          info.flow = flow;
+          info.energy_after = e_new;
+          info.changed_nodes = changed_.size();
+          info.accepted = accepted;
+          info.labels = &labels;
+          callback_(info);
+        }
+        if(accepted)
+        {
+#ifdef CGAL_POLYCUBE_DEBUG
+          const double direct = view_energy(v, labels);
+          CGAL_assertion(std::abs(direct - e_new) <= 1e-9 * (std::max)(std::abs(direct), 1.) + round_off);
+#endif
+          e_cur = e_new;
+          ++result.accepted_moves;
+          failures = 1;
+        }
+        else
+        {
+          for(std::size_t k = 0; k < changed_.size(); ++k)
+            labels[changed_[k]] = saved_label_[k];
+          ++failures;
+        }
+        if(failures >= L)
+        {
+          converged = true;
+          break;
+        }
+      }
+    }
+
+    result.energy = view_energy(v, labels);
+    CGAL_postcondition(result.energy < inf);
+    if(non_submodular)
+    {
+      result.status = Alpha_expansion_status::NON_SUBMODULAR_MOVE;
+      result.message = non_submodular_message;
+    }
+    else
+    {
+      result.status = converged ? Alpha_expansion_status::CONVERGED : Alpha_expansion_status::MAX_CYCLES_REACHED;
+      result.message = status_message(result.status);
+    }
+    return result;
+  }
+
+  const Multilabel_energy& energy_;
+  std::size_t n_, l_, np_;
+  std::vector<std::uint32_t> node_pair_first_, node_pairs_;
+  std::vector<std::uint32_t> stamp_, local_of_;
+  std::uint32_t current_stamp_ = 0;
+  View full_, subset_;
+  std::vector<std::uint32_t> subset_nodes_;
+  std::vector<double> cs_, ct_;
+  std::vector<std::uint32_t> changed_;
+  std::vector<std::size_t> saved_label_, saved_;
+  double hard_ = 1.;
+  Move_callback callback_;
+};
+
+} // namespace Polycube
+} // namespace CGAL
+
+#endif // CGAL_POLYCUBE_ALPHA_EXPANSION_H

@@ -1,0 +1,736 @@
+// Copyright (c) 2026 CGAL Polycube contributors.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// Tests of Multilabel_energy and Alpha_expansion (issue 3).
+
+#include <CGAL/Polycube/Alpha_expansion.h>
+#include <CGAL/Polycube/Multilabel_energy.h>
+#include <CGAL/Polycube/label.h>
+
+#include <CGAL/boost/graph/alpha_expansion_graphcut.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <random>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+using CGAL::Polycube::Alpha_expansion;
+using CGAL::Polycube::Alpha_expansion_move_info;
+using CGAL::Polycube::Alpha_expansion_options;
+using CGAL::Polycube::Alpha_expansion_result;
+using CGAL::Polycube::Alpha_expansion_status;
+using CGAL::Polycube::Multilabel_energy;
+
+namespace {
+
+const double INF = std::numeric_limits<double>::infinity();
+
+bool near_rel(double a, double b, double rel = 1e-9)
+{
+  return std::abs(a - b) <= rel * std::max({1., std::abs(a), std::abs(b)});
+}
+
+std::vector<double> potts_table(std::size_t L, bool forbid_opposite)
+{
+  std::vector<double> t(L * L, 1.);
+  for(std::size_t a = 0; a < L; ++a)
+  {
+    t[a * L + a] = 0.;
+    if(forbid_opposite && (a ^ 1) < L)
+      t[a * L + (a ^ 1)] = INF;
+  }
+  return t;
+}
+
+// metric table: truncated linear |a-b| (capped at 2), forbidden opposites optional (the result stays metric
+// because +inf terms keep the triangle inequality)
+std::vector<double> truncated_linear_table(std::size_t L, bool forbid_opposite)
+{
+  std::vector<double> t(L * L, 0.);
+  for(std::size_t a = 0; a < L; ++a)
+    for(std::size_t b = 0; b < L; ++b)
+    {
+      double d = std::abs(double(a) - double(b));
+      t[a * L + b] = (a == b) ? 0. : 1. + std::min(d, 2.) * 0.5;
+      if(forbid_opposite && (a ^ 1) == b)
+        t[a * L + b] = INF;
+    }
+  return t;
+}
+
+struct Random_problem
+{
+  std::size_t n, L;
+  std::vector<std::array<std::size_t, 2> > pairs;
+};
+
+// random connected-ish graph: a path plus random extra edges
+std::vector<std::array<std::size_t, 2> > random_pairs(std::size_t n, std::size_t extra, std::mt19937& rng)
+{
+  std::vector<std::array<std::size_t, 2> > pairs;
+  std::set<std::pair<std::size_t, std::size_t> > seen;
+  for(std::size_t i = 1; i < n; ++i)
+  {
+    std::size_t j = std::uniform_int_distribution<std::size_t>(0, i - 1)(rng);
+    pairs.push_back({{j, i}});
+    seen.insert({std::min(i, j), std::max(i, j)});
+  }
+  for(std::size_t k = 0; k < extra && n > 2; ++k)
+  {
+    std::size_t a = std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
+    std::size_t b = std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
+    if(a == b || seen.count({std::min(a, b), std::max(a, b)}))
+      continue;
+    seen.insert({std::min(a, b), std::max(a, b)});
+    pairs.push_back({{a, b}});
+  }
+  return pairs;
+}
+
+// random energy with one metric table (Potts or truncated linear), optional forbidden opposites and some
+// forbidden unary labels
+Multilabel_energy random_energy(std::size_t n, std::size_t L, std::size_t extra, bool forbid_opposite,
+                                bool truncated, double forbidden_unary_rate, std::mt19937& rng,
+                                std::vector<std::array<std::size_t, 2> >* pairs_out = nullptr)
+{
+  Multilabel_energy e(n, L);
+  std::uniform_real_distribution<double> u(0., 1.);
+  for(std::size_t p = 0; p < n; ++p)
+    for(std::size_t l = 0; l < L; ++l)
+      e.set_unary(p, l, (l != 0 && u(rng) < forbidden_unary_rate) ? INF : u(rng));
+  const std::size_t t = e.add_pair_table(truncated ? truncated_linear_table(L, forbid_opposite)
+                                                   : potts_table(L, forbid_opposite));
+  std::vector<std::array<std::size_t, 2> > pairs = random_pairs(n, extra, rng);
+  for(const auto& pq : pairs)
+    e.add_pair(pq[0], pq[1], 0.02 + 0.15 * u(rng), t);
+  if(pairs_out)
+    *pairs_out = pairs;
+  return e;
+}
+
+// minimum over all 2^n expansion moves of alpha from `labels`
+double best_expansion_move(const Multilabel_energy& e, const std::vector<std::size_t>& labels, std::size_t alpha)
+{
+  const std::size_t n = labels.size();
+  double best = INF;
+  std::vector<std::size_t> x(n);
+  for(std::uint64_t mask = 0; mask < (std::uint64_t(1) << n); ++mask)
+  {
+    for(std::size_t p = 0; p < n; ++p)
+      x[p] = ((mask >> p) & 1) ? alpha : labels[p];
+    best = std::min(best, e.energy(x));
+  }
+  return best;
+}
+
+double brute_force_optimum(const Multilabel_energy& e)
+{
+  const std::size_t n = e.number_of_nodes(), L = e.number_of_labels();
+  std::vector<std::size_t> x(n, 0);
+  double best = INF;
+  while(true)
+  {
+    best = std::min(best, e.energy(x));
+    std::size_t k = 0;
+    while(k < n && ++x[k] == L)
+      x[k++] = 0;
+    if(k == n)
+      break;
+  }
+  return best;
+}
+
+bool has_forbidden(const Multilabel_energy& e, const std::vector<std::size_t>& labels)
+{
+  return !std::isfinite(e.energy(labels));
+}
+
+// ---- tiny OFF reader + dual graph (faces sharing an edge / only a vertex)
+struct Dual_mesh
+{
+  std::vector<std::array<double, 3> > normals; // unit face normals
+  std::vector<std::array<std::size_t, 2> > edge_pairs, vertex_pairs;
+  std::vector<double> edge_dot; // n_p . n_q on edge pairs
+};
+
+bool read_dual_mesh(const std::string& file, Dual_mesh& dm)
+{
+  std::ifstream in(file);
+  if(!in)
+    return false;
+  std::string head;
+  in >> head;
+  if(head != "OFF")
+    return false;
+  std::size_t nv, nf, ne;
+  in >> nv >> nf >> ne;
+  std::vector<std::array<double, 3> > pts(nv);
+  for(auto& p : pts)
+    in >> p[0] >> p[1] >> p[2];
+  std::vector<std::array<std::size_t, 3> > tris(nf);
+  for(auto& t : tris)
+  {
+    std::size_t k;
+    in >> k >> t[0] >> t[1] >> t[2];
+    if(k != 3)
+      return false;
+  }
+  if(!in)
+    return false;
+  dm.normals.resize(nf);
+  for(std::size_t f = 0; f < nf; ++f)
+  {
+    const auto &a = pts[tris[f][0]], &b = pts[tris[f][1]], &c = pts[tris[f][2]];
+    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if(len == 0.)
+      len = 1.;
+    dm.normals[f] = {{n[0] / len, n[1] / len, n[2] / len}};
+  }
+  std::map<std::pair<std::size_t, std::size_t>, std::vector<std::size_t> > edge_faces;
+  std::vector<std::vector<std::size_t> > vertex_faces(nv);
+  for(std::size_t f = 0; f < nf; ++f)
+    for(int i = 0; i < 3; ++i)
+    {
+      std::size_t a = tris[f][i], b = tris[f][(i + 1) % 3];
+      edge_faces[{std::min(a, b), std::max(a, b)}].push_back(f);
+      vertex_faces[a].push_back(f);
+    }
+  std::set<std::pair<std::size_t, std::size_t> > edge_set;
+  for(const auto& ef : edge_faces)
+    if(ef.second.size() == 2)
+    {
+      std::size_t p = std::min(ef.second[0], ef.second[1]), q = std::max(ef.second[0], ef.second[1]);
+      edge_set.insert({p, q});
+    }
+  for(const auto& pq : edge_set)
+  {
+    dm.edge_pairs.push_back({{pq.first, pq.second}});
+    const auto &a = dm.normals[pq.first], &b = dm.normals[pq.second];
+    dm.edge_dot.push_back(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
+  }
+  std::set<std::pair<std::size_t, std::size_t> > vset;
+  for(const auto& vf : vertex_faces)
+    for(std::size_t i = 0; i < vf.size(); ++i)
+      for(std::size_t j = i + 1; j < vf.size(); ++j)
+      {
+        std::pair<std::size_t, std::size_t> pq(std::min(vf[i], vf[j]), std::max(vf[i], vf[j]));
+        if(!edge_set.count(pq))
+          vset.insert(pq);
+      }
+  for(const auto& pq : vset)
+    dm.vertex_pairs.push_back({{pq.first, pq.second}});
+  return true;
+}
+
+double fidelity(const std::array<double, 3>& n, std::size_t l)
+{
+  const std::array<double, 3> d = CGAL::Polycube::label_direction(l);
+  const double x = (n[0] * d[0] + n[1] * d[1] + n[2] * d[2] - 1.) / 0.2;
+  return 1. - std::exp(-0.5 * x * x);
+}
+
+// CGAL's Potts solver on the same problem (unary from `e`, Potts weights)
+double cgal_potts(const Multilabel_energy& e, const std::vector<std::array<std::size_t, 2> >& pairs,
+                  const std::vector<double>& weights, std::vector<std::size_t>& labels)
+{
+  const std::size_t n = e.number_of_nodes(), L = e.number_of_labels();
+  std::vector<std::pair<std::size_t, std::size_t> > edges;
+  for(const auto& pq : pairs)
+    edges.emplace_back(pq[0], pq[1]);
+  std::vector<std::vector<double> > cost(L, std::vector<double>(n));
+  for(std::size_t l = 0; l < L; ++l)
+    for(std::size_t p = 0; p < n; ++p)
+      cost[l][p] = e.unary(p, l);
+  return CGAL::alpha_expansion_graphcut(edges, weights, cost, labels,
+                                        CGAL::Alpha_expansion_boost_adjacency_list_tag());
+}
+
+} // namespace
+
+// ------------------------------------------------------------------------------------------------
+TEST(Multilabel_energy, StoresAndEvaluates)
+{
+  Multilabel_energy e(3, 2);
+  EXPECT_EQ(e.number_of_nodes(), 3u);
+  EXPECT_EQ(e.number_of_labels(), 2u);
+  EXPECT_EQ(e.number_of_pairs(), 0u);
+  EXPECT_EQ(e.unary(1, 1), 0.);
+  e.set_unary(0, 1, 2.5);
+  e.set_unary(2, 0, INF);
+  std::size_t t = e.add_pair_table({0., 1., INF, 0.});
+  std::size_t a = e.add_pair(0, 1, 2., t);
+  std::size_t b = e.add_pair(1, 2, 0., t);
+  EXPECT_EQ(a, 0u);
+  EXPECT_EQ(b, 1u);
+  EXPECT_EQ(e.number_of_pairs(), 2u);
+  EXPECT_EQ(e.pair_cost(a, 0, 1), 2.);
+  EXPECT_EQ(e.pair_cost(a, 1, 0), INF);
+  EXPECT_EQ(e.pair_cost(b, 1, 0), INF); // +inf stays +inf with weight 0
+  EXPECT_EQ(e.pair_cost(b, 0, 1), 0.);
+  EXPECT_EQ(e.energy({1, 1, 1}), 2.5);
+  EXPECT_EQ(e.energy({0, 1, 1}), 2.);
+  EXPECT_EQ(e.energy({0, 0, 0}), INF);
+  e.set_pair_weight(a, 3.);
+  EXPECT_EQ(e.energy({0, 1, 1}), 3.);
+}
+
+TEST(Multilabel_energy, PreconditionsThrow)
+{
+  Multilabel_energy e(3, 2);
+  EXPECT_THROW(e.add_pair_table({0., 1., 1.}), CGAL::Precondition_exception);
+  std::size_t t = e.add_pair_table({0., 1., 1., 0.});
+  EXPECT_THROW(e.add_pair(1, 1, 1., t), CGAL::Precondition_exception);
+  EXPECT_THROW(e.add_pair(0, 3, 1., t), CGAL::Precondition_exception);
+  EXPECT_THROW(e.add_pair(0, 1, -1., t), CGAL::Precondition_exception);
+  EXPECT_THROW(e.set_unary(0, 2, 1.), CGAL::Precondition_exception);
+  EXPECT_THROW(e.set_unary(0, 0, std::nan("")), CGAL::Precondition_exception);
+  Alpha_expansion ae(e);
+  std::vector<std::size_t> bad_size(2, 0), bad_label{0, 2, 0};
+  EXPECT_THROW(ae.solve(bad_size), CGAL::Precondition_exception);
+  EXPECT_THROW(ae.solve(bad_label), CGAL::Precondition_exception);
+  std::vector<std::size_t> labels(3, 0);
+  EXPECT_THROW(ae.solve(labels, std::vector<std::size_t>{0, 0}), CGAL::Precondition_exception);
+  e.add_pair(0, 1, 1., t);
+  EXPECT_THROW(ae.solve(labels), CGAL::Precondition_exception); // pairs changed after construction
+}
+
+// Each move: constant + max flow == direct evaluation of the proposed labeling; energy never increases;
+// forbidden labels/pairs never appear.
+TEST(Alpha_expansion, MoveEnergyEqualsDirectEvaluation)
+{
+  std::mt19937 rng(12345);
+  std::size_t checked = 0;
+  for(int trial = 0; trial < 60; ++trial)
+  {
+    const std::size_t n = 20 + trial * 3, L = (trial % 3 == 0) ? 4 : 6;
+    Multilabel_energy e = random_energy(n, L, 2 * n, true, trial % 2 == 1, 0.1, rng);
+    Alpha_expansion ae(e);
+    double last = INF;
+    bool ok = true;
+    ae.set_move_callback([&](const Alpha_expansion_move_info& info) {
+      const double direct = e.energy(*info.labels);
+      if(!near_rel(info.constant + info.flow, direct, 1e-9) || !near_rel(info.energy_after, direct, 1e-9))
+        ok = false;
+      if(info.energy_before > last + 1e-12)
+        ok = false;
+      last = info.energy_before;
+      ++checked;
+    });
+    std::vector<std::size_t> labels(n, 0);
+    Alpha_expansion_result r = ae.solve(labels);
+    ASSERT_TRUE(r.is_success()) << r.message;
+    EXPECT_EQ(r.status, Alpha_expansion_status::CONVERGED);
+    EXPECT_TRUE(ok) << "trial " << trial;
+    EXPECT_LE(r.energy, last + 1e-9 * std::max(1., std::abs(last)));
+    EXPECT_TRUE(near_rel(r.energy, e.energy(labels)));
+    EXPECT_FALSE(has_forbidden(e, labels));
+    EXPECT_GT(r.accepted_moves, 0u);
+  }
+  EXPECT_GT(checked, 500u);
+}
+
+// L = 2, submodular: from the constant start 0, the single 1-expansion is the exact binary problem.
+TEST(Alpha_expansion, BinarySubmodularReachesBruteForceOptimum)
+{
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1., 1.);
+  for(int trial = 0; trial < 200; ++trial)
+  {
+    const std::size_t n = 2 + trial % 11; // up to 12
+    Multilabel_energy e(n, 2);
+    for(std::size_t p = 0; p < n; ++p)
+      for(std::size_t l = 0; l < 2; ++l)
+        e.set_unary(p, l, u(rng));
+    for(const auto& pq : random_pairs(n, n, rng))
+    {
+      // random submodular table: V01 + V10 >= V00 + V11, entries >= 0, some +inf
+      double v00 = 0.5 * (u(rng) + 1.), v11 = 0.5 * (u(rng) + 1.);
+      double v01 = 0.5 * (u(rng) + 1.), v10 = v00 + v11 - v01 + 0.5 * (u(rng) + 1.);
+      if(v10 < 0.)
+        v10 = 0., v01 = std::max(v01, v00 + v11);
+      if(trial % 4 == 0 && u(rng) > 0.6)
+        v10 = INF;
+      std::size_t t = e.add_pair_table({v00, v01, v10, v11});
+      e.add_pair(pq[0], pq[1], 0.5 * (u(rng) + 1.), t);
+    }
+    Alpha_expansion ae(e);
+    std::vector<std::size_t> labels(n, 0);
+    if(!std::isfinite(e.energy(labels)))
+      continue;
+    Alpha_expansion_result r = ae.solve(labels);
+    ASSERT_EQ(r.status, Alpha_expansion_status::CONVERGED) << r.message;
+    const double opt = brute_force_optimum(e);
+    EXPECT_TRUE(near_rel(r.energy, opt, 1e-9)) << "trial " << trial << ": " << r.energy << " vs " << opt;
+    EXPECT_TRUE(near_rel(e.energy(labels), opt, 1e-9));
+  }
+}
+
+// Multi-label results are expansion-local optima (brute force over all 2^n moves of every label).
+TEST(Alpha_expansion, ResultIsExpansionLocalOptimum)
+{
+  std::mt19937 rng(99);
+  for(int trial = 0; trial < 60; ++trial)
+  {
+    const std::size_t n = 6 + trial % 5, L = (trial % 2) ? 6 : 4;
+    Multilabel_energy e = random_energy(n, L, n, trial % 3 != 0, trial % 2 == 0, 0.15, rng);
+    Alpha_expansion ae(e);
+    std::vector<std::size_t> labels(n, 0);
+    std::vector<std::size_t> start = labels;
+    Alpha_expansion_result r = ae.solve(labels);
+    ASSERT_TRUE(r.is_success()) << r.message;
+    EXPECT_FALSE(has_forbidden(e, labels));
+    EXPECT_LE(r.energy, e.energy(start) + 1e-12);
+    for(std::size_t alpha = 0; alpha < L; ++alpha)
+    {
+      const double best = best_expansion_move(e, labels, alpha);
+      EXPECT_GE(best, r.energy - 1e-9 * std::max(1., r.energy)) << "trial " << trial << " alpha " << alpha;
+    }
+  }
+}
+
+// A label that only touches its opposite cannot appear in one move; several cycles fix that. Large random
+// PolyCut-like problems: forbidden pairs never appear from a feasible start.
+TEST(Alpha_expansion, ForbiddenPairsNeverAppearFromFeasibleStart)
+{
+  std::mt19937 rng(2024);
+  for(int trial = 0; trial < 20; ++trial)
+  {
+    const std::size_t n = 500;
+    Multilabel_energy e = random_energy(n, 6, 3 * n, true, trial % 2 == 0, 0.2, rng);
+    Alpha_expansion ae(e);
+    std::size_t moves_seen = 0;
+    bool feasible_all_along = true;
+    ae.set_move_callback([&](const Alpha_expansion_move_info& info) {
+      ++moves_seen;
+      if(!std::isfinite(e.energy(*info.labels)))
+        feasible_all_along = false;
+    });
+    std::vector<std::size_t> labels(n, 0);
+    Alpha_expansion_result r = ae.solve(labels);
+    ASSERT_TRUE(r.is_success()) << r.message;
+    EXPECT_TRUE(feasible_all_along);
+    EXPECT_FALSE(has_forbidden(e, labels));
+    EXPECT_EQ(moves_seen, r.moves);
+  }
+}
+
+TEST(Alpha_expansion, Deterministic)
+{
+  std::mt19937 rng(5);
+  Multilabel_energy e = random_energy(2000, 6, 4000, true, false, 0.1, rng);
+  std::vector<std::size_t> a(2000, 0), b(2000, 0), c(2000, 0);
+  Alpha_expansion ae1(e), ae2(e);
+  Alpha_expansion_result r1 = ae1.solve(a), r2 = ae2.solve(b), r3 = ae1.solve(c);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(a, c);
+  EXPECT_EQ(r1.energy, r2.energy);
+  EXPECT_EQ(r1.energy, r3.energy);
+  EXPECT_EQ(r1.moves, r2.moves);
+  EXPECT_EQ(r1.cycles, r3.cycles);
+}
+
+// Active subsets: inactive nodes unchanged; same result as a full solve of the reduced problem in which the
+// fixed neighbours are folded into unary terms; the reported energy is the active part.
+TEST(Alpha_expansion, ActiveSubset)
+{
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(0., 1.);
+  for(int trial = 0; trial < 20; ++trial)
+  {
+    const std::size_t n = 300, L = 6;
+    std::vector<std::array<std::size_t, 2> > pairs;
+    Multilabel_energy e = random_energy(n, L, 2 * n, true, trial % 2 == 1, 0.05, rng, &pairs);
+    Alpha_expansion ae(e);
+    std::vector<std::size_t> labels(n, 0);
+    ASSERT_TRUE(ae.solve(labels).is_success());
+    // perturb the unary costs of a window and re-solve on it
+    std::vector<std::size_t> active;
+    std::vector<char> is_active(n, 0);
+    for(std::size_t p = 0; p < n; ++p)
+      if(u(rng) < 0.2)
+      {
+        active.push_back(p);
+        is_active[p] = 1;
+        for(std::size_t l = 0; l < L; ++l)
+          if(std::isfinite(e.unary(p, l)))
+            e.set_unary(p, l, u(rng));
+      }
+    std::reverse(active.begin(), active.end()); // any order
+    const std::vector<std::size_t> before = labels;
+    Alpha_expansion_result r = ae.solve(labels, active);
+    ASSERT_TRUE(r.is_success()) << r.message;
+    for(std::size_t p = 0; p < n; ++p)
+      if(!is_active[p])
+        EXPECT_EQ(labels[p], before[p]);
+    EXPECT_FALSE(has_forbidden(e, labels));
+    // active part of the energy
+    double fixed_part = 0.;
+    for(std::size_t i = 0; i < pairs.size(); ++i)
+      if(!is_active[pairs[i][0]] && !is_active[pairs[i][1]])
+        fixed_part += e.pair_cost(i, labels[pairs[i][0]], labels[pairs[i][1]]);
+    for(std::size_t p = 0; p < n; ++p)
+      if(!is_active[p])
+        fixed_part += e.unary(p, labels[p]);
+    EXPECT_TRUE(near_rel(r.energy + fixed_part, e.energy(labels), 1e-9));
+    EXPECT_LE(e.energy(labels), e.energy(before) + 1e-9);
+
+    // reduced problem over the active nodes (in `active` order)
+    std::vector<std::size_t> local(n, std::size_t(-1));
+    for(std::size_t i = 0; i < active.size(); ++i)
+      local[active[i]] = i;
+    Multilabel_energy red(active.size(), L);
+    for(std::size_t i = 0; i < active.size(); ++i)
+      for(std::size_t l = 0; l < L; ++l)
+        red.set_unary(i, l, e.unary(active[i], l));
+    std::size_t t = red.add_pair_table(std::vector<double>(e.pair_table(0), e.pair_table(0) + L * L));
+    for(std::size_t i = 0; i < pairs.size(); ++i)
+    {
+      std::size_t p = pairs[i][0], q = pairs[i][1];
+      if(is_active[p] && is_active[q])
+        red.add_pair(local[p], local[q], e.pair_weight(i), t);
+      else if(is_active[p] != is_active[q])
+      {
+        std::size_t a = is_active[p] ? p : q;
+        for(std::size_t l = 0; l < L; ++l)
+        {
+          double c = is_active[p] ? e.pair_cost(i, l, before[q]) : e.pair_cost(i, before[p], l);
+          red.set_unary(local[a], l, red.unary(local[a], l) + c);
+        }
+      }
+    }
+    std::vector<std::size_t> red_labels(active.size());
+    for(std::size_t i = 0; i < active.size(); ++i)
+      red_labels[i] = before[active[i]];
+    Alpha_expansion ar(red);
+    Alpha_expansion_result rr = ar.solve(red_labels);
+    ASSERT_TRUE(rr.is_success());
+    EXPECT_TRUE(near_rel(rr.energy, r.energy, 1e-9)) << rr.energy << " vs " << r.energy;
+    std::size_t diff = 0;
+    for(std::size_t i = 0; i < active.size(); ++i)
+      diff += (red_labels[i] != labels[active[i]]);
+    EXPECT_EQ(diff, 0u);
+  }
+}
+
+TEST(Alpha_expansion, ActiveSubsetOfAllNodesEqualsFullSolve)
+{
+  std::mt19937 rng(77);
+  Multilabel_energy e = random_energy(400, 6, 800, true, true, 0.1, rng);
+  Alpha_expansion ae(e);
+  std::vector<std::size_t> a(400, 0), b(400, 0), all(400);
+  for(std::size_t i = 0; i < 400; ++i)
+    all[i] = i;
+  Alpha_expansion_result r1 = ae.solve(a), r2 = ae.solve(b, all);
+  EXPECT_EQ(a, b);
+  EXPECT_TRUE(near_rel(r1.energy, r2.energy, 1e-12));
+  EXPECT_TRUE(near_rel(r1.energy, e.energy(a), 1e-12));
+  // empty active set: nothing changes
+  std::vector<std::size_t> c = a;
+  Alpha_expansion_result r3 = ae.solve(c, std::vector<std::size_t>());
+  EXPECT_EQ(r3.status, Alpha_expansion_status::CONVERGED);
+  EXPECT_EQ(c, a);
+  EXPECT_EQ(r3.energy, 0.);
+}
+
+TEST(Alpha_expansion, InfeasibleStart)
+{
+  // chain 0-1-2 with opposite labels forbidden; start +X -X +X is infeasible
+  Multilabel_energy e(3, 6);
+  std::size_t t = e.add_pair_table(potts_table(6, true));
+  e.add_pair(0, 1, 1., t);
+  e.add_pair(1, 2, 1., t);
+  for(std::size_t l = 0; l < 6; ++l)
+  {
+    e.set_unary(0, l, l == 0 ? 0. : 1.);
+    e.set_unary(1, l, l == 1 ? 0. : 1.);
+    e.set_unary(2, l, l == 0 ? 0. : 1.);
+  }
+  Alpha_expansion ae(e);
+  std::vector<std::size_t> labels{0, 1, 0};
+  Alpha_expansion_options no_repair;
+  no_repair.find_feasible_start = false;
+  Alpha_expansion_result r = ae.solve(labels, no_repair);
+  EXPECT_EQ(r.status, Alpha_expansion_status::INFEASIBLE_START);
+  EXPECT_FALSE(r.is_success());
+  EXPECT_EQ(labels, (std::vector<std::size_t>{0, 1, 0}));
+  r = ae.solve(labels);
+  EXPECT_TRUE(r.is_success()) << r.message;
+  EXPECT_TRUE(std::isfinite(e.energy(labels)));
+  EXPECT_TRUE(near_rel(r.energy, 1.)); // all +X: node 1 pays 1 (better than any split, which costs >= 2)
+
+  // no constant labeling is feasible: node p forbids label p for every label
+  Multilabel_energy f(6, 6);
+  for(std::size_t p = 0; p < 6; ++p)
+    f.set_unary(p, p, INF);
+  Alpha_expansion af(f);
+  std::vector<std::size_t> lf{0, 0, 0, 0, 0, 0};
+  r = af.solve(lf);
+  EXPECT_EQ(r.status, Alpha_expansion_status::INFEASIBLE_START);
+  EXPECT_EQ(lf, (std::vector<std::size_t>(6, 0)));
+  EXPECT_FALSE(r.message.empty());
+}
+
+TEST(Alpha_expansion, NonSubmodularMoveIsReported)
+{
+  // non-metric table: V(0,2) = 10 > V(0,1) + V(1,2) = 2
+  Multilabel_energy e(2, 3);
+  std::size_t t = e.add_pair_table({0., 1., 10., 1., 0., 1., 10., 1., 0.});
+  e.add_pair(0, 1, 1., t);
+  e.set_unary(0, 2, 100.);
+  e.set_unary(1, 0, 100.);
+  Alpha_expansion ae(e);
+  std::vector<std::size_t> labels{0, 2};
+  Alpha_expansion_result r = ae.solve(labels);
+  EXPECT_EQ(r.status, Alpha_expansion_status::NON_SUBMODULAR_MOVE);
+  EXPECT_FALSE(r.is_success());
+  EXPECT_NE(r.message.find("non-submodular"), std::string::npos) << r.message;
+  EXPECT_EQ(labels, (std::vector<std::size_t>{0, 2}));
+  EXPECT_TRUE(near_rel(r.energy, 10.));
+
+  // control: the metric version of the table is solved
+  Multilabel_energy m(2, 3);
+  std::size_t tm = m.add_pair_table({0., 1., 2., 1., 0., 1., 2., 1., 0.});
+  m.add_pair(0, 1, 1., tm);
+  m.set_unary(0, 2, 100.);
+  m.set_unary(1, 0, 100.);
+  Alpha_expansion am(m);
+  std::vector<std::size_t> lm{0, 2};
+  r = am.solve(lm);
+  EXPECT_EQ(r.status, Alpha_expansion_status::CONVERGED);
+  EXPECT_TRUE(near_rel(r.energy, 0.));
+  EXPECT_EQ(lm, (std::vector<std::size_t>{1, 1}));
+}
+
+TEST(Alpha_expansion, MaxCyclesReached)
+{
+  std::mt19937 rng(3);
+  Multilabel_energy e = random_energy(200, 6, 400, true, false, 0., rng);
+  Alpha_expansion ae(e);
+  std::vector<std::size_t> labels(200, 0);
+  Alpha_expansion_options o;
+  o.max_cycles = 1;
+  Alpha_expansion_result r = ae.solve(labels, o);
+  EXPECT_EQ(r.cycles, 1u);
+  EXPECT_EQ(r.status, Alpha_expansion_status::MAX_CYCLES_REACHED);
+  EXPECT_TRUE(r.is_success());
+  EXPECT_LE(r.moves, 6u);
+}
+
+// Potts: same energy as CGAL::alpha_expansion_graphcut (Boost adjacency-list backend)
+TEST(Alpha_expansion, PottsMatchesCGALOnRandomGraphs)
+{
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0., 1.);
+  for(int trial = 0; trial < 30; ++trial)
+  {
+    const std::size_t n = 50 + 10 * trial, L = 3 + trial % 4;
+    Multilabel_energy e(n, L);
+    for(std::size_t p = 0; p < n; ++p)
+      for(std::size_t l = 0; l < L; ++l)
+        e.set_unary(p, l, u(rng));
+    const std::size_t t = e.add_pair_table(potts_table(L, false));
+    std::vector<std::array<std::size_t, 2> > pairs = random_pairs(n, 2 * n, rng);
+    std::vector<double> w;
+    for(const auto& pq : pairs)
+    {
+      w.push_back(0.4 * u(rng));
+      e.add_pair(pq[0], pq[1], w.back(), t);
+    }
+    std::vector<std::size_t> ours(n, 0), theirs(n, 0);
+    Alpha_expansion ae(e);
+    Alpha_expansion_result r = ae.solve(ours);
+    ASSERT_EQ(r.status, Alpha_expansion_status::CONVERGED);
+    cgal_potts(e, pairs, w, theirs);
+    EXPECT_TRUE(near_rel(e.energy(ours), e.energy(theirs), 1e-9))
+        << "trial " << trial << ": " << e.energy(ours) << " vs CGAL " << e.energy(theirs);
+  }
+}
+
+TEST(Alpha_expansion, PottsMatchesCGALOnBunnyDual)
+{
+  const std::string file = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/bunny.off";
+  Dual_mesh dm;
+  if(!std::ifstream(file))
+    GTEST_SKIP() << "mesh not found: " << file;
+  ASSERT_TRUE(read_dual_mesh(file, dm)) << "cannot read " << file;
+  const std::size_t n = dm.normals.size(), L = 6;
+  ASSERT_GT(n, 20000u);
+  Multilabel_energy e(n, L);
+  for(std::size_t f = 0; f < n; ++f)
+    for(std::size_t l = 0; l < L; ++l)
+      e.set_unary(f, l, fidelity(dm.normals[f], l));
+  const std::size_t t = e.add_pair_table(potts_table(L, false));
+  std::vector<double> w;
+  for(std::size_t i = 0; i < dm.edge_pairs.size(); ++i)
+  {
+    const double x = (dm.edge_dot[i] - 1.) / 0.25;
+    w.push_back(3. * std::exp(-0.5 * x * x));
+    e.add_pair(dm.edge_pairs[i][0], dm.edge_pairs[i][1], w.back(), t);
+  }
+  std::vector<std::size_t> ours(n, 0), theirs(n, 0);
+  Alpha_expansion ae(e);
+  Alpha_expansion_result r = ae.solve(ours);
+  ASSERT_EQ(r.status, Alpha_expansion_status::CONVERGED);
+  const double theirs_flow = cgal_potts(e, dm.edge_pairs, w, theirs);
+  EXPECT_TRUE(near_rel(e.energy(ours), e.energy(theirs), 1e-9))
+      << e.energy(ours) << " vs CGAL " << e.energy(theirs);
+  EXPECT_TRUE(near_rel(theirs_flow, e.energy(theirs), 1e-9));
+  EXPECT_TRUE(near_rel(r.energy, e.energy(ours), 1e-12));
+}
+
+// PolyCut-style energy on the bunny: opposite labels forbidden on edge- and vertex-adjacent faces.
+TEST(Alpha_expansion, PolyCutEnergyOnBunnyIsFeasibleAndMoveExact)
+{
+  const std::string file = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/bunny.off";
+  Dual_mesh dm;
+  if(!std::ifstream(file))
+    GTEST_SKIP() << "mesh not found: " << file;
+  ASSERT_TRUE(read_dual_mesh(file, dm));
+  const std::size_t n = dm.normals.size(), L = 6;
+  Multilabel_energy e(n, L);
+  for(std::size_t f = 0; f < n; ++f)
+    for(std::size_t l = 0; l < L; ++l)
+      e.set_unary(f, l, fidelity(dm.normals[f], l));
+  const std::size_t te = e.add_pair_table(potts_table(L, true));
+  std::vector<double> only_forbidden(L * L, 0.);
+  for(std::size_t a = 0; a < L; ++a)
+    only_forbidden[a * L + (a ^ 1)] = INF;
+  const std::size_t tv = e.add_pair_table(only_forbidden);
+  for(std::size_t i = 0; i < dm.edge_pairs.size(); ++i)
+  {
+    const double x = (dm.edge_dot[i] - 1.) / 0.25;
+    e.add_pair(dm.edge_pairs[i][0], dm.edge_pairs[i][1], 3. * std::exp(-0.5 * x * x), te);
+  }
+  for(const auto& pq : dm.vertex_pairs)
+    e.add_pair(pq[0], pq[1], 1., tv);
+  Alpha_expansion ae(e);
+  bool exact = true;
+  ae.set_move_callback([&](const Alpha_expansion_move_info& info) {
+    if(!near_rel(info.energy_after, e.energy(*info.labels), 1e-9))
+    {
+      exact = false;
+      std::cout << "alpha " << info.alpha << " predicted " << info.energy_after << " direct "
+                << e.energy(*info.labels) << " H " << ae.hard_cost() << std::endl;
+    }
+  });
+  std::vector<std::size_t> labels(n, 0);
+  Alpha_expansion_result r = ae.solve(labels);
+  ASSERT_EQ(r.status, Alpha_expansion_status::CONVERGED) << r.message;
+  EXPECT_TRUE(exact);
+  EXPECT_TRUE(std::isfinite(e.energy(labels)));
+  std::set<std::size_t> used(labels.begin(), labels.end());
+  EXPECT_EQ(used.size(), 6u); // a closed surface uses all six directions
+}

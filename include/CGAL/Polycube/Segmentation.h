@@ -319,7 +319,7 @@ public:
   /// returns `true` if the two faces of halfedge `h` belong to different charts.
   bool is_boundary_halfedge(std::size_t h) const
   {
-    return face_chart_[topo_.face(h)] != face_chart_[topo_.face(topo_.opposite(h))];
+    return face_chart_[topo_.face(h)] != face_chart_[topo_.adjacent_face[h]];
   }
   /// @}
 
@@ -357,15 +357,9 @@ private:
 
   std::size_t hchart(std::size_t h) const { return face_chart_[topo_.face(h)]; }
 
-  // the next halfedge along the boundary of the chart of face(h) (same chart on the left), leaving target(h)
-  std::size_t next_on_chart_boundary(std::size_t h) const
-  {
-    const std::size_t c = hchart(h);
-    std::size_t g = topo_.next(h);
-    while(hchart(topo_.opposite(g)) == c)
-      g = topo_.next(topo_.opposite(g));
-    return g;
-  }
+  // the next halfedge along the boundary of the chart of face(h) (same chart on the left), leaving
+  // target(h); filled for every boundary halfedge by the vertex pass of analyse()
+  std::size_t next_on_chart_boundary(std::size_t h) const { return next_boundary_[h]; }
 
   void analyse()
   {
@@ -393,7 +387,7 @@ private:
         area += topo_.face_areas[f];
         for(std::size_t k = 0; k < 3; ++k)
         {
-          const std::size_t g = topo_.face(topo_.opposite(3 * f + k));
+          const std::size_t g = topo_.adjacent_face[3 * f + k];
           if(face_chart_[g] == NONE && labels_[g] == l)
           {
             face_chart_[g] = c;
@@ -409,23 +403,46 @@ private:
     // --- vertices: sectors, corners, opposite labels in one-rings
     validity_ = Segmentation_validity();
     valence_.resize(nv);
+    next_boundary_.resize(nh);
     corners_.clear();
     opposite_vertices_.clear();
     std::size_t vertex_opposite_pairs = 0; // edge pairs are counted at both ends
     for(std::size_t v = 0; v < nv; ++v)
     {
-      const std::size_t* b = topo_.ring_halfedges.data() + topo_.ring_offsets[v];
+      const std::size_t* b = topo_.ring_faces.data() + topo_.ring_offsets[v];
       const std::size_t n = topo_.ring_offsets[v + 1] - topo_.ring_offsets[v];
       std::size_t changes = 0;
       std::array<std::size_t, NUMBER_OF_LABELS> count{{0, 0, 0, 0, 0, 0}};
+      unsigned char previous = labels_[b[n - 1]];
       for(std::size_t i = 0; i < n; ++i)
       {
-        const unsigned char l = labels_[topo_.face(b[i])];
+        const unsigned char l = labels_[b[i]];
         ++count[l];
-        if(l != labels_[topo_.face(b[(i + 1 == n) ? 0 : i + 1])])
-          ++changes;
+        changes += (l != previous) ? 1 : 0;
+        previous = l;
       }
       valence_[v] = changes == 0 ? 1 : changes;
+      if(changes > 0)
+      {
+        // Around v, incoming halfedge h_i lies in face f_i and its opposite in f_{i-1}: it is on a
+        // chart boundary iff the labels of f_{i-1} and f_i differ. The sector starting at such an
+        // i ends at the first j >= i with label(f_j) != label(f_{j+1}), and the boundary of the
+        // chart continues with next(h_j), which leaves v between f_j and f_{j+1}.
+        const std::size_t* hr = topo_.ring_halfedges.data() + topo_.ring_offsets[v];
+        std::size_t i0 = 0;
+        while(labels_[b[i0]] == labels_[b[i0 == 0 ? n - 1 : i0 - 1]])
+          ++i0;
+        std::size_t sector_start = i0;
+        for(std::size_t k = 0; k < n; ++k)
+        {
+          const std::size_t i = (i0 + k) % n, j = (i + 1 == n) ? 0 : i + 1;
+          if(labels_[b[i]] != labels_[b[j]])
+          {
+            next_boundary_[hr[sector_start]] = topo_.next(hr[i]);
+            sector_start = j;
+          }
+        }
+      }
       if(changes >= 3)
         corners_.push_back(v);
       const std::size_t pairs = count[0] * count[1] + count[2] * count[3] + count[4] * count[5];
@@ -509,9 +526,10 @@ private:
 
     // --- validity
     std::size_t edge_opposite = 0;
-    for(std::size_t h = 0; h < nh; ++h)
-      if(h < topo_.opposite(h) && are_opposite_labels(labels_[topo_.face(h)], labels_[topo_.face(topo_.opposite(h))]))
-        ++edge_opposite;
+    if(vertex_opposite_pairs > 0)
+      for(std::size_t h = 0; h < nh; ++h)
+        if(are_opposite_labels(labels_[topo_.face(h)], labels_[topo_.adjacent_face[h]]) && h < topo_.opposite(h))
+          ++edge_opposite;
     validity_.opposite_edge_adjacencies = edge_opposite;
     // a pair sharing an edge shares two vertices: it was counted twice in vertex_opposite_pairs
     validity_.opposite_adjacencies = vertex_opposite_pairs - edge_opposite;
@@ -532,7 +550,7 @@ private:
   }
 
   // a boundary halfedge is stored in the orientation whose face is in the smaller chart
-  bool is_canonical_boundary(std::size_t h) const { return hchart(h) < hchart(topo_.opposite(h)); }
+  bool is_canonical_boundary(std::size_t h) const { return hchart(h) < face_chart_[topo_.adjacent_face[h]]; }
 
   void trace_boundary(std::size_t h, bool loop)
   {
@@ -589,7 +607,7 @@ private:
   std::vector<unsigned char> boundary_is_loop_, loop_mark_;
   std::vector<std::size_t> loop_halfedges_, loop_offsets_, loop_chart_, chart_loop_offsets_, chart_loops_;
   std::vector<std::size_t> chart_boundary_offsets_, chart_boundaries_, chart_neighbor_offsets_, chart_neighbors_;
-  std::vector<std::size_t> stack_, cursor_;
+  std::vector<std::size_t> next_boundary_, stack_, cursor_;
   Segmentation_validity validity_;
 };
 

@@ -74,6 +74,8 @@ struct Index_topology
   std::vector<std::size_t> opposite_;     // 3 nf
   std::vector<std::size_t> ring_offsets;  // nv + 1
   std::vector<std::size_t> ring_halfedges;
+  std::vector<std::size_t> ring_faces;     // face of each ring halfedge
+  std::vector<std::size_t> adjacent_face;  // 3 nf: face of the opposite halfedge
   std::vector<std::array<double, 3> > points;
   std::vector<double> face_areas;
   double mean_edge_length = 0.;
@@ -207,6 +209,13 @@ void build_index_topology(Index_topology& topo, const TriangleMesh& tm, VertexPo
       h = topo.opposite_[topo.next(h)];
     } while(h != start[v]);
     CGAL_precondition_msg(k == degree, "the mesh must be vertex-manifold");
+  }
+  topo.ring_faces.resize(3 * topo.nf);
+  topo.adjacent_face.resize(3 * topo.nf);
+  for(std::size_t h = 0; h < 3 * topo.nf; ++h)
+  {
+    topo.ring_faces[h] = Index_topology::face(topo.ring_halfedges[h]);
+    topo.adjacent_face[h] = Index_topology::face(topo.opposite_[h]);
   }
   topo.compute_geometry();
 }

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -75,7 +76,7 @@ std::map<std::string, Expected> bad_table()
     {"nonmanifold_edge.off", {false, E::NON_MANIFOLD_EDGE, {"edge 0-1", "3 faces: 0 5 12"}}},
     {"nonmanifold_vertex.off", {false, E::NON_MANIFOLD_VERTEX, {"vertex 0", "2 separate fans"}}},
     {"repeated_index_face.off", {true, E::OTHER, {"dropped 1 face with a repeated vertex index (first: face 12)"}}},
-    {"zero_area_faces.off", {true, E::OTHER, {"removed 1 degenerate (zero-area) face (first: face 13) by edge flips/collapses"}}},
+    {"zero_area_faces.off", {true, E::OTHER, {"removed 1 degenerate (zero-area) face (first: face 13) by edge flips/collapses (14 faces before, 14 after)"}}},
     {"two_components.off", {false, E::SEVERAL_COMPONENTS, {"2 connected components (12, 12 faces)"}}},
     {"quads_cube.off", {true, E::OTHER, {"triangulated 6 polygons into 12 triangles"}}},
     {"inconsistent_orientation.off", {true, E::OTHER, {"reoriented 1 face to make the orientation consistent (first: face 4)"}}},
@@ -471,6 +472,57 @@ TEST(InputFiles, HostileHeadersWrittenHere)
   }
   const int k = kind_of(dir + "/bad.obj");
   EXPECT_TRUE(k == int(E::MALFORMED) || k == int(E::INDEX_OUT_OF_RANGE) || k == int(E::OTHER)) << k;
+  {
+    // a face line announcing 4e9 vertices: refused by the line scan, before any reader sizes a list
+    std::ofstream o(dir + "/bigface.off");
+    o << "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4000000000 0 1 2\n";
+  }
+  EXPECT_EQ(kind_of(dir + "/bigface.off"), int(E::MALFORMED));
+  {
+    std::ofstream o(dir + "/biglist.ply");
+    o << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+         "element face 1\nproperty list int int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n2000000000 0 1 2\n";
+  }
+  EXPECT_EQ(kind_of(dir + "/biglist.ply"), int(E::HEADER_COUNTS));
+  {
+    std::ofstream o(dir + "/biglist_bin.ply", std::ios::binary);
+    o << "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+         "property float z\nelement face 1\nproperty list int int vertex_indices\nend_header\n";
+    const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    o.write(reinterpret_cast<const char*>(xyz), sizeof(xyz));
+    const unsigned char count[4] = {0x00, 0x94, 0x35, 0x77}; // 2000000000, little endian
+    o.write(reinterpret_cast<const char*>(count), 4);
+    const std::int32_t idx[3] = {0, 1, 2};
+    o.write(reinterpret_cast<const char*>(idx), sizeof(idx));
+  }
+  EXPECT_EQ(kind_of(dir + "/biglist_bin.ply"), int(E::HEADER_COUNTS));
+  {
+    std::ofstream o(dir + "/binary.off", std::ios::binary);
+    o << "OFF BINARY\n";
+    const unsigned char junk[12] = {0x7f, 0xff, 0xff, 0xff, 0x7f, 0xff, 0xff, 0xff, 0, 0, 0, 0};
+    o.write(reinterpret_cast<const char*>(junk), 12);
+  }
+  EXPECT_EQ(kind_of(dir + "/binary.off"), int(E::UNSUPPORTED_FORMAT));
+  {
+    std::ofstream o(dir + "/nan.stl", std::ios::binary);
+    std::string h(80, ' ');
+    o.write(h.data(), 80);
+    const std::uint32_t n = 1;
+    o.write(reinterpret_cast<const char*>(&n), 4);
+    const float t[12] = {0, 0, 1, std::nanf(""), 0, 0, 1, 0, 0, 0, 1, 0};
+    o.write(reinterpret_cast<const char*>(t), sizeof(t));
+    o.write("\0\0", 2);
+  }
+  EXPECT_EQ(kind_of(dir + "/nan.stl"), int(E::NON_FINITE));
+  {
+    // a closed PLY (the quads cube as a PLY) is read and triangulated
+    std::ofstream o(dir + "/quads.ply");
+    o << "ply\nformat ascii 1.0\nelement vertex 8\nproperty double x\nproperty double y\nproperty double z\n"
+         "element face 6\nproperty list uchar int vertex_indices\nend_header\n"
+         "0 0 0\n0 0 1\n0 1 0\n0 1 1\n1 0 0\n1 0 1\n1 1 0\n1 1 1\n"
+         "4 0 1 3 2\n4 4 6 7 5\n4 0 4 5 1\n4 2 3 7 6\n4 0 2 6 4\n4 1 5 7 3\n";
+  }
+  EXPECT_EQ(kind_of(dir + "/quads.ply"), -1);
   EXPECT_EQ(kind_of(dir + "/does_not_exist.off"), int(E::CANNOT_OPEN));
   fs::create_directories(dir + "/a_directory.off");
   EXPECT_EQ(kind_of(dir + "/a_directory.off"), int(E::CANNOT_OPEN));
@@ -484,11 +536,19 @@ TEST(InputFiles, HostileHeadersWrittenHere)
 TEST(InputRealMeshes, GenusOfSharedMeshes)
 {
   if(!fs::is_directory(meshes_dir)) GTEST_SKIP() << "no " << meshes_dir << " (set POLYCUBE_SHARED_DIR)";
+  // genus from data/meshes/MANIFEST.md
   const std::vector<std::pair<std::string, int> > cases = {
-    {"bunny.off", 0}, {"torus.off", 1}, {"double_torus.off", 2}, {"couplingdown.off", 9}};
+    {"bunny.off", 0}, {"torus.off", 1}, {"double_torus.off", 2}, {"couplingdown.off", 9},
+    {"armadillo.off", 0}, {"bimba.off", 0}, {"fertility.off", 4}, {"kitten.off", 1}, {"rocker_arm.off", 1},
+    {"bumpy_torus.off", 1}, {"kiss.off", 3}, {"fandisk.off", 0}, {"master_cylinder.off", 3},
+    {"rolling_stage.off", 7}, {"wrench.off", 1}, {"grayloc.off", 9}, {"holes3.off", 3},
+    {"in_volume_twist_remeshed.off", 2}, {"eight.off", 2}, {"elephant.off", 3}, {"dancing_children.off", 8}};
+  std::size_t found = 0;
   for(const auto& c : cases)
   {
     SCOPED_TRACE(c.first);
+    if(!fs::exists(meshes_dir + "/" + c.first)) continue;
+    ++found;
     Mesh m;
     PC::Input_report r;
     ASSERT_NO_THROW(PC::read_input_mesh(meshes_dir + "/" + c.first, m, r));
@@ -499,4 +559,5 @@ TEST(InputRealMeshes, GenusOfSharedMeshes)
     EXPECT_EQ(r.faces, m.number_of_faces());
     EXPECT_GT(r.bbox_diagonal, 0.);
   }
+  EXPECT_GE(found, 3u) << "most of the listed meshes are missing from " << meshes_dir;
 }

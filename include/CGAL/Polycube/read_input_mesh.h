@@ -383,7 +383,7 @@ inline void triangulate_polygon(const std::vector<Input_point>& pts, const Input
 {
   const std::size_t n = poly.size();
   std::vector<CGAL::Triple<int, int, int> > tris;
-  if(n > 4 || (n == 4))
+  if(n <= 100) // larger polygons: fan (hole filling is cubic in n)
   {
     std::vector<Input_point> polyline;
     for(std::size_t v : poly) polyline.push_back(pts[v]);
@@ -903,6 +903,7 @@ void make_input_mesh(std::vector<Point> points, std::vector<Polygon> polygons, T
       else
       {
         // 2. flips and collapses (CGAL), in a scratch mesh; faces keep their slots
+        const std::size_t nb_tris_before = tris.size();
         typedef CGAL::Surface_mesh<Input_point> Scratch;
         Scratch sm;
         bool repaired = false;
@@ -946,7 +947,8 @@ void make_input_mesh(std::vector<Point> points, std::vector<Polygon> polygons, T
         if(!repaired)
           input_fail(Input_error::DEGENERATE_FACES,
                      "degenerate faces: " + what + " cannot be removed while keeping the surface closed and manifold");
-        report.repairs.push_back("removed " + what + " by edge flips/collapses");
+        report.repairs.push_back("removed " + what + " by edge flips/collapses (" + std::to_string(nb_tris_before)
+                               + " faces before, " + std::to_string(tris.size()) + " after)");
       }
     }
   }
@@ -1022,7 +1024,13 @@ void read_input_mesh(const std::string& path, TriangleMesh& tm, Input_report& re
 
   internal::Input_problem problem;
   internal::Off_header off_header;
-  if(ext == "OFF") problem = internal::prescan_off(path, size, off_header);
+  if(ext == "OFF")
+  {
+    problem = internal::prescan_off(path, size, off_header);
+    // ASCII OFF: a line-based pass (O(1) memory) finds bad numbers, bad indices and per-face
+    // vertex counts larger than the line before the CGAL reader sizes anything from them
+    if(!problem) problem = internal::diagnose_off(path);
+  }
   else if(ext == "PLY") problem = internal::prescan_ply(path, size);
   else if(ext == "STL") problem = internal::prescan_stl(path, size);
   if(problem) input_fail(Input_error::Kind(problem.kind), problem.message + where);
@@ -1047,11 +1055,6 @@ void read_input_mesh(const std::string& path, TriangleMesh& tm, Input_report& re
     ok = false;
   if(!ok)
   {
-    if(ext == "OFF")
-    {
-      problem = internal::diagnose_off(path);
-      if(problem) input_fail(Input_error::Kind(problem.kind), problem.message + where);
-    }
     std::string first_line = internal::read_file_prefix(path, 200);
     first_line = first_line.substr(0, first_line.find('\n'));
     std::string msg = "malformed " + ext + " file: the CGAL reader could not parse it";

@@ -143,7 +143,8 @@ inline Input_problem prescan_off(const std::string& path, unsigned long long fil
                                          + printable_prefix(t[0]) + "'");
   }
   if(h.binary)
-    return Input_problem(); // binary OFF: let the CGAL reader check it (counts are binary ints)
+    return make_problem(IPK_UNSUPPORTED_FORMAT, "unsupported format: binary OFF ('OFF BINARY') is not read; "
+                                                "convert the mesh to ASCII OFF, OBJ, PLY or STL");
   if(k + 2 > t.size())
     return make_problem(IPK_MALFORMED, "malformed OFF header: the vertex and face counts are missing");
   if(!parse_count(t[k], h.vertices) || !parse_count(t[k + 1], h.faces))
@@ -318,6 +319,35 @@ inline std::size_t ply_type_size(const std::string& t)
   return 0;
 }
 
+struct Ply_property
+{
+  bool is_list = false;
+  std::size_t size = 0;       // fixed property: its size; list: the size of one item
+  std::size_t count_size = 0; // list: the size of the count
+  bool count_signed = false;
+};
+
+struct Ply_element
+{
+  std::string name;
+  unsigned long long count = 0;
+  std::vector<Ply_property> properties;
+  std::size_t fixed_bytes() const
+  {
+    std::size_t b = 0;
+    for(const Ply_property& p : properties) b += p.is_list ? p.count_size : p.size;
+    return b;
+  }
+  bool has_list() const
+  {
+    for(const Ply_property& p : properties) if(p.is_list) return true;
+    return false;
+  }
+};
+
+// Checks the PLY header, that the element counts fit in the file, and then streams through the
+// body (O(1) memory) checking that every list count fits in what is left of the file, so that the
+// CGAL reader never resizes a list from an untrusted count.
 inline Input_problem prescan_ply(const std::string& path, unsigned long long file_size)
 {
   std::ifstream in(path, std::ios::binary);
@@ -338,8 +368,7 @@ inline Input_problem prescan_ply(const std::string& path, unsigned long long fil
   if(!get(line) || line != "ply")
     return make_problem(IPK_MALFORMED, "not a PLY file: the first line is '" + printable_prefix(line)
                                        + "' instead of 'ply'");
-  struct Element { std::string name; unsigned long long count = 0; std::size_t fixed_bytes = 0, nprops = 0; };
-  std::vector<Element> elements;
+  std::vector<Ply_element> elements;
   std::string format;
   bool ended = false;
   for(int lines = 0; lines < 100000 && get(line); ++lines)
@@ -350,7 +379,7 @@ inline Input_problem prescan_ply(const std::string& path, unsigned long long fil
     if(w == "format") ls >> format;
     else if(w == "element")
     {
-      Element e;
+      Ply_element e;
       std::string cnt;
       ls >> e.name >> cnt;
       if(!parse_count(cnt, e.count))
@@ -364,50 +393,122 @@ inline Input_problem prescan_ply(const std::string& path, unsigned long long fil
         return make_problem(IPK_MALFORMED, "malformed PLY header: property before any element");
       std::string t;
       ls >> t;
-      Element& e = elements.back();
-      ++e.nprops;
+      Ply_property p;
       if(t == "list")
       {
-        std::string ct;
-        ls >> ct;
-        e.fixed_bytes += ply_type_size(ct); // at least the list size
+        std::string ct, it;
+        ls >> ct >> it;
+        p.is_list = true;
+        p.count_size = ply_type_size(ct);
+        p.count_signed = (ct == "char" || ct == "short" || ct == "int" || ct == "int8" || ct == "int16" || ct == "int32");
+        p.size = ply_type_size(it);
+        if(p.count_size == 0 || p.size == 0 || ct == "float" || ct == "double" || ct == "float32" || ct == "float64")
+          return make_problem(IPK_MALFORMED, "malformed PLY header: bad list property types '" + printable_prefix(ct)
+                                             + " " + printable_prefix(it) + "'");
       }
       else
-        e.fixed_bytes += ply_type_size(t);
+      {
+        p.size = ply_type_size(t);
+        if(p.size == 0)
+          return make_problem(IPK_MALFORMED, "malformed PLY header: unknown property type '" + printable_prefix(t) + "'");
+      }
+      elements.back().properties.push_back(p);
     }
     else if(w == "end_header") { ended = true; break; }
   }
   if(!ended)
     return make_problem(IPK_MALFORMED, "malformed PLY header: no 'end_header' line");
-  if(format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
+  const bool ascii = (format == "ascii");
+  const bool big_endian = (format == "binary_big_endian");
+  if(!ascii && !big_endian && format != "binary_little_endian")
     return make_problem(IPK_MALFORMED, "malformed PLY header: unknown format '" + printable_prefix(format) + "'");
   const unsigned long long header_bytes = static_cast<unsigned long long>(in.tellg());
   const unsigned long long body = file_size > header_bytes ? file_size - header_bytes : 0;
   bool has_vertex = false, has_face = false;
-  unsigned long long needed = 0;
-  std::ostringstream claims;
-  for(const Element& e : elements)
+  for(const Ply_element& e : elements)
   {
     if(e.name == "vertex") has_vertex = true;
     if(e.name == "face" && e.count > 0) has_face = true;
   }
-  for(const Element& e : elements)
-  {
-    claims << (claims.tellp() > 0 ? ", " : "") << e.count << " " << e.name;
-    const unsigned long long per = (format == "ascii") ? 2 * std::max<std::size_t>(e.nprops, 1)
-                                                         : std::max<std::size_t>(e.fixed_bytes, 1);
-    if(e.count > body) { needed = body + 1; break; }
-    needed += per * e.count;
-    if(needed > body) break;
-  }
+  std::ostringstream claims;
+  for(const Ply_element& e : elements) claims << (claims.tellp() > 0 ? ", " : "") << e.count << " " << e.name;
   if(!has_vertex || !has_face)
     return make_problem(IPK_MALFORMED, std::string("not a surface mesh: the PLY file has no ")
                                        + (has_vertex ? "'face'" : "'vertex'") + " element (it declares "
                                        + (elements.empty() ? std::string("no elements") : claims.str()) + ")");
+  unsigned long long needed = 0;
+  for(const Ply_element& e : elements)
+  {
+    const unsigned long long per = ascii ? 2 * std::max<std::size_t>(e.properties.size(), 1)
+                                         : std::max<std::size_t>(e.fixed_bytes(), 1);
+    if(e.count > body || per * e.count > body) { needed = body + 1; break; }
+    needed += per * e.count;
+    if(needed > body) break;
+  }
   if(needed > body)
     return make_problem(IPK_HEADER_COUNTS, "header counts exceed the file size: the PLY header claims "
                                            + claims.str() + ", but only " + std::to_string(body)
                                            + " bytes follow it");
+
+  // stream through the body
+  auto truncated = [&](const Ply_element& e, unsigned long long i) {
+    return make_problem(IPK_TRUNCATED, "file ends early: it holds " + std::to_string(i) + " of the "
+                                       + std::to_string(e.count) + " '" + printable_prefix(e.name)
+                                       + "' elements its PLY header claims");
+  };
+  auto bad_list = [&](const Ply_element& e, unsigned long long i, long long c) {
+    return make_problem(IPK_HEADER_COUNTS, "list size exceeds the file size: '" + printable_prefix(e.name) + "' "
+                                           + std::to_string(i) + " announces a list of " + std::to_string(c)
+                                           + " items, more than the rest of the file can hold");
+  };
+  for(const Ply_element& e : elements)
+  {
+    if(!ascii && !e.has_list())
+    {
+      in.seekg(static_cast<std::streamoff>(e.count * e.fixed_bytes()), std::ios::cur);
+      if(!in || static_cast<unsigned long long>(in.tellg()) > file_size) return truncated(e, 0);
+      continue;
+    }
+    for(unsigned long long i = 0; i < e.count; ++i)
+      for(const Ply_property& p : e.properties)
+      {
+        if(ascii)
+        {
+          std::string tok;
+          if(!(in >> tok)) return truncated(e, i);
+          if(!p.is_list) continue;
+          long long c = 0;
+          if(!parse_long_token(tok, c) || c < 0)
+            return make_problem(IPK_MALFORMED, "malformed PLY body: '" + printable_prefix(e.name) + "' "
+                                               + std::to_string(i) + " has list size '" + printable_prefix(tok) + "'");
+          const unsigned long long left = file_size - static_cast<unsigned long long>(in.tellg());
+          if(static_cast<unsigned long long>(c) > left / 2 + 1) return bad_list(e, i, c);
+          for(long long k = 0; k < c; ++k)
+            if(!(in >> tok)) return truncated(e, i);
+        }
+        else if(!p.is_list)
+          in.ignore(static_cast<std::streamsize>(p.size));
+        else
+        {
+          unsigned char b[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+          in.read(reinterpret_cast<char*>(b), static_cast<std::streamsize>(p.count_size));
+          if(!in) return truncated(e, i);
+          unsigned long long u = 0;
+          for(std::size_t k = 0; k < p.count_size; ++k)
+            u |= static_cast<unsigned long long>(b[big_endian ? p.count_size - 1 - k : k]) << (8 * k);
+          long long c = static_cast<long long>(u);
+          if(p.count_signed && (u >> (8 * p.count_size - 1)) != 0)
+            c = static_cast<long long>(u) - (1LL << (8 * p.count_size)); // negative
+          if(c < 0)
+            return make_problem(IPK_MALFORMED, "malformed PLY body: '" + printable_prefix(e.name) + "' "
+                                               + std::to_string(i) + " has a negative list size");
+          const unsigned long long left = file_size - static_cast<unsigned long long>(in.tellg());
+          if(static_cast<unsigned long long>(c) * p.size > left) return bad_list(e, i, c);
+          in.ignore(static_cast<std::streamsize>(static_cast<unsigned long long>(c) * p.size));
+        }
+        if(!in) return truncated(e, i);
+      }
+  }
   return Input_problem();
 }
 

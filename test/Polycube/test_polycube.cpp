@@ -1,0 +1,379 @@
+// Copyright (c) 2026 CGAL Polycube contributors.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// Author(s) : CGAL Polycube team
+//
+// Tests of the deformation stage: tetrahedral mesh preparation, Eq. 4 (polycube_deformation.h),
+// the exact PolyCube (exact_polycube.h) and the surface map metrics (surface_metrics.h).
+
+#include "test_shapes.h"
+
+#include <CGAL/Polycube/exact_polycube.h>
+#include <CGAL/Polycube/polycube_deformation.h>
+#include <CGAL/Polycube/surface_metrics.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+#include <vector>
+
+namespace PC = CGAL::Polycube;
+using namespace Polycube_test;
+
+namespace {
+
+typedef std::array<double, 3> V3;
+
+void surface_arrays(const Mesh& m, std::vector<V3>& pts, std::vector<PC::internal::Tri>& tris)
+{
+  PC::internal::extract_surface(m, pts, tris, CGAL::parameters::default_values());
+}
+
+std::vector<V3> mesh_points(const Mesh& m)
+{
+  std::vector<V3> p;
+  std::vector<PC::internal::Tri> t;
+  surface_arrays(m, p, t);
+  return p;
+}
+
+double diagonal(const Mesh& m)
+{
+  const std::vector<V3> p = mesh_points(m);
+  return PC::internal::bbox_diagonal(p, p.size());
+}
+
+// every chart planar, every triangle axis-aligned along its label, no inverted element
+void expect_exact_polycube(const Mesh& m, const std::vector<std::size_t>& labels, const PC::Polycube_result& r)
+{
+  const double diag = diagonal(m);
+  ASSERT_EQ(r.polycube_points.size(), r.tets.points.size());
+  EXPECT_LE(r.max_planarity_deviation, 1e-9);
+  EXPECT_EQ(r.flipped_tetrahedra, 0u);
+  EXPECT_EQ(r.flipped_triangles, 0u);
+  EXPECT_EQ(r.order_violations, 0u);
+  EXPECT_EQ(PC::internal::count_inverted_tetrahedra(r.tets, r.polycube_points), 0u);
+  std::vector<V3> p;
+  std::vector<PC::internal::Tri> tris;
+  surface_arrays(m, p, tris);
+  const PC::internal::Chart_decomposition cd = PC::internal::compute_charts(tris, labels);
+  // recompute the planarity independently, per chart
+  for(std::size_t c = 0; c < cd.chart_label.size(); ++c)
+  {
+    const std::size_t a = PC::label_axis(cd.chart_label[c]);
+    double lo = 1e300, hi = -1e300;
+    for(std::size_t v : cd.chart_vertices[c])
+    {
+      lo = std::min(lo, r.polycube_points[v][a]);
+      hi = std::max(hi, r.polycube_points[v][a]);
+    }
+    EXPECT_LE(hi - lo, 1e-9 * diag) << "chart " << c;
+  }
+  const std::vector<V3>& q = r.polycube_points;
+  std::size_t not_aligned = 0;
+  for(std::size_t f = 0; f < tris.size(); ++f)
+  {
+    const V3 n = PC::internal::cross3(PC::internal::sub3(q[tris[f][1]], q[tris[f][0]]),
+                                      PC::internal::sub3(q[tris[f][2]], q[tris[f][0]]));
+    const std::size_t a = PC::label_axis(labels[f]);
+    const double len = PC::internal::norm3(n);
+    if(!(len > 0.) || n[a] * PC::label_sign(labels[f]) < len * (1. - 1e-9))
+      ++not_aligned;
+  }
+  EXPECT_EQ(not_aligned, 0u);
+  for(const std::string& w : r.warnings)
+    ADD_FAILURE() << "warning: " << w;
+}
+
+// sign of (plane of chart A - plane of chart B) for every pair of charts of the same axis, on
+// positions p, for pairs whose input planes differ by more than tol
+std::map<std::pair<std::size_t, std::size_t>, int> chart_order(const PC::internal::Chart_decomposition& cd,
+                                                               const std::vector<V3>& p)
+{
+  std::map<std::pair<std::size_t, std::size_t>, int> order;
+  const std::size_t nc = cd.chart_label.size();
+  for(std::size_t i = 0; i < nc; ++i)
+    for(std::size_t j = 0; j < nc; ++j)
+    {
+      const std::size_t a = PC::label_axis(cd.chart_label[i]);
+      if(i == j || a != PC::label_axis(cd.chart_label[j]))
+        continue;
+      const double zi = p[cd.chart_vertices[i][0]][a], zj = p[cd.chart_vertices[j][0]][a];
+      order[std::make_pair(i, j)] = (zi > zj + 1e-6) ? 1 : (zi < zj - 1e-6 ? -1 : 0);
+    }
+  return order;
+}
+
+} // namespace
+
+TEST(PolycubeDeformation, TetMeshPreparation)
+{
+  const Mesh m = make_l_shape(2);
+  std::vector<V3> pts;
+  std::vector<PC::internal::Tri> tris;
+  surface_arrays(m, pts, tris);
+  PC::Tetrahedral_mesh tm = PC::tetrahedralize_surface(pts, tris, "");
+  double vol0 = 0.;
+  for(const auto& t : tm.tetrahedra)
+    vol0 += PC::internal::signed_volume6(tm.points[t[0]], tm.points[t[1]], tm.points[t[2]], tm.points[t[3]]);
+  const PC::internal::Tet_preparation_statistics st = PC::internal::prepare_tetrahedral_mesh(tm, tris);
+  EXPECT_GT(st.split_edges + st.split_tetrahedra, 0u); // a CDT of a coarse box has such edges
+  EXPECT_EQ(PC::internal::count_inverted_tetrahedra(tm, tm.points), 0u);
+  double vol1 = 0.;
+  for(const auto& t : tm.tetrahedra)
+    vol1 += PC::internal::signed_volume6(tm.points[t[0]], tm.points[t[1]], tm.points[t[2]], tm.points[t[3]]);
+  EXPECT_NEAR(vol0, vol1, 1e-9 * vol0);
+  EXPECT_NEAR(vol1 / 6., 3., 1e-9);
+  std::set<std::uint64_t> surface_edges;
+  std::set<PC::internal::Tri> facets;
+  for(const auto& t : tris)
+  {
+    facets.insert(PC::internal::sorted_triple(t[0], t[1], t[2]));
+    for(int k = 0; k < 3; ++k)
+      surface_edges.insert(PC::internal::edge_key(t[k], t[(k + 1) % 3]));
+  }
+  std::size_t bad_edges = 0, bad_tets = 0, facets_found = 0;
+  for(const auto& t : tm.tetrahedra)
+  {
+    for(const auto& e : PC::internal::tet_edges)
+      if(t[e[0]] < tm.number_of_surface_points && t[e[1]] < tm.number_of_surface_points &&
+         surface_edges.count(PC::internal::edge_key(t[e[0]], t[e[1]])) == 0)
+        ++bad_edges;
+    int nf = 0;
+    for(const auto& f : PC::internal::tet_facets)
+      nf += facets.count(PC::internal::sorted_triple(t[f[0]], t[f[1]], t[f[2]])) ? 1 : 0;
+    facets_found += std::size_t(nf);
+    if(nf > 1)
+      ++bad_tets;
+  }
+  EXPECT_EQ(bad_edges, 0u);
+  EXPECT_EQ(bad_tets, 0u);
+  EXPECT_EQ(facets_found, tris.size()); // the boundary is still exactly the input surface
+}
+
+TEST(PolycubeDeformation, Eq4WithIdentityRotationsReturnsTheInput)
+{
+  const Mesh m = make_sphere(4);
+  std::vector<V3> pts;
+  std::vector<PC::internal::Tri> tris;
+  surface_arrays(m, pts, tris);
+  PC::Tetrahedral_mesh tm = PC::tetrahedralize_surface(pts, tris, "q2.0");
+  PC::internal::prepare_tetrahedral_mesh(tm, tris);
+  PC::Polycube_deformation def(tm, tris, normal_labeling(m));
+  const std::vector<V3> u = def.solve(0.);
+  double err = 0.;
+  for(std::size_t i = 0; i < u.size(); ++i)
+    for(int c = 0; c < 3; ++c)
+      err = std::max(err, std::abs(u[i][c] - tm.points[i][c]));
+  EXPECT_LT(err, 1e-9);
+  // with soft planarity terms the identity is no longer the minimum (the sphere is not flat)
+  const std::vector<V3> w = def.solve(1.);
+  double moved = 0.;
+  for(std::size_t i = 0; i < w.size(); ++i)
+    moved = std::max(moved, std::abs(w[i][0] - tm.points[i][0]));
+  EXPECT_GT(moved, 1e-3);
+}
+
+TEST(PolycubeDeformation, ApproximatePolycubeImprovesAlignment)
+{
+  const Mesh m = make_sphere(6);
+  const PC::Polycube_deformation_result r = PC::compute_polycube_deformation(m, normal_labeling(m));
+  EXPECT_GE(r.iterations, 1u);
+  EXPECT_LT(r.misalignment, 0.5 * r.initial_misalignment);
+  EXPECT_EQ(PC::internal::count_inverted_tetrahedra(r.tets, r.points), 0u);
+}
+
+TEST(PolycubeDeformation, BadLabelsThrow)
+{
+  const Mesh m = make_subdivided_cube(2);
+  std::vector<std::size_t> labels = normal_labeling(m);
+  labels.pop_back();
+  EXPECT_THROW(PC::compute_exact_polycube(m, labels), PC::Deformation_error);
+  labels = normal_labeling(m);
+  labels[0] = 7;
+  EXPECT_THROW(PC::compute_exact_polycube(m, labels), PC::Deformation_error);
+}
+
+TEST(ExactPolycube, CubeIsItselfUpToScale)
+{
+  const Mesh m = make_subdivided_cube(4);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, labels);
+  expect_exact_polycube(m, labels, r);
+  const std::vector<V3> p = mesh_points(m);
+  // best similarity without rotation: q = s p + t (s from the extents along x)
+  double plo = 1e300, phi = -1e300, qlo = 1e300, qhi = -1e300;
+  for(std::size_t i = 0; i < p.size(); ++i)
+  {
+    plo = std::min(plo, p[i][0]);
+    phi = std::max(phi, p[i][0]);
+    qlo = std::min(qlo, r.polycube_points[i][0]);
+    qhi = std::max(qhi, r.polycube_points[i][0]);
+  }
+  const double s = (qhi - qlo) / (phi - plo);
+  EXPECT_GT(s, 0.5);
+  V3 t{{0., 0., 0.}};
+  for(std::size_t i = 0; i < p.size(); ++i)
+    for(int c = 0; c < 3; ++c)
+      t[c] += (r.polycube_points[i][c] - s * p[i][c]) / double(p.size());
+  double err = 0.;
+  for(std::size_t i = 0; i < p.size(); ++i)
+    for(int c = 0; c < 3; ++c)
+      err = std::max(err, std::abs(r.polycube_points[i][c] - s * p[i][c] - t[c]));
+  EXPECT_LT(err, 1e-6);
+}
+
+TEST(ExactPolycube, SphereWithNormalLabeling)
+{
+  const Mesh m = make_sphere(8);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, labels);
+  expect_exact_polycube(m, labels, r);
+  EXPECT_EQ(r.charts, 6u);
+  const PC::Surface_map_metrics mm = PC::compute_surface_map_metrics(m, r.polycube_points, labels);
+  EXPECT_EQ(mm.flipped_triangles, 0u);
+  EXPECT_GE(mm.angle_distortion, 1.);
+  EXPECT_LT(mm.angle_distortion, 1.5);
+  EXPECT_GT(mm.stretch_efficiency, 0.5);
+  EXPECT_LE(mm.stretch_efficiency, 1.);
+}
+
+TEST(ExactPolycube, RotatedBoxWithNormalLabeling)
+{
+  const Mesh m = make_rotated_box(20., 3);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, labels);
+  expect_exact_polycube(m, labels, r);
+  EXPECT_EQ(r.charts, 6u);
+}
+
+TEST(ExactPolycube, LShapeKeepsItsConcaveCorner)
+{
+  const Mesh m = make_l_shape(3);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, labels);
+  expect_exact_polycube(m, labels, r);
+  std::vector<V3> p;
+  std::vector<PC::internal::Tri> tris;
+  surface_arrays(m, p, tris);
+  const PC::internal::Chart_decomposition cd = PC::internal::compute_charts(tris, labels);
+  EXPECT_EQ(cd.chart_label.size(), 8u);
+  EXPECT_EQ(chart_order(cd, p), chart_order(cd, r.polycube_points));
+}
+
+TEST(ExactPolycube, SteppedKeepsItsConcaveCorners)
+{
+  const Mesh m = make_stepped(3, 2);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, labels);
+  expect_exact_polycube(m, labels, r);
+  std::vector<V3> p;
+  std::vector<PC::internal::Tri> tris;
+  surface_arrays(m, p, tris);
+  const PC::internal::Chart_decomposition cd = PC::internal::compute_charts(tris, labels);
+  EXPECT_EQ(cd.chart_label.size(), 10u);
+  EXPECT_EQ(chart_order(cd, p), chart_order(cd, r.polycube_points));
+}
+
+TEST(ExactPolycube, BoxWithHole)
+{
+  const Mesh m = make_box_with_hole(2);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, labels);
+  expect_exact_polycube(m, labels, r);
+  EXPECT_EQ(r.charts, 10u);
+}
+
+TEST(SurfaceMetrics, IdentityMap)
+{
+  const Mesh m = make_sphere(4);
+  const PC::Surface_map_metrics mm = PC::compute_surface_map_metrics(m, mesh_points(m));
+  EXPECT_NEAR(mm.angle_distortion, 1., 1e-12);
+  EXPECT_NEAR(mm.area_distortion, 1., 1e-12);
+  EXPECT_NEAR(mm.l2_stretch, 1., 1e-12);
+  EXPECT_NEAR(mm.stretch_efficiency, 1., 1e-12);
+  EXPECT_EQ(mm.flipped_triangles, 0u);
+}
+
+TEST(SurfaceMetrics, UniformScalingIsFree)
+{
+  const Mesh m = make_sphere(4);
+  std::vector<V3> q = mesh_points(m);
+  for(auto& p : q)
+    for(double& c : p)
+      c = 3. * c + 1.;
+  const PC::Surface_map_metrics mm = PC::compute_surface_map_metrics(m, q);
+  EXPECT_NEAR(mm.angle_distortion, 1., 1e-12);
+  EXPECT_NEAR(mm.area_distortion, 1., 1e-12);
+  EXPECT_NEAR(mm.stretch_efficiency, 1., 1e-12);
+}
+
+TEST(SurfaceMetrics, AffineScalingOfACube)
+{
+  // unit cube mapped by diag(2, 1, 1): the 2 faces orthogonal to X keep sigma = (1, 1), the 4
+  // others get sigma = (2, 1). A_in = 6, A_pc = 2 + 4 * 2 = 10, squared scale s2 = 0.6.
+  const Mesh m = make_subdivided_cube(3);
+  std::vector<V3> q = mesh_points(m);
+  for(auto& p : q)
+    p[0] *= 2.;
+  const PC::Surface_map_metrics mm = PC::compute_surface_map_metrics(m, q, normal_labeling(m));
+  const double s2 = 0.6;
+  // X faces: sigma1 sigma2 = s2, (sigma1^2 + sigma2^2)/2 = s2; other faces: 2 s2 and 2.5 s2
+  const double angle = (2. * 1. + 4. * (2.5 / 2.)) / 6.;
+  const double area = (2. * 0.5 * (s2 + 1. / s2) + 4. * 0.5 * (2. * s2 + 1. / (2. * s2))) / 6.;
+  const double l2 = std::sqrt((2. * (s2 / (s2 * s2)) + 4. * (2.5 * s2 / (4. * s2 * s2))) / 6.);
+  EXPECT_NEAR(mm.input_area, 6., 1e-12);
+  EXPECT_NEAR(mm.polycube_area, 10., 1e-12);
+  EXPECT_NEAR(mm.angle_distortion, angle, 1e-12);
+  EXPECT_NEAR(mm.area_distortion, area, 1e-12);
+  EXPECT_NEAR(mm.l2_stretch, l2, 1e-12);
+  EXPECT_NEAR(mm.stretch_efficiency, 1. / (l2 * l2), 1e-12);
+  EXPECT_LE(mm.stretch_efficiency, 1.);
+  EXPECT_GE(mm.l2_stretch, 1.);
+  EXPECT_EQ(mm.flipped_triangles, 0u);
+}
+
+TEST(SurfaceMetrics, PlanarStretch)
+{
+  // one flat square split in two triangles, stretched by (2, 1): sigma = (2, 1) everywhere,
+  // scaled by 1/sqrt(2): angle 1.25, area 1, L2 stretch sqrt(1.25), efficiency 0.8
+  Mesh m;
+  const auto a = m.add_vertex(Point(0, 0, 0)), b = m.add_vertex(Point(1, 0, 0)), c = m.add_vertex(Point(1, 1, 0)),
+             d = m.add_vertex(Point(0, 1, 0));
+  m.add_face(a, b, c);
+  m.add_face(a, c, d);
+  const std::vector<V3> q = {{{0, 0, 0}}, {{2, 0, 0}}, {{2, 1, 0}}, {{0, 1, 0}}};
+  const PC::Surface_map_metrics mm = PC::compute_surface_map_metrics(m, q);
+  EXPECT_NEAR(mm.angle_distortion, 1.25, 1e-12);
+  EXPECT_NEAR(mm.area_distortion, 1., 1e-12);
+  EXPECT_NEAR(mm.l2_stretch, std::sqrt(1.25), 1e-12);
+  EXPECT_NEAR(mm.stretch_efficiency, 0.8, 1e-12);
+}
+
+TEST(SurfaceMetrics, FlippedTrianglesAreCountedNotAveraged)
+{
+  // mirror x -> -x: triangles labeled +-Y or +-Z get a normal against their label (flipped); the
+  // X faces are mapped isometrically and stay the only ones in the means
+  const Mesh m = make_subdivided_cube(2);
+  std::vector<V3> q = mesh_points(m);
+  for(auto& p : q)
+    p[0] = -p[0];
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  std::size_t yz = 0;
+  for(std::size_t l : labels)
+    yz += PC::label_axis(l) != 0 ? 1 : 0;
+  const PC::Surface_map_metrics with_labels = PC::compute_surface_map_metrics(m, q, labels);
+  EXPECT_EQ(with_labels.flipped_triangles, yz);
+  EXPECT_EQ(yz, 2u * 2u * 2u * 4u);
+  EXPECT_NEAR(with_labels.angle_distortion, 1., 1e-12);
+  EXPECT_NEAR(with_labels.area_distortion, 1., 1e-12);
+  const PC::Surface_map_metrics without = PC::compute_surface_map_metrics(m, q);
+  EXPECT_EQ(without.flipped_triangles, yz);
+  // one collapsed triangle counts as flipped too
+  std::vector<V3> q2 = mesh_points(m);
+  const auto h = m.halfedge(*m.faces().begin());
+  q2[std::size_t(m.target(h))] = q2[std::size_t(m.source(h))];
+  EXPECT_GE(PC::compute_surface_map_metrics(m, q2).flipped_triangles, 1u);
+}

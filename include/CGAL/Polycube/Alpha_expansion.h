@@ -332,6 +332,110 @@ private:
     return 2. * sum + 1.;
   }
 
+  // Capacities are rounded to multiples of a power of two q ~ H * 2^-46, so that every sum and difference BK
+  // computes is exact: no tiny residual capacities survive an augmentation (with raw doubles they keep
+  // trees alive and cause long series of useless augmentations). The rounding error per capacity is <= q/2.
+  double quantize(double x) const
+  {
+    const double magic = 6755399441055744.0; // 1.5 * 2^52: (y + magic) - magic rounds y to an integer
+    double y = x * inv_quantum_;
+    y = (y + magic) - magic;
+    return y * quantum_;
+  }
+
+  std::uint32_t find(std::uint32_t i)
+  {
+    while(parent_[i] != i)
+    {
+      parent_[i] = parent_[parent_[i]];
+      i = parent_[i];
+    }
+    return i;
+  }
+  // returns 1 if i and j were in different sets (the smaller root becomes the root: deterministic)
+  std::size_t unite(std::uint32_t i, std::uint32_t j)
+  {
+    i = find(i);
+    j = find(j);
+    if(i == j)
+      return 0;
+    if(i < j)
+      parent_[j] = i;
+    else
+      parent_[i] = j;
+    return 1;
+  }
+
+  // Pairs whose two mixed assignments are both forbidden (e.g. two neighbours labelled opposite to alpha)
+  // force their nodes onto the same side of the cut. Such moves are slow for BK on the full graph (very long
+  // augmenting paths through hard edges), so their components are contracted into single nodes of a second
+  // flow graph, rebuilt in place (buffers kept). Capacities come from the full graph's arrays.
+  double contracted_max_flow(View& v, std::size_t m, double& constant)
+  {
+    internal::Flow_graph& g = v.graph;
+    const double* cap = g.capacities();
+    const std::uint32_t none = std::uint32_t(-1);
+    if(comp_.size() < m)
+      comp_.resize(m);
+    root_id_.assign(m, none);
+    std::uint32_t K = 0;
+    for(std::uint32_t i = 0; i < m; ++i)
+    {
+      const std::uint32_t r = find(i);
+      if(root_id_[r] == none)
+        root_id_[r] = K++;
+      comp_[i] = root_id_[r];
+    }
+    scs_.assign(K, 0.);
+    sct_.assign(K, 0.);
+    for(std::size_t i = 0; i < m; ++i)
+    {
+      scs_[comp_[i]] += cs_[i];
+      sct_[comp_[i]] += ct_[i];
+    }
+    const std::uint32_t s = K, t = K + 1;
+    internal::Flow_graph& cg = contracted_;
+    cg.reset(K + 2);
+    for(std::uint32_t k = 0; k < K; ++k)
+      cg.count_out_edges(k, 2);
+    cg.count_out_edges(s, K);
+    cg.count_out_edges(t, K);
+    for(const Internal_pair& ip : v.internal)
+    {
+      const std::uint32_t a = comp_[ip.i], b = comp_[ip.j];
+      if(a != b)
+      {
+        cg.count_out_edges(a, 1);
+        cg.count_out_edges(b, 1);
+      }
+    }
+    cg.finish_counting();
+    double* ccap = cg.capacities();
+    for(std::uint32_t k = 0; k < K; ++k)
+    {
+      const double mn = (std::min)(scs_[k], sct_[k]);
+      constant += mn;
+      ccap[cg.add_edge_pair(k, t)] = quantize(sct_[k] - mn);
+      ccap[cg.add_edge_pair(s, k)] = quantize(scs_[k] - mn);
+    }
+    for(const Internal_pair& ip : v.internal)
+    {
+      const std::uint32_t a = comp_[ip.i], b = comp_[ip.j];
+      if(a != b)
+      {
+        const std::uint32_t e = cg.add_edge_pair(a, b);
+        ccap[e] = cap[ip.edge];
+        ccap[cg.reverse(e)] = cap[g.reverse(ip.edge)];
+      }
+    }
+    CGAL_assertion(cg.is_complete());
+    double flow = cg.pre_push(s);
+    flow += cg.max_flow(s, t);
+    for(std::size_t i = 0; i < m; ++i)
+      side_[i] = cg.is_source_side(comp_[i]);
+    return flow;
+  }
+
   static std::string status_message(Alpha_expansion_status s)
   {
     switch(s)
@@ -389,6 +493,8 @@ private:
     }
 
     hard_ = compute_hard_cost(v);
+    quantum_ = std::ldexp(1., std::ilogb(hard_) + 1 + 6 - 52);
+    inv_quantum_ = 1. / quantum_;
     if(m == 0 || l_ < 2)
     {
       result.status = Alpha_expansion_status::CONVERGED;
@@ -402,6 +508,9 @@ private:
     const std::uint32_t s = static_cast<std::uint32_t>(m), t = s + 1;
     cs_.resize(m);
     ct_.resize(m);
+    side_.resize(m);
+    if(parent_.size() < m)
+      parent_.resize(m);
     changed_.clear();
     changed_.reserve(m);
     const std::vector<double>& tables = energy_.table_data();
@@ -441,6 +550,7 @@ private:
           ct_[bp.i] += (keep == inf) ? H : w * keep;
           cs_[bp.i] += (take == inf) ? H : w * take;
         }
+        std::size_t unions = 0;
         for(const Internal_pair& ip : v.internal)
         {
           const double* tab = tables.data() + std::size_t(ptab[ip.pair]) * L * L;
@@ -477,31 +587,42 @@ private:
           constant += A;
           if(a >= 0.) cs_[ip.i] += a; else { constant += a; ct_[ip.i] -= a; }
           if(b >= 0.) cs_[ip.j] += b; else { constant += b; ct_[ip.j] -= b; }
-          cap[ip.edge] = c1;                // p->q: cut when p keeps its label and q takes alpha
-          cap[g.reverse(ip.edge)] = c2;     // q->p: cut when p takes alpha and q keeps its label
+          cap[ip.edge] = quantize(c1);             // p->q: cut when p keeps its label and q takes alpha
+          cap[g.reverse(ip.edge)] = quantize(c2);  // q->p: cut when p takes alpha and q keeps its label
+          if(tb == inf && tc == inf)        // p and q must end on the same side of the cut
+          {
+            if(unions == 0)
+              std::iota(parent_.begin(), parent_.begin() + m, std::uint32_t(0));
+            unions += unite(ip.i, ip.j);
+          }
         }
         if(non_submodular)
           break;
-        for(std::size_t i = 0; i < m; ++i)
-        {
-          const double mn = (std::min)(cs_[i], ct_[i]);
-          constant += mn;
-          cap[v.edge_s[i]] = cs_[i] - mn;
-          cap[g.first_out(static_cast<std::uint32_t>(i))] = ct_[i] - mn;
-        }
-
         // --- cut
-        const double flow = g.max_flow(s, t);
-#ifdef CGAL_POLYCUBE_DEBUG_GRAPH_CUT
-        std::cerr << "alpha " << alpha << " flow " << flow << " cut " << g.cut_capacity() << std::endl;
-#endif
+        double flow;
+        if(unions == 0)
+        {
+          for(std::size_t i = 0; i < m; ++i)
+          {
+            const double mn = (std::min)(cs_[i], ct_[i]);
+            constant += mn;
+            cap[v.edge_s[i]] = quantize(cs_[i] - mn);
+            cap[g.first_out(static_cast<std::uint32_t>(i))] = quantize(ct_[i] - mn);
+          }
+          flow = g.pre_push(s);
+          flow += g.max_flow(s, t);
+          for(std::size_t i = 0; i < m; ++i)
+            side_[i] = g.is_source_side(static_cast<std::uint32_t>(i));
+        }
+        else
+          flow = contracted_max_flow(v, m, constant);
         ++result.moves;
         const double e_new = constant + flow;
         changed_.clear();
         for(std::size_t i = 0; i < m; ++i)
         {
           const std::uint32_t p = v.nodes[i];
-          if(!g.is_source_side(static_cast<std::uint32_t>(i)) && labels[p] != alpha)
+          if(!side_[i] && labels[p] != alpha)
             changed_.push_back(p);
         }
         saved_label_.clear();
@@ -571,11 +692,15 @@ private:
   std::vector<std::uint32_t> stamp_, local_of_;
   std::uint32_t current_stamp_ = 0;
   View full_, subset_;
+  internal::Flow_graph contracted_;
+  std::vector<std::uint32_t> parent_, comp_, root_id_;
+  std::vector<double> scs_, sct_;
+  std::vector<char> side_;
   std::vector<std::uint32_t> subset_nodes_;
   std::vector<double> cs_, ct_;
   std::vector<std::uint32_t> changed_;
   std::vector<std::size_t> saved_label_, saved_;
-  double hard_ = 1.;
+  double hard_ = 1., quantum_ = 1., inv_quantum_ = 1.;
   Move_callback callback_;
 };
 

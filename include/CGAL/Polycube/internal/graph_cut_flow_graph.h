@@ -107,10 +107,51 @@ public:
   // runs boost::boykov_kolmogorov_max_flow on the current capacities and returns the flow.
   double max_flow(std::uint32_t s, std::uint32_t t)
   {
-    return boost::boykov_kolmogorov_max_flow(*this, cap_.data(), res_.data(), rev_.data(), pred_.data(),
-                                             color_.data(), dist_.data(),
-                                             boost::typed_identity_property_map<std::uint32_t>(), s, t);
+    // Property maps of class type (found by argument-dependent lookup): raw pointers only work
+    // when boost's pointer get/put happen to be declared before the BK header is parsed.
+    typedef boost::typed_identity_property_map<std::uint32_t> Id;
+    const Id id;
+    return boost::boykov_kolmogorov_max_flow(*this, boost::make_iterator_property_map(cap_.data(), id),
+                                             boost::make_iterator_property_map(res_.data(), id),
+                                             boost::make_iterator_property_map(rev_.data(), id),
+                                             boost::make_iterator_property_map(pred_.data(), id),
+                                             boost::make_iterator_property_map(color_.data(), id),
+                                             boost::make_iterator_property_map(dist_.data(), id), id, s, t);
   }
+  // Layout-specific (variables 0..nvar-1, each with out-edges [v->t, v->s, pair edges...]): pushes flow
+  // greedily along the paths s->u->v->t, u->v a pair edge, and returns the flow pushed. The residual
+  // capacities are written back as capacities, so a max flow computed afterwards plus this value is the
+  // max flow of the original graph, and its minimum cut is a minimum cut of the original graph.
+  // Cheap (one pass over the edges); it removes most of the tiny terminal excesses that otherwise each
+  // cost BK one long augmenting path.
+  double pre_push(std::uint32_t nvar)
+  {
+    double pushed = 0.;
+    for(std::uint32_t u = 0; u < nvar; ++u)
+    {
+      const std::uint32_t su = rev_[first_[u] + 1];   // s->u
+      if(cap_[su] <= 0.)
+        continue;
+      for(std::uint32_t e = first_[u] + 2; e < first_[u + 1]; ++e)
+      {
+        const std::uint32_t v = head_[e];
+        const std::uint32_t vt = first_[v];            // v->t
+        const double f = (std::min)((std::min)(cap_[su], cap_[vt]), cap_[e]);
+        if(f > 0.)
+        {
+          cap_[su] -= f;
+          cap_[vt] -= f;
+          cap_[e] -= f;
+          cap_[rev_[e]] += f;
+          pushed += f;
+          if(cap_[su] <= 0.)
+            break;
+        }
+      }
+    }
+    return pushed;
+  }
+
   // after max_flow(): true if v is in the source tree (the source side of the minimum cut)
   bool is_source_side(std::uint32_t v) const { return color_[v] == boost::black_color; }
   // after max_flow(): the capacity of the cut (source side = black vertices); equals the flow (debugging)

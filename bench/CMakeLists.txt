@@ -1,0 +1,7 @@
+# Benchmarks (not tests): cmake -DPOLYCUBE_BUILD_BENCHMARKS=ON
+get_filename_component(POLYCUBE_BENCH_SHARED_DIR_DEFAULT "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+set(POLYCUBE_BENCH_SHARED_DIR "${POLYCUBE_BENCH_SHARED_DIR_DEFAULT}" CACHE PATH "Folder holding data/meshes")
+
+add_executable(bench_graph_cut bench_graph_cut.cpp)
+target_link_libraries(bench_graph_cut PRIVATE Polycube)
+target_compile_definitions(bench_graph_cut PRIVATE POLYCUBE_SHARED_DIR="${POLYCUBE_BENCH_SHARED_DIR}")

@@ -1,0 +1,328 @@
+// Copyright (c) 2026 CGAL Polycube contributors.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// Benchmark of the graph-cut engine (issue 3): Potts and PolyCut-style 6-label energies on the dual graphs
+// of shared meshes, side by side with CGAL::alpha_expansion_graphcut (Boost adjacency-list backend).
+// Usage: bench_graph_cut [repetitions=3] [mesh.off ...]   (default: bunny, fertility_52k, elephant)
+// Prints a Markdown table (median wall-clock times over the repetitions).
+
+#include <CGAL/Polycube/Alpha_expansion.h>
+#include <CGAL/Polycube/Multilabel_energy.h>
+#include <CGAL/Polycube/label.h>
+
+#include <CGAL/boost/graph/alpha_expansion_graphcut.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <queue>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+using namespace CGAL::Polycube;
+
+namespace {
+
+const double INF = std::numeric_limits<double>::infinity();
+
+// ---- tiny OFF reader + dual graph (faces sharing an edge / only a vertex)
+struct Dual_mesh
+{
+  std::vector<std::array<double, 3> > normals; // unit face normals
+  std::vector<std::array<std::size_t, 2> > edge_pairs, vertex_pairs;
+  std::vector<double> edge_dot; // n_p . n_q on edge pairs
+};
+
+bool read_dual_mesh(const std::string& file, Dual_mesh& dm)
+{
+  std::ifstream in(file);
+  if(!in)
+    return false;
+  std::string head;
+  in >> head;
+  if(head != "OFF")
+    return false;
+  std::size_t nv, nf, ne;
+  in >> nv >> nf >> ne;
+  std::vector<std::array<double, 3> > pts(nv);
+  for(auto& p : pts)
+    in >> p[0] >> p[1] >> p[2];
+  std::vector<std::array<std::size_t, 3> > tris(nf);
+  for(auto& t : tris)
+  {
+    std::size_t k;
+    in >> k >> t[0] >> t[1] >> t[2];
+    if(k != 3)
+      return false;
+  }
+  if(!in)
+    return false;
+  dm.normals.resize(nf);
+  for(std::size_t f = 0; f < nf; ++f)
+  {
+    const auto &a = pts[tris[f][0]], &b = pts[tris[f][1]], &c = pts[tris[f][2]];
+    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if(len == 0.)
+      len = 1.;
+    dm.normals[f] = {{n[0] / len, n[1] / len, n[2] / len}};
+  }
+  std::map<std::pair<std::size_t, std::size_t>, std::vector<std::size_t> > edge_faces;
+  std::vector<std::vector<std::size_t> > vertex_faces(nv);
+  for(std::size_t f = 0; f < nf; ++f)
+    for(int i = 0; i < 3; ++i)
+    {
+      std::size_t a = tris[f][i], b = tris[f][(i + 1) % 3];
+      edge_faces[{std::min(a, b), std::max(a, b)}].push_back(f);
+      vertex_faces[a].push_back(f);
+    }
+  std::set<std::pair<std::size_t, std::size_t> > edge_set;
+  for(const auto& ef : edge_faces)
+    if(ef.second.size() == 2)
+    {
+      std::size_t p = std::min(ef.second[0], ef.second[1]), q = std::max(ef.second[0], ef.second[1]);
+      edge_set.insert({p, q});
+    }
+  for(const auto& pq : edge_set)
+  {
+    dm.edge_pairs.push_back({{pq.first, pq.second}});
+    const auto &a = dm.normals[pq.first], &b = dm.normals[pq.second];
+    dm.edge_dot.push_back(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
+  }
+  std::set<std::pair<std::size_t, std::size_t> > vset;
+  for(const auto& vf : vertex_faces)
+    for(std::size_t i = 0; i < vf.size(); ++i)
+      for(std::size_t j = i + 1; j < vf.size(); ++j)
+      {
+        std::pair<std::size_t, std::size_t> pq(std::min(vf[i], vf[j]), std::max(vf[i], vf[j]));
+        if(!edge_set.count(pq))
+          vset.insert(pq);
+      }
+  for(const auto& pq : vset)
+    dm.vertex_pairs.push_back({{pq.first, pq.second}});
+  return true;
+}
+
+double fidelity(const std::array<double, 3>& n, std::size_t l)
+{
+  const std::array<double, 3> d = CGAL::Polycube::label_direction(l);
+  const double x = (n[0] * d[0] + n[1] * d[1] + n[2] * d[2] - 1.) / 0.2;
+  return 1. - std::exp(-0.5 * x * x);
+}
+
+
+double seconds_since(std::chrono::steady_clock::time_point t0)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double median(std::vector<double> v)
+{
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+double compactness_weight(double dot)
+{
+  const double x = (dot - 1.) / 0.25;
+  return 3. * std::exp(-0.5 * x * x);
+}
+
+void set_fidelity(Multilabel_energy& e, const Dual_mesh& dm)
+{
+  for(std::size_t f = 0; f < dm.normals.size(); ++f)
+    for(std::size_t l = 0; l < 6; ++l)
+      e.set_unary(f, l, fidelity(dm.normals[f], l));
+}
+
+std::vector<double> potts_table(bool forbid_opposite)
+{
+  std::vector<double> t(36, 1.);
+  for(std::size_t a = 0; a < 6; ++a)
+  {
+    t[a * 6 + a] = 0.;
+    if(forbid_opposite)
+      t[a * 6 + (a ^ 1)] = INF;
+  }
+  return t;
+}
+
+// a window of about `fraction` of the faces, grown by BFS over edge-adjacent faces from a seed
+std::vector<std::size_t> window(const Dual_mesh& dm, std::size_t seed, double fraction)
+{
+  const std::size_t n = dm.normals.size();
+  std::vector<std::vector<std::size_t> > adj(n);
+  for(const auto& pq : dm.edge_pairs)
+  {
+    adj[pq[0]].push_back(pq[1]);
+    adj[pq[1]].push_back(pq[0]);
+  }
+  const std::size_t target = std::size_t(fraction * double(n));
+  std::vector<char> seen(n, 0);
+  std::vector<std::size_t> out;
+  std::queue<std::size_t> q;
+  q.push(seed);
+  seen[seed] = 1;
+  while(!q.empty() && out.size() < target)
+  {
+    std::size_t f = q.front();
+    q.pop();
+    out.push_back(f);
+    for(std::size_t g : adj[f])
+      if(!seen[g])
+      {
+        seen[g] = 1;
+        q.push(g);
+      }
+  }
+  return out;
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+  int reps = 3;
+  std::vector<std::string> files;
+  if(argc > 1)
+    reps = std::max(1, std::atoi(argv[1]));
+  for(int i = 2; i < argc; ++i)
+    files.push_back(argv[i]);
+  if(files.empty())
+    for(const char* name : {"bunny.off", "fertility_52k.off", "elephant.off"})
+      files.push_back(std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/" + name);
+
+  std::printf("| mesh | faces | edge pairs | vertex-only pairs | energy | solver | time (s) | energy value | moves | note |\n");
+  std::printf("|---|---:|---:|---:|---|---|---:|---:|---:|---|\n");
+  for(const std::string& file : files)
+  {
+    Dual_mesh dm;
+    if(!read_dual_mesh(file, dm))
+    {
+      std::fprintf(stderr, "cannot read %s (skipped)\n", file.c_str());
+      continue;
+    }
+    std::string name = file.substr(file.find_last_of('/') + 1);
+    const std::size_t n = dm.normals.size();
+    char head[256];
+    std::snprintf(head, sizeof(head), "| %s | %zu | %zu | %zu ", name.c_str(), n, dm.edge_pairs.size(),
+                  dm.vertex_pairs.size());
+
+    // ---------------- Potts: ours vs CGAL (adjacency list)
+    Multilabel_energy potts(n, 6);
+    set_fidelity(potts, dm);
+    const std::size_t tp = potts.add_pair_table(potts_table(false));
+    std::vector<double> w;
+    std::vector<std::pair<std::size_t, std::size_t> > edges;
+    for(std::size_t i = 0; i < dm.edge_pairs.size(); ++i)
+    {
+      w.push_back(compactness_weight(dm.edge_dot[i]));
+      edges.emplace_back(dm.edge_pairs[i][0], dm.edge_pairs[i][1]);
+      potts.add_pair(dm.edge_pairs[i][0], dm.edge_pairs[i][1], w.back(), tp);
+    }
+    std::vector<std::vector<double> > cost(6, std::vector<double>(n));
+    for(std::size_t l = 0; l < 6; ++l)
+      for(std::size_t f = 0; f < n; ++f)
+        cost[l][f] = potts.unary(f, l);
+
+    std::vector<double> t_ours, t_cgal, t_build;
+    double e_ours = 0., e_cgal = 0.;
+    std::size_t moves_ours = 0;
+    for(int r = 0; r < reps; ++r)
+    {
+      auto t0 = std::chrono::steady_clock::now();
+      Alpha_expansion ae(potts);
+      t_build.push_back(seconds_since(t0));
+      std::vector<std::size_t> labels(n, 0);
+      t0 = std::chrono::steady_clock::now();
+      Alpha_expansion_result res = ae.solve(labels);
+      t_ours.push_back(seconds_since(t0));
+      e_ours = potts.energy(labels);
+      moves_ours = res.moves;
+      std::vector<std::size_t> cl(n, 0);
+      t0 = std::chrono::steady_clock::now();
+      CGAL::alpha_expansion_graphcut(edges, w, cost, cl, CGAL::Alpha_expansion_boost_adjacency_list_tag());
+      t_cgal.push_back(seconds_since(t0));
+      e_cgal = potts.energy(cl);
+    }
+    std::printf("%s| Potts | Polycube Alpha_expansion | %.4f | %.6f | %zu | solver construction %.4f s |\n", head,
+                median(t_ours), e_ours, moves_ours, median(t_build));
+    std::printf("%s| Potts | CGAL alpha_expansion_graphcut (adjacency list) | %.4f | %.6f | - | speed-up %.1fx, energy ours-CGAL %.2e |\n",
+                head, median(t_cgal), e_cgal, median(t_cgal) / median(t_ours), e_ours - e_cgal);
+
+    // ---------------- PolyCut-style: opposite labels forbidden on edge- and vertex-adjacent pairs
+    Multilabel_energy pc(n, 6);
+    set_fidelity(pc, dm);
+    const std::size_t te = pc.add_pair_table(potts_table(true));
+    std::vector<double> only_forbidden(36, 0.);
+    for(std::size_t a = 0; a < 6; ++a)
+      only_forbidden[a * 6 + (a ^ 1)] = INF;
+    const std::size_t tv = pc.add_pair_table(only_forbidden);
+    for(std::size_t i = 0; i < dm.edge_pairs.size(); ++i)
+      pc.add_pair(dm.edge_pairs[i][0], dm.edge_pairs[i][1], compactness_weight(dm.edge_dot[i]), te);
+    for(const auto& pq : dm.vertex_pairs)
+      pc.add_pair(pq[0], pq[1], 0., tv);
+
+    Alpha_expansion ae(pc);
+    std::vector<double> t_full, t_warm, t_win;
+    std::vector<std::size_t> labels;
+    Alpha_expansion_result res;
+    for(int r = 0; r < reps; ++r)
+    {
+      labels.assign(n, 0);
+      auto t0 = std::chrono::steady_clock::now();
+      res = ae.solve(labels);
+      t_full.push_back(seconds_since(t0));
+    }
+    const bool feasible = std::isfinite(pc.energy(labels));
+    std::printf("%s| PolyCut | Polycube Alpha_expansion, constant start | %.4f | %.6f | %zu | %s, %s |\n", head,
+                median(t_full), res.energy, res.moves, feasible ? "feasible" : "INFEASIBLE", res.message.c_str());
+
+    // local cost change on 5% of the faces: perturb the fidelity of a window, then re-solve
+    const std::vector<std::size_t> converged = labels;
+    std::vector<std::size_t> win = window(dm, n / 3, 0.05);
+    std::mt19937 rng(1);
+    std::normal_distribution<double> noise(0., 0.3);
+    for(std::size_t f : win)
+    {
+      std::array<double, 3> nn = dm.normals[f];
+      for(double& c : nn)
+        c += noise(rng);
+      const double len = std::sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+      for(double& c : nn)
+        c /= len;
+      for(std::size_t l = 0; l < 6; ++l)
+        pc.set_unary(f, l, fidelity(nn, l));
+    }
+    Alpha_expansion_result rw, rf;
+    std::vector<std::size_t> lw, lf;
+    for(int r = 0; r < reps; ++r)
+    {
+      lw = converged;
+      auto t0 = std::chrono::steady_clock::now();
+      rw = ae.solve(lw, win);
+      t_win.push_back(seconds_since(t0));
+      lf = converged;
+      t0 = std::chrono::steady_clock::now();
+      rf = ae.solve(lf);
+      t_warm.push_back(seconds_since(t0));
+    }
+    std::printf("%s| PolyCut, 5%% window changed | full re-solve from previous labels | %.4f | %.6f | %zu | |\n", head,
+                median(t_warm), pc.energy(lf), rf.moves);
+    std::printf("%s| PolyCut, 5%% window changed | active-window re-solve (%zu nodes) | %.5f | %.6f | %zu | %.0fx faster than the full solve from a constant start, %.0fx than the full warm re-solve; %s |\n",
+                head, win.size(), median(t_win), pc.energy(lw), rw.moves, median(t_full) / median(t_win),
+                median(t_warm) / median(t_win), std::isfinite(pc.energy(lw)) ? "feasible" : "INFEASIBLE");
+    std::fflush(stdout);
+  }
+  return EXIT_SUCCESS;
+}

@@ -304,7 +304,7 @@ std::size_t vertex_at(const Mesh& m, double x, double y, double z)
 // =============================================================================================
 // two-label chain / cycle solver
 
-TEST(TwoLabelChain, MatchesBruteForceOnChainsAndCycles)
+TEST(SegmentationTwoLabelChain, MatchesBruteForceOnChainsAndCycles)
 {
   std::mt19937 rng(12345);
   std::uniform_real_distribution<double> u(0., 1.);
@@ -336,7 +336,7 @@ TEST(TwoLabelChain, MatchesBruteForceOnChainsAndCycles)
   }
 }
 
-TEST(TwoLabelChain, CycleClosingTermIsPaid)
+TEST(SegmentationTwoLabelChain, CycleClosingTermIsPaid)
 {
   // chain optimum 0,0,1,1 would cost 1 switch; on a cycle it needs 2 switches
   std::vector<std::array<double, 2> > unary = {{{0., 1.}}, {{0., 1.}}, {{1., 0.}}, {{1., 0.}}};
@@ -617,7 +617,7 @@ TEST(Segmentation, CornerFreeLoop)
 // =============================================================================================
 // turning points
 
-TEST(TurningPoints, ZigZagBoundary)
+TEST(SegmentationTurningPoints, ZigZagBoundary)
 {
   const int n = 12;
   const double h = 1. / n;
@@ -693,7 +693,29 @@ TEST(TurningPoints, ZigZagBoundary)
   std::remove(ply.c_str());
 }
 
-TEST(TurningPoints, StaircaseBoundaryIsMonotone)
+TEST(SegmentationTurningPoints, OneEdgeBacktrackIsSmoothedOutByThePairwiseTerm)
+{
+  // Same construction as the zig-zag, but the boundary goes back by one edge only (y = 5h -> 4h).
+  // Gain of a negative label there: |e|/mean|e| * (U(+) - U(-)) = 0.879 * 0.915 = 0.80; cost of the
+  // two joints at right angles: 2 * exp(-1/2 (1/1.2)^2) = 1.41. So no turning point with the
+  // paper's sigmas; with a tiny pairwise sigma the joints are cheap and the backtrack shows.
+  const int n = 12;
+  const Mesh m = make_subdivided_cube(n);
+  auto region = [](int i, int j) { return i >= 10 || (i >= 7 && i <= 9 && j == 5) || (i == 7 && j == 4); };
+  const std::vector<std::size_t> labels = relabel_top(m, n, PC::POSITIVE_X, region, normal_labeling(m));
+  Seg seg(m, labels);
+  check_invariants(m, seg);
+  EXPECT_TRUE(seg.is_valid()) << seg.validity();
+  EXPECT_EQ(PC::compute_turning_points(seg).number_of_turning_points(), 0u);
+  EXPECT_EQ(PC::compute_turning_points(seg, PC::parameters::energy_weighting(PC::Energy_weighting::NONE))
+              .number_of_turning_points(), 0u);
+  const PC::Monotonicity_analysis sharp =
+    PC::compute_turning_points(seg, PC::parameters::turning_point_pairwise_sigma(0.3));
+  EXPECT_EQ(sharp.number_of_turning_points(), 2u);
+  EXPECT_EQ(sharp.number_of_non_monotone_boundaries, 1u);
+}
+
+TEST(SegmentationTurningPoints, StaircaseBoundaryIsMonotone)
 {
   // a staircase (edges alternating along and across the axis) never goes back: no turning point
   const int n = 12;
@@ -713,7 +735,7 @@ TEST(TurningPoints, StaircaseBoundaryIsMonotone)
               .number_of_turning_points(), 0u);
 }
 
-TEST(TurningPoints, SigmaMustBePositive)
+TEST(SegmentationTurningPoints, SigmaMustBePositive)
 {
   const Mesh m = make_subdivided_cube(2);
   Seg seg(m, normal_labeling(m));

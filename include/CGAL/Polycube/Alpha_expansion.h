@@ -369,7 +369,8 @@ private:
   // Pairs whose two mixed assignments are both forbidden (e.g. two neighbours labelled opposite to alpha)
   // force their nodes onto the same side of the cut. Such moves are slow for BK on the full graph (very long
   // augmenting paths through hard edges), so their components are contracted into single nodes of a second
-  // flow graph, rebuilt in place (buffers kept). Capacities come from the full graph's arrays.
+  // flow graph, rebuilt in place (buffers kept), which also leaves out the pair edges without capacity
+  // (e.g. vertex-adjacent pairs that only forbid opposite labels). Capacities come from the full graph's arrays.
   double contracted_max_flow(View& v, std::size_t m, double& constant)
   {
     internal::Flow_graph& g = v.graph;
@@ -403,7 +404,7 @@ private:
     for(const Internal_pair& ip : v.internal)
     {
       const std::uint32_t a = comp_[ip.i], b = comp_[ip.j];
-      if(a != b)
+      if(a != b && (cap[ip.edge] > 0. || cap[g.reverse(ip.edge)] > 0.))
       {
         cg.count_out_edges(a, 1);
         cg.count_out_edges(b, 1);
@@ -421,7 +422,7 @@ private:
     for(const Internal_pair& ip : v.internal)
     {
       const std::uint32_t a = comp_[ip.i], b = comp_[ip.j];
-      if(a != b)
+      if(a != b && (cap[ip.edge] > 0. || cap[g.reverse(ip.edge)] > 0.))
       {
         const std::uint32_t e = cg.add_edge_pair(a, b);
         ccap[e] = cap[ip.edge];
@@ -550,7 +551,7 @@ private:
           ct_[bp.i] += (keep == inf) ? H : w * keep;
           cs_[bp.i] += (take == inf) ? H : w * take;
         }
-        std::size_t unions = 0;
+        std::size_t unions = 0, zero_pairs = 0;
         for(const Internal_pair& ip : v.internal)
         {
           const double* tab = tables.data() + std::size_t(ptab[ip.pair]) * L * L;
@@ -589,6 +590,7 @@ private:
           if(b >= 0.) cs_[ip.j] += b; else { constant += b; ct_[ip.j] -= b; }
           cap[ip.edge] = quantize(c1);             // p->q: cut when p keeps its label and q takes alpha
           cap[g.reverse(ip.edge)] = quantize(c2);  // q->p: cut when p takes alpha and q keeps its label
+          zero_pairs += (S == 0.);
           if(tb == inf && tc == inf)        // p and q must end on the same side of the cut
           {
             if(unions == 0)
@@ -600,7 +602,7 @@ private:
           break;
         // --- cut
         double flow;
-        if(unions == 0)
+        if(unions == 0 && 3 * zero_pairs <= v.internal.size())
         {
           for(std::size_t i = 0; i < m; ++i)
           {
@@ -615,7 +617,12 @@ private:
             side_[i] = g.is_source_side(static_cast<std::uint32_t>(i));
         }
         else
+        {
+          // many pair edges without capacity, or components to contract: build a smaller graph
+          if(unions == 0)
+            std::iota(parent_.begin(), parent_.begin() + m, std::uint32_t(0));
           flow = contracted_max_flow(v, m, constant);
+        }
         ++result.moves;
         const double e_new = constant + flow;
         changed_.clear();

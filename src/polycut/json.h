@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <map>
 #include <memory>
 #include <ostream>
@@ -157,8 +158,8 @@ private:
   double number_ = 0.;
   long long integer_ = 0;
   std::string string_;
-  std::vector<Json> elements_;
-  std::vector<std::pair<std::string, Json> > members_;
+  std::deque<Json> elements_; // deques: references to members stay valid when others are added
+  std::deque<std::pair<std::string, Json> > members_;
 };
 
 } // namespace polycut

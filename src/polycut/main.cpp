@@ -9,7 +9,10 @@
 #include "report.h"
 
 #include <CGAL/Polycube/IO/labels.h>
+#include <CGAL/Polycube/Segmentation.h>
+#include <CGAL/Polycube/hill_climbing.h>
 #include <CGAL/Polycube/label_faces.h>
+#include <CGAL/Polycube/turning_points.h>
 #include <CGAL/Polycube/read_input_mesh.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -21,6 +24,7 @@
 
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -91,47 +95,91 @@ int run(const polycut::Options& opt)
   progress.begin("graphcut");
   const std::size_t rounds = opt.stage == polycut::Stage::GRAPHCUT ? 0 : 3;
   parameters["max_corner_split_rounds"] = rounds;
-  auto label_map = mesh.add_property_map<Mesh::Face_index, std::size_t>("f:polycube_label", 0).first;
-  const PC::Initial_labeling_result lr =
-    PC::label_faces(mesh, label_map,
-                    PC::parameters::max_corner_split_rounds(
-                      rounds, PC::parameters::compactness(opt.compactness, PC::parameters::energy_weighting(weighting))));
+  parameters["perturbation_delta"] = 0.01;
+  parameters["perturbation_radius"] = 0.05;
+  const auto np = PC::parameters::max_corner_split_rounds(
+    rounds, PC::parameters::compactness(opt.compactness, PC::parameters::energy_weighting(weighting)));
+  const PC::Labeling_energy energy(mesh, np);
+  std::vector<std::size_t> labels;
   // the reader collects garbage: face indices are 0..n-1 in input order
-  std::vector<std::size_t> labels(mesh.number_of_faces());
-  for(Mesh::Face_index f : faces(mesh))
-    labels[std::size_t(f)] = label_map[f];
+  const PC::Initial_labeling_result lr =
+    PC::internal::label_faces_impl(energy, PC::internal::face_one_rings(mesh, get(CGAL::face_index, mesh)), rounds, labels);
   timing["graphcut"] = progress.end("graphcut", "energy " + std::to_string(lr.energy) + ", " +
                                                   std::to_string(lr.split_corners) + " corners split");
   if(!lr.success)
     throw std::runtime_error("graph cut failed: " + lr.message);
+  const std::vector<std::size_t> initial_labels = labels;
+
+  PC::Segmentation<Mesh> seg(mesh);
+  polycut::Json& labeling = report["labeling"];
+  PC::Monotonicity_analysis initial_mono;
+  labeling["initial"] = polycut::labeling_section(seg, initial_labels, lr.energy, np, &initial_mono);
+  labeling["graphcut"] = polycut::labeling_section(seg, lr.graphcut_labels, lr.graphcut_energy, np);
+  labeling["corner_split"]["rounds"] = lr.corner_split_rounds;
+  labeling["corner_split"]["split_corners"] = lr.split_corners;
+  labeling["corner_split"]["remaining_high_valence_corners"] = lr.remaining_high_valence_corners;
+
+  // --- hill climbing (§3.2) -------------------------------------------------------------
+  double final_energy = lr.energy;
+  if(opt.stage == polycut::Stage::LABEL)
+  {
+    progress.begin("hill climbing");
+    const PC::Hill_climbing_mode mode = opt.hill_climbing == "none" ? PC::Hill_climbing_mode::NONE
+                                        : opt.hill_climbing == "restartable" ? PC::Hill_climbing_mode::RESTARTABLE
+                                                                            : PC::Hill_climbing_mode::FAST;
+    const std::function<void(const PC::Hill_climbing_progress&)> on_iteration =
+      [&progress](const PC::Hill_climbing_progress& p) {
+        progress.update("hill climbing", "iteration " + std::to_string(p.iteration) + ", " +
+                                           std::to_string(p.frozen_charts) + " charts frozen, " +
+                                           std::to_string(p.turning_points) + " turning points and " +
+                                           std::to_string(p.defects) + " defects left");
+      };
+    const PC::Hill_climbing_result hc =
+      PC::hill_climb(mesh, energy, labels, PC::parameters::hill_climbing_mode(mode, PC::parameters::hill_climbing_callback(on_iteration, np)));
+    final_energy = hc.energy;
+    polycut::Json& h = labeling["hill_climbing"];
+    h["mode"] = PC::hill_climbing_mode_name(hc.mode);
+    h["iterations"] = hc.iterations;
+    h["restarts"] = hc.restarts;
+    h["frozen_charts"] = hc.frozen_charts;
+    h["graph_cuts"] = hc.graph_cuts;
+    h["merged_charts"] = hc.merged_charts;
+    h["cap_reached"] = hc.cap_reached;
+    h["stop_reason"] = hc.stop_reason;
+    timing["hill_climbing"] = progress.end("hill climbing", std::to_string(hc.iterations) + " iterations, " +
+                                                              hc.stop_reason);
+  }
 
   // --- outputs ---------------------------------------------------------------------------
   progress.begin("write");
+  PC::Monotonicity_analysis final_mono;
+  labeling["final"] = polycut::labeling_section(seg, labels, final_energy, np, &final_mono);
+  const bool valid = seg.is_valid(), monotone = final_mono.all_monotone();
   const auto write_or_throw = [](bool ok, const fs::path& p) {
     if(!ok)
       throw std::runtime_error("cannot write '" + p.string() + "'");
   };
-  write_or_throw(PC::IO::write_labels((outdir / "initial_labels.txt").string(), lr.graphcut_labels),
+  write_or_throw(PC::IO::write_labels((outdir / "initial_labels.txt").string(), initial_labels),
                  outdir / "initial_labels.txt");
   write_or_throw(PC::IO::write_labels((outdir / "labels.txt").string(), labels), outdir / "labels.txt");
   write_or_throw(PC::IO::write_segmentation_PLY((outdir / "segmentation.ply").string(), mesh, labels),
                  outdir / "segmentation.ply");
-
-  polycut::Json& labeling = report["labeling"];
-  labeling["initial"] = polycut::labeling_section(mesh, lr.graphcut_labels, lr.graphcut_energy);
-  labeling["final"] = polycut::labeling_section(mesh, labels, lr.energy);
-  labeling["corner_split"]["rounds"] = lr.corner_split_rounds;
-  labeling["corner_split"]["split_corners"] = lr.split_corners;
-  labeling["corner_split"]["remaining_high_valence_corners"] = lr.remaining_high_valence_corners;
+  write_or_throw(PC::write_turning_points_xyz((outdir / "turning_points.xyz").string(), initial_mono),
+                 outdir / "turning_points.xyz");
+  write_or_throw(PC::write_turning_points_xyz((outdir / "final_turning_points.xyz").string(), final_mono),
+                 outdir / "final_turning_points.xyz");
   timing["write"] = progress.end("write", outdir.string());
   timing["total"] = progress.total();
+  if(!valid || !monotone)
+    progress.warning(std::string("the final labeling is ") + (valid ? "valid" : "not valid") + " and " +
+                     (monotone ? "all-monotone" : "not all-monotone") + " (see report.json labeling.final)");
 
   const fs::path report_path = outdir / "report.json";
   std::ofstream os(report_path);
   report.write(os);
   os << '\n';
   write_or_throw(bool(os), report_path);
-  progress.message("results in " + outdir.string() + "/ (labels.txt, segmentation.ply, report.json)");
+  progress.message("results in " + outdir.string() + "/ (labels.txt, segmentation.ply, turning_points.xyz, report.json)");
   return 0;
 }
 

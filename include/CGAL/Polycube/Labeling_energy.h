@@ -72,6 +72,8 @@ public:
   const std::array<double, 3>& normal(std::size_t f) const { return normals_[f]; }
   /// the area of face `f`.
   double area(std::size_t f) const { return areas_[f]; }
+  /// the weight \f$w_t\f$ of the fidelity term of face `f` (1, or its area over the mean face area).
+  double fidelity_weight(std::size_t f) const { return face_weights_[f]; }
   /// the weighted fidelity \f$w_t F_t(l)\f$ of face `f` for label `l`.
   double fidelity(std::size_t f, std::size_t l) const { return fidelity_[f * NUMBER_OF_LABELS + l]; }
   /// the pairs of faces sharing an edge, with their weighted compactness costs.
@@ -242,9 +244,11 @@ public:
     const double mean_area = nf > 0 ? total_area / double(nf) : 1.;
 
     fidelity_.assign(nf * NUMBER_OF_LABELS, 0.);
+    face_weights_.assign(nf, 1.);
     for(std::size_t f = 0; f < nf; ++f)
     {
       const double w = (weighting_ == Energy_weighting::AREA_LENGTH && mean_area > 0.) ? areas_[f] / mean_area : 1.;
+      face_weights_[f] = w;
       for(std::size_t l = 0; l < NUMBER_OF_LABELS; ++l)
         fidelity_[f * NUMBER_OF_LABELS + l] = w * fidelity(normals_[f], l, fidelity_sigma_);
     }
@@ -307,6 +311,7 @@ private:
   std::vector<std::array<double, 3> > normals_;
   std::vector<double> areas_;
   std::vector<double> fidelity_;
+  std::vector<double> face_weights_;
   std::vector<Edge_pair> edge_pairs_;
   std::vector<std::pair<std::size_t, std::size_t> > vertex_pairs_;
   double compactness_ = 3., fidelity_sigma_ = 0.2, compactness_sigma_ = 0.25;

@@ -11,6 +11,7 @@
 #include <CGAL/Polycube/Multilabel_energy.h>
 #include <CGAL/Polycube/label.h>
 #include <CGAL/Polycube/parameters.h>
+#include <CGAL/Polycube/internal/labeling_feasibility.h>
 
 #include <CGAL/boost/graph/iterator.h>
 #include <CGAL/boost/graph/named_params_helper.h>
@@ -74,66 +75,6 @@ inline std::size_t ring_valence(const std::vector<std::size_t>& ring, const std:
     if(labels[ring[i]] != labels[ring[(i + 1) % ring.size()]])
       ++changes;
   return changes;
-}
-
-// Greedy repair of opposite-label conflicts on free faces, so that a constrained graph cut starts
-// from a feasible labeling. Returns false if conflicts remain.
-inline bool make_feasible(const Labeling_energy& E, const std::vector<std::vector<std::size_t> >& neighbors,
-                          const std::vector<char>& fixed, std::vector<std::size_t>& labels)
-{
-  for(int pass = 0; pass < 20; ++pass)
-  {
-    bool conflict = false;
-    for(std::size_t f = 0; f < labels.size(); ++f)
-    {
-      bool bad = false;
-      for(std::size_t g : neighbors[f])
-        if(are_opposite_labels(labels[f], labels[g]))
-          bad = true;
-      if(!bad)
-        continue;
-      conflict = true;
-      if(fixed[f])
-        continue;
-      std::size_t best = labels[f];
-      std::size_t best_conflicts = std::numeric_limits<std::size_t>::max();
-      double best_fid = std::numeric_limits<double>::infinity();
-      for(std::size_t l = 0; l < NUMBER_OF_LABELS; ++l)
-      {
-        std::size_t c = 0;
-        for(std::size_t g : neighbors[f])
-          if(are_opposite_labels(l, labels[g]))
-            ++c;
-        const double fid = E.fidelity(f, l);
-        if(c < best_conflicts || (c == best_conflicts && fid < best_fid))
-        {
-          best = l;
-          best_conflicts = c;
-          best_fid = fid;
-        }
-      }
-      labels[f] = best;
-    }
-    if(!conflict)
-      return true;
-  }
-  return false;
-}
-
-inline std::vector<std::vector<std::size_t> > face_neighbors(const Labeling_energy& E)
-{
-  std::vector<std::vector<std::size_t> > nb(E.number_of_faces());
-  for(const auto& ep : E.edge_pairs())
-  {
-    nb[ep.p].push_back(ep.q);
-    nb[ep.q].push_back(ep.p);
-  }
-  for(const auto& vp : E.vertex_pairs())
-  {
-    nb[vp.first].push_back(vp.second);
-    nb[vp.second].push_back(vp.first);
-  }
-  return nb;
 }
 
 // The §3.1 labeling on plain data: graph cut, then corner splitting.
@@ -212,7 +153,8 @@ inline Initial_labeling_result label_faces_impl(const Labeling_energy& E,
           me.set_unary(f, l, l == forced[f] ? 0. : inf);
       }
     std::vector<std::size_t> start = labels;
-    if(!make_feasible(E, neighbors, fixed, start))
+    const auto cost = [&me](std::size_t f, std::size_t l) { return me.unary(f, l); };
+    if(!make_feasible(neighbors, fixed, cost, start))
       break; // keep the last feasible labeling
     Alpha_expansion solver(me);
     Alpha_expansion_result r = solver.solve(start);

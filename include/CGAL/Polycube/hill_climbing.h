@@ -1,0 +1,366 @@
+// Copyright (c) 2026 CGAL Polycube contributors.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// Author(s) : CGAL Polycube team
+
+#ifndef CGAL_POLYCUBE_HILL_CLIMBING_H
+#define CGAL_POLYCUBE_HILL_CLIMBING_H
+
+#include <CGAL/Polycube/Alpha_expansion.h>
+#include <CGAL/Polycube/Labeling_energy.h>
+#include <CGAL/Polycube/Multilabel_energy.h>
+#include <CGAL/Polycube/Segmentation.h>
+#include <CGAL/Polycube/internal/hill_climbing_branch.h>
+#include <CGAL/Polycube/internal/labeling_feasibility.h>
+#include <CGAL/Polycube/label.h>
+#include <CGAL/Polycube/parameters.h>
+#include <CGAL/Polycube/turning_points.h>
+
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/parallel_for.h>
+#endif
+
+#include <chrono>
+#ifdef CGAL_POLYCUBE_DEBUG
+#include <iostream>
+#endif
+#include <cmath>
+#include <cstddef>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace CGAL {
+namespace Polycube {
+
+/*!
+ * \ingroup PkgPolycubeRef
+ * The communication strategy between the six search branches of the hill climbing (§3.2).
+ */
+enum class Hill_climbing_mode
+{
+  FAST,        ///< charts found valid and monotone in any branch are frozen in all branches; branches are otherwise independent.
+  RESTARTABLE, ///< as `FAST`, and all branches restart from the labeling and perturbations of the branch where a chart was frozen or split.
+  NONE         ///< no search: the labeling is only analysed.
+};
+
+/// \ingroup PkgPolycubeRef
+/// returns "fast", "restartable" or "none".
+inline const char* hill_climbing_mode_name(Hill_climbing_mode m)
+{
+  return m == Hill_climbing_mode::FAST ? "fast" : m == Hill_climbing_mode::RESTARTABLE ? "restartable" : "none";
+}
+
+/*!
+ * \ingroup PkgPolycubeRef
+ * The state of the search passed to a progress callback after each iteration.
+ */
+struct Hill_climbing_progress
+{
+  std::size_t iteration = 0;         ///< iterations done
+  std::size_t frozen_charts = 0;     ///< charts frozen so far
+  std::size_t frozen_faces = 0;      ///< faces in frozen charts
+  std::size_t turning_points = 0;    ///< turning points left in the best branch
+  std::size_t defects = 0;           ///< turning points, invalid corners, invalid charts and corner-free loops left in the best branch
+  double elapsed = 0.;               ///< seconds since the start
+};
+
+/*!
+ * \ingroup PkgPolycubeRef
+ * What `hill_climb()` did.
+ */
+struct Hill_climbing_result
+{
+  Hill_climbing_mode mode = Hill_climbing_mode::FAST; ///< the strategy used
+  std::size_t iterations = 0;       ///< iterations (each relabels every branch once)
+  std::size_t restarts = 0;         ///< restarts of the restartable strategy
+  std::size_t frozen_charts = 0;    ///< charts frozen during the search
+  std::size_t graph_cuts = 0;       ///< graph-cut solves run
+  std::size_t merged_charts = 0;    ///< charts with fewer than four neighbours merged into a neighbour at the end
+  bool valid = false;               ///< the returned labeling is valid (ARCHITECTURE.md §5)
+  bool all_monotone = false;        ///< every boundary of the returned labeling is monotone
+  bool cap_reached = false;         ///< the iteration or time cap stopped the search
+  std::string stop_reason;          ///< why the search stopped, in words
+  double energy = 0.;               ///< the unperturbed energy (Eq. 1) of the returned labeling
+  std::size_t branch = 0;           ///< the branch (0..5: X_less, X_more, Y_less, Y_more, Z_less, Z_more) whose labeling is returned
+};
+
+/// \cond SKIP_IN_MANUAL
+namespace internal_np {
+enum hill_climbing_callback_t { hill_climbing_callback };
+}
+namespace parameters {
+template <typename K>
+CGAL::Named_function_parameters<K, ::CGAL::Polycube::internal_np::hill_climbing_callback_t>
+hill_climbing_callback(const K& k)
+{
+  return CGAL::Named_function_parameters<K, ::CGAL::Polycube::internal_np::hill_climbing_callback_t>(k);
+}
+template <typename K, typename T, typename Tag, typename Base>
+CGAL::Named_function_parameters<K, ::CGAL::Polycube::internal_np::hill_climbing_callback_t,
+                                CGAL::Named_function_parameters<T, Tag, Base> >
+hill_climbing_callback(const K& k, const CGAL::Named_function_parameters<T, Tag, Base>& np)
+{
+  return CGAL::Named_function_parameters<K, ::CGAL::Polycube::internal_np::hill_climbing_callback_t,
+                                         CGAL::Named_function_parameters<T, Tag, Base> >(k, np);
+}
+} // namespace parameters
+/// \endcond
+
+/*!
+ * \ingroup PkgPolycubeRef
+ * turns a labeling into a valid labeling with monotone boundaries by the hill-climbing local
+ * search of PolyCut (§3.2).
+ *
+ * At each iteration, every chart that is valid (at least four neighbours, corners of valence 3,
+ * no corner-free loop, no opposite label nearby) and whose boundaries are all monotone is
+ * <em>frozen</em>: its faces keep their label, and faces sharing an edge or a vertex with it may
+ * take neither its label nor the opposite one. Six branches {X_less, X_more, Y_less, Y_more,
+ * Z_less, Z_more} then perturb the fidelity costs around each remaining defect (turning point,
+ * corner of valence greater than 3, corner-free loop) by an additive bias `perturbation_delta`
+ * within `perturbation_radius` of it (X_less adds it to the ±X labels, X_more to the four others),
+ * and relabel the faces that are not frozen, within twice the radius of a defect, by graph cut.
+ * A chart with fewer than four neighbours and no turning point has its own label penalized on its
+ * faces in every branch, so that it is absorbed. The search stops as soon as a branch is valid and
+ * all-monotone (the lowest unperturbed energy wins among branches that get there at the same
+ * iteration, then the lowest branch index).
+ *
+ * Where the paper is silent: perturbations accumulate (a defect that persists is biased again at
+ * the next iteration, at its new position, so no matching of turning points between iterations is
+ * needed); a branch whose labeling did not change doubles its next bias increment (up to 1) and
+ * relabels all its non-frozen faces, and returns to `perturbation_delta` once it changes; when a
+ * cap is hit the labeling of the branch with the fewest defects (then the lowest energy) is
+ * returned, with `valid` / `all_monotone` saying what it is — never silently. At the end, charts
+ * with fewer than four neighbours are merged into the neighbour they share the longest boundary
+ * with, when that keeps the labeling free of opposite labels.
+ *
+ * The result does not depend on the number of threads.
+ *
+ * \tparam TriangleMesh a model of `FaceListGraph` and `HalfedgeListGraph`
+ * \param tm the closed triangle mesh of `energy`
+ * \param energy the labeling energy of `tm` (its faces in face index order)
+ * \param labels the start labeling (for example `Initial_labeling_result::graphcut_labels` after
+ *        corner splitting), replaced by the result; it must have no opposite labels on faces sharing
+ *        an edge or a vertex
+ * \param np an optional sequence of \ref Polycube_namedparameters "Named Parameters" among the ones listed below
+ * \cgalNamedParamsBegin
+ *   \cgalParamNBegin{hill_climbing_mode}
+ *     \cgalParamDescription{the strategy}
+ *     \cgalParamType{`CGAL::Polycube::Hill_climbing_mode`}
+ *     \cgalParamDefault{`Hill_climbing_mode::FAST`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{perturbation_delta}
+ *     \cgalParamDescription{the additive fidelity bias \f$\delta\f$ per iteration (times the face weight of the energy)}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{`0.01`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{perturbation_radius}
+ *     \cgalParamDescription{the radius of a perturbation, as a fraction of the bounding-box diagonal}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{`0.05`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{max_hill_climbing_iterations}
+ *     \cgalParamDescription{the iteration cap}
+ *     \cgalParamType{std::size_t}
+ *     \cgalParamDefault{`500`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{time_limit}
+ *     \cgalParamDescription{the time cap, in seconds (checked between iterations)}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{`300`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{turning_point_unary_sigma, turning_point_pairwise_sigma}
+ *     \cgalParamDescription{passed to `compute_turning_points()`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{hill_climbing_callback}
+ *     \cgalParamDescription{called after each iteration with the progress of the search}
+ *     \cgalParamType{`std::function<void(const Hill_climbing_progress&)>`}
+ *     \cgalParamDefault{none}
+ *   \cgalParamNEnd
+ * \cgalNamedParamsEnd
+ * \pre `labels.size() == energy.number_of_faces()`
+ */
+template <typename TriangleMesh, typename NamedParameters = parameters::Default_named_parameters>
+Hill_climbing_result hill_climb(const TriangleMesh& tm, const Labeling_energy& energy, std::vector<std::size_t>& labels,
+                                const NamedParameters& np = parameters::default_values())
+{
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  typedef std::chrono::steady_clock Clock;
+  typedef Segmentation<TriangleMesh> Seg;
+  typedef internal::Hill_climbing_branch<Seg> Branch;
+
+  CGAL_precondition(labels.size() == energy.number_of_faces());
+  const Clock::time_point start = Clock::now();
+  const auto elapsed = [&start]() { return std::chrono::duration<double>(Clock::now() - start).count(); };
+
+  Hill_climbing_result result;
+  result.mode = choose_parameter(get_parameter(np, internal_np::hill_climbing_mode), Hill_climbing_mode::FAST);
+  const double delta = choose_parameter(get_parameter(np, internal_np::perturbation_delta), 0.01);
+  const double radius_fraction = choose_parameter(get_parameter(np, internal_np::perturbation_radius), 0.05);
+  const std::size_t max_iterations =
+    choose_parameter(get_parameter(np, internal_np::max_hill_climbing_iterations), std::size_t(500));
+  const double time_limit = choose_parameter(get_parameter(np, internal_np::time_limit), 300.);
+  const std::function<void(const Hill_climbing_progress&)> callback = choose_parameter(
+    get_parameter(np, internal_np::hill_climbing_callback), std::function<void(const Hill_climbing_progress&)>());
+  CGAL_precondition(delta > 0. && radius_fraction > 0.);
+
+  internal::Hill_climbing_shared shared(energy);
+  shared.delta = delta;
+  {
+    Seg probe(tm);
+    shared.init_geometry(probe, radius_fraction);
+  }
+
+  // The start labeling, analysed once: done already?
+  std::vector<std::unique_ptr<Branch> > branches;
+  const std::size_t nb = result.mode == Hill_climbing_mode::NONE ? 1 : 6;
+  for(std::size_t b = 0; b < nb; ++b)
+    branches.emplace_back(new Branch(tm, shared, b, labels));
+  const auto analyse = [&](Branch& br) { br.analyse(shared, np); };
+  for(auto& br : branches)
+    analyse(*br);
+  const auto source_of_freeze = [&]() -> const Branch* {
+    return shared.freeze_source < branches.size() ? branches[shared.freeze_source].get() : nullptr;
+  };
+
+  const auto finish = [&](Branch& br, const std::string& reason) {
+    labels = br.labels;
+    result.valid = br.seg.is_valid();
+    result.all_monotone = br.mono.all_monotone();
+    result.stop_reason = reason;
+    result.branch = br.direction;
+  };
+
+  if(branches[0]->is_done())
+  {
+    finish(*branches[0], "the start labeling is valid and all-monotone");
+    result.energy = energy.evaluate(labels);
+    return result;
+  }
+  if(result.mode == Hill_climbing_mode::NONE)
+  {
+    finish(*branches[0], "hill climbing disabled");
+    result.energy = energy.evaluate(labels);
+    return result;
+  }
+
+  result.frozen_charts += shared.freeze_good_charts(branches);
+  for(auto& br : branches)
+    br->after_freeze(shared, source_of_freeze(), np);
+
+  const auto for_each_branch = [&](const std::function<void(Branch&)>& f) {
+#ifdef CGAL_LINKED_WITH_TBB
+    tbb::parallel_for(std::size_t(0), branches.size(), [&](std::size_t b) { f(*branches[b]); });
+#else
+    for(auto& br : branches)
+      f(*br);
+#endif
+  };
+
+  Branch* winner = nullptr;
+  for(std::size_t it = 0; it < max_iterations; ++it)
+  {
+    if(elapsed() > time_limit)
+    {
+      result.cap_reached = true;
+      result.stop_reason = "time limit reached";
+      break;
+    }
+    ++result.iterations;
+    for_each_branch([&](Branch& br) {
+      br.perturb(shared);
+      br.relabel(shared);
+      br.analyse(shared, np);
+    });
+#ifdef CGAL_POLYCUBE_DEBUG
+    for(auto& br : branches)
+      if(!(energy.evaluate(br->labels) < std::numeric_limits<double>::infinity()))
+        std::cerr << "hill_climb: iteration " << it << " branch " << br->direction << " infeasible after relabel\n";
+#endif
+    result.graph_cuts += branches.size();
+
+    // a branch that reached a valid, all-monotone labeling ends the search
+    double best_energy = std::numeric_limits<double>::infinity();
+    for(auto& br : branches)
+      if(br->is_done())
+      {
+        const double e = energy.evaluate(br->labels);
+        if(e < best_energy)
+        {
+          best_energy = e;
+          winner = br.get();
+        }
+      }
+    if(winner != nullptr)
+    {
+      finish(*winner, "valid and all-monotone");
+      break;
+    }
+
+    // freeze what became good, in branch order, in every branch
+    result.frozen_charts += shared.freeze_good_charts(branches);
+
+    if(result.mode == Hill_climbing_mode::RESTARTABLE)
+    {
+      // restart every branch from the first branch with an event (a freeze or a chart split)
+      Branch* source = nullptr;
+      for(auto& br : branches)
+        if(br->frozen_here > 0 || br->chart_split)
+        {
+          source = br.get();
+          break;
+        }
+      if(source != nullptr)
+      {
+        ++result.restarts;
+        for(auto& br : branches)
+          if(br.get() != source)
+            br->restart_from(*source, shared);
+      }
+    }
+    for(auto& br : branches)
+      br->after_freeze(shared, source_of_freeze(), np);
+#ifdef CGAL_POLYCUBE_DEBUG
+    for(auto& br : branches)
+      if(!(energy.evaluate(br->labels) < std::numeric_limits<double>::infinity()))
+        std::cerr << "hill_climb: iteration " << it << " branch " << br->direction << " infeasible after freeze\n";
+#endif
+
+    if(callback)
+    {
+      Hill_climbing_progress p;
+      p.iteration = result.iterations;
+      p.frozen_charts = result.frozen_charts;
+      p.frozen_faces = shared.number_of_frozen_faces;
+      const Branch& best = *shared.best_branch(branches);
+      p.turning_points = best.mono.number_of_turning_points();
+      p.defects = best.defects.size();
+      p.elapsed = elapsed();
+      callback(p);
+    }
+    if(it + 1 == max_iterations)
+    {
+      result.cap_reached = true;
+      result.stop_reason = "iteration cap reached";
+    }
+  }
+
+  if(winner == nullptr)
+  {
+    Branch& best = *shared.best_branch(branches);
+    result.merged_charts = best.merge_small_charts(shared, np);
+    finish(best, result.stop_reason.empty() ? "stopped" : result.stop_reason);
+    if(result.valid && result.all_monotone)
+      result.stop_reason += "; valid and all-monotone after merging small charts";
+  }
+  result.energy = energy.evaluate(labels);
+  return result;
+}
+
+} // namespace Polycube
+} // namespace CGAL
+
+#endif // CGAL_POLYCUBE_HILL_CLIMBING_H

@@ -1,0 +1,455 @@
+// Copyright (c) 2026 CGAL Polycube contributors.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// Author(s) : CGAL Polycube team
+//
+// The state shared by the six branches of the hill climbing (frozen charts, geometry) and the
+// state of one branch (labels, accumulated perturbations, graph-cut solver, analysis).
+
+#ifndef CGAL_POLYCUBE_INTERNAL_HILL_CLIMBING_BRANCH_H
+#define CGAL_POLYCUBE_INTERNAL_HILL_CLIMBING_BRANCH_H
+
+#include <CGAL/Polycube/Alpha_expansion.h>
+#include <CGAL/Polycube/Labeling_energy.h>
+#include <CGAL/Polycube/Multilabel_energy.h>
+#include <CGAL/Polycube/internal/labeling_feasibility.h>
+#include <CGAL/Polycube/label.h>
+#include <CGAL/Polycube/chart_validity.h>
+#include <CGAL/Polycube/turning_points.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+namespace CGAL {
+namespace Polycube {
+namespace internal {
+
+// Something the search must remove, and where.
+struct Hill_climbing_defect
+{
+  enum Kind { TURNING_POINT, HIGH_VALENCE_CORNER, CORNER_FREE_LOOP, SMALL_CHART };
+  Kind kind;
+  std::array<double, 3> position; // unused for SMALL_CHART
+  std::size_t chart;              // SMALL_CHART: the chart whose label is penalized
+};
+
+template <typename Seg>
+struct Hill_climbing_branch;
+
+struct Hill_climbing_shared
+{
+  explicit Hill_climbing_shared(const Labeling_energy& e)
+    : E(e), neighbors(face_neighbors(e)), frozen(e.number_of_faces(), 0),
+      forbidden(e.number_of_faces(), 0)
+  {}
+
+  template <typename Seg>
+  void init_geometry(const Seg& seg, double radius_fraction)
+  {
+    const std::size_t nf = E.number_of_faces();
+    centroids.assign(nf, {{0., 0., 0.}});
+    std::array<double, 3> lo{{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+                              std::numeric_limits<double>::max()}};
+    std::array<double, 3> hi{{-lo[0], -lo[1], -lo[2]}};
+    for(std::size_t f = 0; f < nf; ++f)
+    {
+      for(int k = 0; k < 3; ++k)
+      {
+        const auto& p = seg.point(seg.halfedge_target(3 * f + k));
+        for(int d = 0; d < 3; ++d)
+        {
+          centroids[f][d] += p[d] / 3.;
+          lo[d] = (std::min)(lo[d], p[d]);
+          hi[d] = (std::max)(hi[d], p[d]);
+        }
+      }
+    }
+    const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                  (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    radius = radius_fraction * diag;
+    total_area = 0.;
+    for(std::size_t f = 0; f < nf; ++f)
+      total_area += E.area(f);
+  }
+
+  double squared_distance(std::size_t f, const std::array<double, 3>& p) const
+  {
+    const auto& c = centroids[f];
+    return (c[0] - p[0]) * (c[0] - p[0]) + (c[1] - p[1]) * (c[1] - p[1]) + (c[2] - p[2]) * (c[2] - p[2]);
+  }
+
+  // cost of label l on face f in a branch with perturbation `bias` (null: none)
+  double cost(std::size_t f, std::size_t l, const double* bias) const
+  {
+    if(forbidden[f] & (1u << l))
+      return std::numeric_limits<double>::infinity();
+    return E.fidelity(f, l) + (bias ? bias[f * NUMBER_OF_LABELS + l] : 0.);
+  }
+
+  // a good chart of `br` can be frozen when none of its faces is frozen or forbidden its label, and
+  // no face outside it that shares an edge or a vertex with it carries its label
+  template <typename Branch>
+  bool can_freeze(const Branch& br, std::size_t c) const
+  {
+    const std::size_t L = br.seg.chart_label(c);
+    for(std::size_t f : br.seg.chart_faces(c))
+    {
+      if(frozen[f] || (forbidden[f] & (1u << L)))
+        return false;
+      for(std::size_t g : neighbors[f])
+        if(br.labels[g] == L && br.seg.face_chart(g) != c)
+          return false;
+    }
+    return true;
+  }
+
+  // Freezes the good charts of one branch (the one with the most freezable charts, then the lowest
+  // index): that branch stays feasible by construction, and the others are made feasible around
+  // the new frozen charts, or take its labeling (see `after_freeze()`). Returns the number of charts
+  // frozen; `freeze_source` is the branch they come from.
+  template <typename Branch>
+  std::size_t freeze_good_charts(std::vector<std::unique_ptr<Branch> >& branches)
+  {
+    newly_frozen.clear();
+    freeze_source = branches.size();
+    std::size_t best_count = 0;
+    std::vector<std::vector<std::size_t> > candidates(branches.size());
+    for(std::size_t b = 0; b < branches.size(); ++b)
+    {
+      const Branch& br = *branches[b];
+      branches[b]->frozen_here = 0;
+      for(std::size_t c = 0; c < br.seg.number_of_charts(); ++c)
+        if(br.good_chart[c] && can_freeze(br, c))
+          candidates[b].push_back(c);
+      if(candidates[b].size() > best_count)
+      {
+        best_count = candidates[b].size();
+        freeze_source = b;
+      }
+    }
+    if(best_count == 0)
+      return 0;
+    Branch& br = *branches[freeze_source];
+    for(std::size_t c : candidates[freeze_source])
+    {
+      const std::size_t L = br.seg.chart_label(c);
+      for(std::size_t f : br.seg.chart_faces(c))
+      {
+        frozen[f] = 1;
+        frozen_label_of(f) = L;
+        newly_frozen.push_back(f);
+        ++number_of_frozen_faces;
+      }
+      for(std::size_t f : br.seg.chart_faces(c))
+        for(std::size_t g : neighbors[f])
+          if(!frozen[g])
+            forbidden[g] |= static_cast<std::uint8_t>((1u << L) | (1u << opposite_label(L)));
+    }
+    br.frozen_here = best_count;
+    return best_count;
+  }
+
+  std::size_t& frozen_label_of(std::size_t f)
+  {
+    if(frozen_labels.size() != frozen.size())
+      frozen_labels.assign(frozen.size(), 0);
+    return frozen_labels[f];
+  }
+
+  template <typename Branch>
+  Branch* best_branch(std::vector<std::unique_ptr<Branch> >& branches) const
+  {
+    Branch* best = branches.front().get();
+    double best_energy = E.evaluate(best->labels);
+    for(auto& br : branches)
+    {
+      if(br->defects.size() > best->defects.size())
+        continue;
+      const double e = E.evaluate(br->labels);
+      if(br->defects.size() < best->defects.size() || e < best_energy)
+      {
+        best = br.get();
+        best_energy = e;
+      }
+    }
+    return best;
+  }
+
+  const Labeling_energy& E;
+  std::vector<std::vector<std::size_t> > neighbors;
+  std::vector<std::array<double, 3> > centroids;
+  std::vector<char> frozen;
+  std::vector<std::size_t> frozen_labels;
+  std::vector<std::uint8_t> forbidden; // bit l: label l forbidden (next to a frozen chart)
+  std::vector<std::size_t> newly_frozen;
+  std::size_t number_of_frozen_faces = 0;
+  std::size_t freeze_source = 0;
+  double radius = 0., total_area = 0., delta = 0.01;
+};
+
+template <typename Seg>
+struct Hill_climbing_branch
+{
+  Hill_climbing_branch(const typename Seg::Triangle_mesh& tm, const Hill_climbing_shared& shared, std::size_t dir,
+                       const std::vector<std::size_t>& start)
+    : direction(dir), labels(start), bias(start.size() * NUMBER_OF_LABELS, 0.),
+      energy(new Multilabel_energy(shared.E.make_multilabel_energy())), solver(new Alpha_expansion(*energy)),
+      seg(tm), step(shared.delta)
+  {}
+
+  bool is_done() const { return seg.is_valid() && mono.all_monotone(); }
+
+  template <typename NP>
+  void analyse(const Hill_climbing_shared& shared, const NP& np)
+  {
+    seg.update(labels);
+    compute_turning_points(seg, mono, np);
+    const std::size_t nc = seg.number_of_charts();
+    chart_split = nc > previous_charts && previous_charts != 0;
+    previous_charts = nc;
+
+    compute_chart_validity(seg, &mono, good_chart);
+    has_turning_point.assign(nc, 0);
+    for(std::size_t b = 0; b < seg.number_of_boundaries(); ++b)
+      if(!mono.boundaries[b].is_monotone)
+        has_turning_point[seg.boundary_left_chart(b)] = has_turning_point[seg.boundary_right_chart(b)] = 1;
+
+    defects.clear();
+    for(const Turning_point& tp : mono.turning_points)
+      defects.push_back(Hill_climbing_defect{Hill_climbing_defect::TURNING_POINT, tp.position, tp.left_chart});
+    for(std::size_t v : seg.corners())
+      if(seg.vertex_valence(v) > 3)
+        defects.push_back(Hill_climbing_defect{Hill_climbing_defect::HIGH_VALENCE_CORNER, seg.point(v), 0});
+    for(std::size_t b = 0; b < seg.number_of_boundaries(); ++b)
+      if(seg.boundary_is_loop(b))
+      {
+        const auto hs = seg.boundary_halfedges(b);
+        const std::size_t n = hs.size();
+        for(std::size_t k : {std::size_t(0), n / 2})
+          defects.push_back(Hill_climbing_defect{Hill_climbing_defect::CORNER_FREE_LOOP,
+                                                 seg.point(seg.halfedge_target(*(hs.begin() + k))),
+                                                 seg.boundary_left_chart(b)});
+      }
+    for(std::size_t c = 0; c < nc; ++c)
+    {
+      const bool few = seg.chart_has_few_neighbors(c);
+      bool has_loop = false;
+      for(std::size_t b : seg.chart_boundaries(c))
+        has_loop = has_loop || seg.boundary_is_loop(b);
+      // a chart with fewer than four neighbours that no turning point or loop will resolve:
+      // penalize its label so that it is absorbed by its neighbours
+      const bool tiny = seg.chart_area(c) < 0.005 * shared.total_area;
+      if(few && (tiny || (!has_turning_point[c] && !has_loop)))
+      {
+        bool all_frozen = true;
+        for(std::size_t f : seg.chart_faces(c))
+          if(!shared.frozen[f])
+            all_frozen = false;
+        if(!all_frozen)
+          defects.push_back(Hill_climbing_defect{Hill_climbing_defect::SMALL_CHART, {{0., 0., 0.}}, c});
+      }
+    }
+  }
+
+  // adds this iteration's perturbation around every defect
+  void perturb(const Hill_climbing_shared& shared)
+  {
+    const std::size_t nf = labels.size();
+    const double r2 = shared.radius * shared.radius;
+    const std::size_t axis = direction / 2;
+    const bool more = (direction % 2) == 1; // X_more: prefer X = penalize the four other labels
+    dirty.assign(nf, 0);
+    for(const Hill_climbing_defect& d : defects)
+    {
+      if(d.kind == Hill_climbing_defect::SMALL_CHART)
+      {
+        const std::size_t L = seg.chart_label(d.chart);
+        for(std::size_t f : seg.chart_faces(d.chart))
+          if(!shared.frozen[f])
+          {
+            bias[f * NUMBER_OF_LABELS + L] += step * shared.E.fidelity_weight(f);
+            dirty[f] = 1;
+          }
+        continue;
+      }
+      for(std::size_t f = 0; f < nf; ++f)
+      {
+        if(shared.frozen[f] || shared.squared_distance(f, d.position) > r2)
+          continue;
+        const double inc = step * shared.E.fidelity_weight(f);
+        for(std::size_t l = 0; l < NUMBER_OF_LABELS; ++l)
+          if((label_axis(l) == axis) != more)
+            bias[f * NUMBER_OF_LABELS + l] += inc;
+        dirty[f] = 1;
+      }
+    }
+    for(std::size_t f = 0; f < nf; ++f)
+      if(dirty[f])
+        refresh_unary(shared, f);
+  }
+
+  void refresh_unary(const Hill_climbing_shared& shared, std::size_t f)
+  {
+    for(std::size_t l = 0; l < NUMBER_OF_LABELS; ++l)
+      energy->set_unary(f, l, shared.cost(f, l, bias.data()));
+  }
+
+  // relabels the non-frozen faces near the defects (all non-frozen faces after a stall)
+  void relabel(const Hill_climbing_shared& shared)
+  {
+    const std::size_t nf = labels.size();
+    const double w2 = 4. * shared.radius * shared.radius;
+    active.clear();
+    for(std::size_t f = 0; f < nf; ++f)
+    {
+      if(shared.frozen[f])
+        continue;
+      bool in = stalled;
+      for(std::size_t k = 0; !in && k < defects.size(); ++k)
+        in = defects[k].kind == Hill_climbing_defect::SMALL_CHART ? dirty[f] != 0
+                                                                   : shared.squared_distance(f, defects[k].position) <= w2;
+      if(in)
+        active.push_back(f);
+    }
+    previous_labels = labels;
+    if(!active.empty())
+    {
+      Alpha_expansion_options options;
+      options.find_feasible_start = false;
+      solver->solve(labels, active, options);
+    }
+    const bool changed = labels != previous_labels;
+    if(changed)
+    {
+      step = shared.delta;
+      stalled = false;
+    }
+    else
+    {
+      step = (std::min)(2. * step, 1.);
+      stalled = true;
+    }
+  }
+
+  // applies the charts frozen this iteration (in any branch) to this branch
+  template <typename NP>
+  void after_freeze(Hill_climbing_shared& shared, const Hill_climbing_branch* source, const NP& np)
+  {
+    if(shared.newly_frozen.empty() && !needs_analysis)
+      return;
+    needs_analysis = false;
+    std::vector<char> touched(labels.size(), 0);
+    for(std::size_t f : shared.newly_frozen)
+    {
+      labels[f] = shared.frozen_labels[f];
+      touched[f] = 1;
+      for(std::size_t g : shared.neighbors[f])
+        touched[g] = 1;
+    }
+    for(std::size_t f = 0; f < labels.size(); ++f)
+      if(touched[f])
+        refresh_unary(shared, f);
+    const double* b = bias.data();
+    const auto cost = [&shared, b](std::size_t f, std::size_t l) { return shared.cost(f, l, b); };
+    if(!make_feasible(shared.neighbors, shared.frozen, cost, labels) && source != nullptr && source != this)
+      labels = source->labels; // feasible with every frozen chart by construction
+    analyse(shared, np);
+  }
+
+  void restart_from(const Hill_climbing_branch& src, const Hill_climbing_shared& shared)
+  {
+    labels = src.labels;
+    bias = src.bias;
+    step = shared.delta;
+    stalled = false;
+    needs_analysis = true;
+    for(std::size_t f = 0; f < labels.size(); ++f)
+      refresh_unary(shared, f);
+  }
+
+  // merges each chart with fewer than four neighbours into the neighbour it shares the longest
+  // boundary with, when no opposite label results; keeps a merge only if it lowers the number of
+  // defects. Returns the number of merged charts.
+  template <typename NP>
+  std::size_t merge_small_charts(const Hill_climbing_shared& shared, const NP& np)
+  {
+    std::size_t merged = 0;
+    for(int round = 0; round < 8; ++round)
+    {
+      bool any = false;
+      for(std::size_t c = 0; c < seg.number_of_charts(); ++c)
+      {
+        if(!seg.chart_has_few_neighbors(c))
+          continue;
+        std::array<double, NUMBER_OF_LABELS> shared_length{};
+        for(std::size_t b : seg.chart_boundaries(c))
+        {
+          const std::size_t other = seg.boundary_left_chart(b) == c ? seg.boundary_right_chart(b) : seg.boundary_left_chart(b);
+          shared_length[seg.chart_label(other)] += double(seg.boundary_halfedges(b).size());
+        }
+        const std::size_t own = seg.chart_label(c);
+        std::vector<std::size_t> order;
+        for(std::size_t l = 0; l < NUMBER_OF_LABELS; ++l)
+          if(l != own && shared_length[l] > 0.)
+            order.push_back(l);
+        std::sort(order.begin(), order.end(),
+                  [&](std::size_t a, std::size_t b) { return shared_length[a] > shared_length[b]; });
+        const std::size_t before = defects.size() + seg.validity().opposite_adjacencies;
+        const std::vector<std::size_t> saved = labels;
+        bool done = false;
+        for(std::size_t L : order)
+        {
+          std::vector<std::size_t> faces(seg.chart_faces(c).begin(), seg.chart_faces(c).end());
+          bool ok = true;
+          for(std::size_t f : faces)
+            for(std::size_t g : shared.neighbors[f])
+              if(are_opposite_labels(labels[g], L) && seg.face_chart(g) != c)
+                ok = false;
+          if(!ok)
+            continue;
+          for(std::size_t f : faces)
+            labels[f] = L;
+          analyse(shared, np);
+          if(defects.size() + seg.validity().opposite_adjacencies < before)
+          {
+            ++merged;
+            any = done = true;
+            break;
+          }
+          labels = saved;
+          analyse(shared, np);
+        }
+        if(done)
+          break; // chart indices changed: restart the scan
+      }
+      if(!any)
+        break;
+    }
+    return merged;
+  }
+
+  std::size_t direction;
+  std::vector<std::size_t> labels, previous_labels, active;
+  std::vector<double> bias;
+  std::unique_ptr<Multilabel_energy> energy;
+  std::unique_ptr<Alpha_expansion> solver;
+  Seg seg;
+  Monotonicity_analysis mono;
+  std::vector<Hill_climbing_defect> defects;
+  std::vector<char> good_chart, has_turning_point, dirty;
+  double step;
+  bool stalled = false, chart_split = false, needs_analysis = false;
+  std::size_t previous_charts = 0, frozen_here = 0;
+};
+
+} // namespace internal
+} // namespace Polycube
+} // namespace CGAL
+
+#endif // CGAL_POLYCUBE_INTERNAL_HILL_CLIMBING_BRANCH_H

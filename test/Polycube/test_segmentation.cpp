@@ -15,7 +15,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <random>
@@ -788,6 +790,37 @@ TEST(Segmentation, BunnyNormalLabeling)
             << tp.number_of_turning_points() << " turning points; " << seg.validity() << "\n"
             << "[ timing   ] update(): " << update_ms << " ms, compute_turning_points(): "
             << 1000. * timer.time() / runs << " ms" << std::endl;
+}
+
+TEST(Segmentation, SharedMeshesNormalLabelingInvariants)
+{
+  const std::string dir = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes";
+  if(!std::filesystem::is_directory(dir))
+    GTEST_SKIP() << "folder not found: " << dir;
+  std::vector<std::string> files;
+  for(const auto& e : std::filesystem::directory_iterator(dir))
+    if(e.path().extension() == ".off")
+      files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  ASSERT_FALSE(files.empty());
+  for(const std::string& file : files)
+  {
+    SCOPED_TRACE(file);
+    std::ifstream in(file);
+    Mesh m;
+    ASSERT_TRUE(bool(in >> m));
+    Seg seg(m, normal_labeling(m));
+    check_invariants(m, seg);
+    const PC::Monotonicity_analysis tp = PC::compute_turning_points(seg);
+    ASSERT_EQ(tp.boundaries.size(), seg.number_of_boundaries());
+    std::size_t non_monotone = 0;
+    for(const PC::Boundary_monotonicity& b : tp.boundaries)
+      non_monotone += b.is_monotone ? 0 : 1;
+    EXPECT_EQ(non_monotone, tp.number_of_non_monotone_boundaries);
+    std::cout << "[ mesh     ] " << std::filesystem::path(file).filename().string() << ": " << m.number_of_faces()
+              << " faces, " << seg.number_of_charts() << " charts, " << seg.number_of_corners() << " corners, "
+              << tp.number_of_turning_points() << " turning points" << std::endl;
+  }
 }
 
 TEST(Segmentation, UpdateTiming50k)

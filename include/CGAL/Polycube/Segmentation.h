@@ -30,6 +30,38 @@ namespace Polycube {
 
 /*!
  * \ingroup PkgPolycubeRef
+ * A read-only view on a contiguous range of indices (faces, halfedges, charts, ...) stored by a
+ * `Segmentation`. It stays valid until the next call to `Segmentation::update()`.
+ */
+class Index_range
+{
+public:
+  /// creates an empty range.
+  Index_range() : b_(nullptr), e_(nullptr) {}
+  /// creates the range `[b, e)`.
+  Index_range(const std::size_t* b, const std::size_t* e) : b_(b), e_(e) {}
+  /// returns a pointer to the first index.
+  const std::size_t* begin() const { return b_; }
+  /// returns a pointer past the last index.
+  const std::size_t* end() const { return e_; }
+  /// returns the number of indices.
+  std::size_t size() const { return static_cast<std::size_t>(e_ - b_); }
+  /// returns `true` if the range holds no index.
+  bool empty() const { return b_ == e_; }
+  /// returns the `i`-th index.
+  std::size_t operator[](std::size_t i) const { return b_[i]; }
+  /// returns the first index.
+  std::size_t front() const { return *b_; }
+  /// returns the last index.
+  std::size_t back() const { return *(e_ - 1); }
+
+private:
+  const std::size_t* b_;
+  const std::size_t* e_;
+};
+
+/*!
+ * \ingroup PkgPolycubeRef
  * The validity verdict of a labeling, with one counter per rule of the PolyCube validity
  * criteria (paper §1, Eppstein and Mumford 2010, as made exact in ARCHITECTURE.md §5).
  * A labeling is valid when all counters are zero.
@@ -207,6 +239,7 @@ public:
 
   /// \name Mesh (cached, index based)
   /// @{
+
   /// returns the mesh.
   const TriangleMesh& mesh() const { return *tm_; }
   /// returns the number of faces.
@@ -247,6 +280,7 @@ public:
 
   /// \name Labels and charts
   /// @{
+
   /// returns the label of face `f` in the last analysed labeling.
   std::size_t label(std::size_t f) const { return labels_[f]; }
   /// returns the number of charts.
@@ -277,6 +311,7 @@ public:
 
   /// \name Chart boundary loops
   /// @{
+
   /// returns the number of chart boundary loops (over all charts).
   std::size_t number_of_loops() const { return loop_chart_.size(); }
   /// returns the chart whose boundary loop `l` is.
@@ -287,6 +322,7 @@ public:
 
   /// \name Boundaries
   /// @{
+
   /// returns the number of boundaries (chains between corners and corner-free loops).
   std::size_t number_of_boundaries() const { return boundary_left_.size(); }
   /// returns the ordered halfedges of boundary `b`; the target of each is the source of the next.
@@ -325,6 +361,7 @@ public:
 
   /// \name Corners and validity
   /// @{
+
   /// returns the number of chart sectors around vertex `v` (1 inside a chart, 2 on a boundary, 3 or more at a corner).
   std::size_t vertex_valence(std::size_t v) const { return valence_[v]; }
   /// returns `true` if `v` is a corner.

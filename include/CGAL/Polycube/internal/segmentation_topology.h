@@ -23,38 +23,6 @@
 namespace CGAL {
 namespace Polycube {
 
-/*!
- * \ingroup PkgPolycubeRef
- * A read-only view on a contiguous range of indices (faces, halfedges, charts, ...) stored by a
- * `Segmentation`. It stays valid until the next call to `Segmentation::update()`.
- */
-class Index_range
-{
-public:
-  /// creates an empty range.
-  Index_range() : b_(nullptr), e_(nullptr) {}
-  /// creates the range `[b, e)`.
-  Index_range(const std::size_t* b, const std::size_t* e) : b_(b), e_(e) {}
-  /// returns a pointer to the first index.
-  const std::size_t* begin() const { return b_; }
-  /// returns a pointer past the last index.
-  const std::size_t* end() const { return e_; }
-  /// returns the number of indices.
-  std::size_t size() const { return static_cast<std::size_t>(e_ - b_); }
-  /// returns `true` if the range holds no index.
-  bool empty() const { return b_ == e_; }
-  /// returns the `i`-th index.
-  std::size_t operator[](std::size_t i) const { return b_[i]; }
-  /// returns the first index.
-  std::size_t front() const { return *b_; }
-  /// returns the last index.
-  std::size_t back() const { return *(e_ - 1); }
-
-private:
-  const std::size_t* b_;
-  const std::size_t* e_;
-};
-
 namespace internal {
 
 /*

@@ -332,7 +332,7 @@ struct Hill_climbing_branch
     }
     else
     {
-      step = (std::min)(2. * step, 1.);
+      step = (std::min)(1.25 * step, 10. * shared.delta);
       stalled = true;
     }
   }

@@ -28,6 +28,8 @@
 #include <string>
 #include <vector>
 
+#include <time.h>
+
 using namespace CGAL::Polycube;
 
 namespace {
@@ -121,9 +123,24 @@ double fidelity(const std::array<double, 3>& n, std::size_t l)
 }
 
 
-double seconds_since(std::chrono::steady_clock::time_point t0)
+double thread_cpu_seconds()
 {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+// wall-clock and thread CPU time of one measured call (the machine is shared: CPU time is the steadier one)
+struct Stopwatch
+{
+  std::chrono::steady_clock::time_point w0 = std::chrono::steady_clock::now();
+  double c0 = thread_cpu_seconds();
+};
+
+double seconds_since(const Stopwatch& sw, std::vector<double>& cpu)
+{
+  cpu.push_back(thread_cpu_seconds() - sw.c0);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - sw.w0).count();
 }
 
 double median(std::vector<double> v)
@@ -202,8 +219,8 @@ int main(int argc, char** argv)
     for(const char* name : {"bunny.off", "fertility_52k.off", "elephant.off"})
       files.push_back(std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/" + name);
 
-  std::printf("| mesh | faces | edge pairs | vertex-only pairs | energy | solver | time (s) | energy value | moves | note |\n");
-  std::printf("|---|---:|---:|---:|---|---|---:|---:|---:|---|\n");
+  std::printf("| mesh | faces | edge pairs | vertex-only pairs | energy | solver | wall (s) | CPU (s) | energy value | moves | note |\n");
+  std::printf("|---|---:|---:|---:|---|---|---:|---:|---:|---:|---|\n");
   for(const std::string& file : files)
   {
     Dual_mesh dm;
@@ -235,30 +252,30 @@ int main(int argc, char** argv)
       for(std::size_t f = 0; f < n; ++f)
         cost[l][f] = potts.unary(f, l);
 
-    std::vector<double> t_ours, t_cgal, t_build;
+    std::vector<double> t_ours, t_cgal, t_build, c_ours, c_cgal, c_build;
     double e_ours = 0., e_cgal = 0.;
     std::size_t moves_ours = 0;
     for(int r = 0; r < reps; ++r)
     {
-      auto t0 = std::chrono::steady_clock::now();
+      Stopwatch t0;
       Alpha_expansion ae(potts);
-      t_build.push_back(seconds_since(t0));
+      t_build.push_back(seconds_since(t0, c_build));
       std::vector<std::size_t> labels(n, 0);
-      t0 = std::chrono::steady_clock::now();
+      t0 = Stopwatch();
       Alpha_expansion_result res = ae.solve(labels);
-      t_ours.push_back(seconds_since(t0));
+      t_ours.push_back(seconds_since(t0, c_ours));
       e_ours = potts.energy(labels);
       moves_ours = res.moves;
       std::vector<std::size_t> cl(n, 0);
-      t0 = std::chrono::steady_clock::now();
+      t0 = Stopwatch();
       CGAL::alpha_expansion_graphcut(edges, w, cost, cl, CGAL::Alpha_expansion_boost_adjacency_list_tag());
-      t_cgal.push_back(seconds_since(t0));
+      t_cgal.push_back(seconds_since(t0, c_cgal));
       e_cgal = potts.energy(cl);
     }
-    std::printf("%s| Potts | Polycube Alpha_expansion | %.4f | %.6f | %zu | solver construction %.4f s |\n", head,
-                median(t_ours), e_ours, moves_ours, median(t_build));
-    std::printf("%s| Potts | CGAL alpha_expansion_graphcut (adjacency list) | %.4f | %.6f | - | speed-up %.1fx, energy ours-CGAL %.2e |\n",
-                head, median(t_cgal), e_cgal, median(t_cgal) / median(t_ours), e_ours - e_cgal);
+    std::printf("%s| Potts | Polycube Alpha_expansion | %.4f | %.4f | %.6f | %zu | solver construction %.4f s |\n", head,
+                median(t_ours), median(c_ours), e_ours, moves_ours, median(t_build));
+    std::printf("%s| Potts | CGAL alpha_expansion_graphcut (adjacency list) | %.4f | %.4f | %.6f | - | speed-up %.1fx (CPU), energy ours-CGAL %.2e |\n",
+                head, median(t_cgal), median(c_cgal), e_cgal, median(c_cgal) / median(c_ours), e_ours - e_cgal);
 
     // ---------------- PolyCut-style: opposite labels forbidden on edge- and vertex-adjacent pairs
     Multilabel_energy pc(n, 6);
@@ -274,19 +291,19 @@ int main(int argc, char** argv)
       pc.add_pair(pq[0], pq[1], 0., tv);
 
     Alpha_expansion ae(pc);
-    std::vector<double> t_full, t_warm, t_win;
+    std::vector<double> t_full, t_warm, t_win, c_full, c_warm, c_win;
     std::vector<std::size_t> labels;
     Alpha_expansion_result res;
     for(int r = 0; r < reps; ++r)
     {
       labels.assign(n, 0);
-      auto t0 = std::chrono::steady_clock::now();
+      Stopwatch t0;
       res = ae.solve(labels);
-      t_full.push_back(seconds_since(t0));
+      t_full.push_back(seconds_since(t0, c_full));
     }
     const bool feasible = std::isfinite(pc.energy(labels));
-    std::printf("%s| PolyCut | Polycube Alpha_expansion, constant start | %.4f | %.6f | %zu | %s, %s |\n", head,
-                median(t_full), res.energy, res.moves, feasible ? "feasible" : "INFEASIBLE", res.message.c_str());
+    std::printf("%s| PolyCut | Polycube Alpha_expansion, constant start | %.4f | %.4f | %.6f | %zu | %s, %s |\n", head,
+                median(t_full), median(c_full), res.energy, res.moves, feasible ? "feasible" : "INFEASIBLE", res.message.c_str());
 
     // local cost change on 5% of the faces: perturb the fidelity of a window, then re-solve
     const std::vector<std::size_t> converged = labels;
@@ -309,19 +326,19 @@ int main(int argc, char** argv)
     for(int r = 0; r < reps; ++r)
     {
       lw = converged;
-      auto t0 = std::chrono::steady_clock::now();
+      Stopwatch t0;
       rw = ae.solve(lw, win);
-      t_win.push_back(seconds_since(t0));
+      t_win.push_back(seconds_since(t0, c_win));
       lf = converged;
-      t0 = std::chrono::steady_clock::now();
+      t0 = Stopwatch();
       rf = ae.solve(lf);
-      t_warm.push_back(seconds_since(t0));
+      t_warm.push_back(seconds_since(t0, c_warm));
     }
-    std::printf("%s| PolyCut, 5%% window changed | full re-solve from previous labels | %.4f | %.6f | %zu | |\n", head,
-                median(t_warm), pc.energy(lf), rf.moves);
-    std::printf("%s| PolyCut, 5%% window changed | active-window re-solve (%zu nodes) | %.5f | %.6f | %zu | %.0fx faster than the full solve from a constant start, %.0fx than the full warm re-solve; %s |\n",
-                head, win.size(), median(t_win), pc.energy(lw), rw.moves, median(t_full) / median(t_win),
-                median(t_warm) / median(t_win), std::isfinite(pc.energy(lw)) ? "feasible" : "INFEASIBLE");
+    std::printf("%s| PolyCut, 5%% window changed | full re-solve from previous labels | %.4f | %.4f | %.6f | %zu | |\n", head,
+                median(t_warm), median(c_warm), pc.energy(lf), rf.moves);
+    std::printf("%s| PolyCut, 5%% window changed | active-window re-solve (%zu nodes) | %.5f | %.5f | %.6f | %zu | %.0fx faster (CPU) than the full solve from a constant start, %.0fx than the full warm re-solve; %s |\n",
+                head, win.size(), median(t_win), median(c_win), pc.energy(lw), rw.moves, median(c_full) / median(c_win),
+                median(c_warm) / median(c_win), std::isfinite(pc.energy(lw)) ? "feasible" : "INFEASIBLE");
     std::fflush(stdout);
   }
   return EXIT_SUCCESS;

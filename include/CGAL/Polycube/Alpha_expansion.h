@@ -114,23 +114,33 @@ struct Alpha_expansion_move_info
 
 /*!
  * \ingroup PkgPolycubeRef
- * minimizes a `Multilabel_energy` by alpha-expansion (Boykov, Veksler and Zabih 2001), each move being a binary
- * graph cut built as in Kolmogorov and Zabih (2004) and solved by `boost::boykov_kolmogorov_max_flow()`.
+ * The class `Alpha_expansion` minimizes a `Multilabel_energy` by alpha-expansion (Boykov, Veksler and Zabih
+ * 2001), each move being a binary graph cut built as in Kolmogorov and Zabih (2004) and solved by
+ * `boost::boykov_kolmogorov_max_flow()`.
  *
- * Inside the flow graph, every `+infinity` cost (unary or pairwise) is replaced by the finite hard cost
- * `H = 2 S + 1`, where `S` is the sum, over the terms of the solved problem, of their largest finite absolute value
- * (for a pair: weight times the largest finite absolute entry of its table). `H` is not multiplied by the pair
- * weight. Any labeling using a forbidden term then costs more than the current feasible one, so the
- * result is feasible whenever the start is. A move whose pairwise term `B + C - A - D` is negative (below
- * `-1e-10` times the largest of `|A|, |B|, |C|, |D|`) is not submodular: the solve stops and reports it
- * (a metric table, such as Potts with forbidden pairs, from a feasible start, never triggers it).
+ * <b>Hard constraints.</b> Inside the flow graph, every `+infinity` cost (unary or pairwise) is replaced by the
+ * finite hard cost `H = 2 S + 1`, where `S` is the sum, over the terms of the solved problem, of their largest
+ * finite absolute value (for a pair: weight times the largest finite absolute entry of its table). `H` is not
+ * multiplied by the pair weight. Any labeling using a forbidden term then costs more than the current feasible
+ * one, so the result is feasible whenever the start is. A move whose pairwise term `B + C - A - D` is negative
+ * (below `-1e-10` times the largest of `|A|, |B|, |C|, |D|`) is not submodular: the solve stops and reports it.
+ * A metric table (for instance Potts with forbidden opposite labels) never triggers it from a feasible start.
  *
- * The flow graph is a static compressed-sparse-row graph whose topology (the variable nodes, their terminal
- * edges and one edge pair per pairwise term) is built once per set of active nodes; each move only rewrites its
- * capacities. The topology of the full problem is built by the constructor and reused by every full solve. The solver
- * is deterministic: labels are expanded in the order `0, ..., L-1`, cycle after cycle.
+ * <b>Construction of a move.</b> The pairwise part `B + C - A - D` is split over the two directed edges of a
+ * pair so that `H` never enters the constant or the terminal edges through a cancellation. Pairs whose two
+ * mixed assignments are both forbidden tie their nodes; such nodes are contracted into one. Capacities are
+ * rounded to multiples of a power of two `q` close to `H * 2^-45`, which makes every operation of the max flow exact;
+ * `constant + flow` then differs from the direct evaluation of the move by at most `q / 2` per capacity
+ * (about `1e-14 H` in total on meshes with 10^5 faces).
  *
- * The unary costs and the pair weights of the energy may change between solves; its pairs may not.
+ * <b>Reuse.</b> The flow graph is a static compressed-sparse-row graph whose topology (the variable nodes, their
+ * terminal edges, one edge pair per pairwise term) is built once per set of active nodes: by the constructor
+ * for the full problem, by each call for a subset. Each move rewrites its capacities; moves that contract
+ * nodes, or in which a third of the pair edges have no capacity, rebuild a smaller graph in buffers that are
+ * kept between moves and solves (the max flow itself allocates a few arrays of the graph's size per call, inside Boost).
+ *
+ * The solver is deterministic: labels are expanded in the order `0, ..., L-1`, cycle after cycle, with no
+ * threads. The unary costs and the pair weights of the energy may change between solves; its pairs may not.
  */
 class Alpha_expansion
 {

@@ -231,7 +231,27 @@ struct Expected
   std::size_t charts, corners, boundaries;
 };
 
-void check_clean_polycube(const Mesh& m, const Expected& e, std::size_t max_loops_per_chart = 1)
+// Left/right convention: with d = dir(left) x dir(right) and the left chart on the left of the
+// boundary halfedges, boundaries along convex polycube edges are all positive, along concave edges
+// all negative.
+void check_signs(const Seg& seg, const PC::Monotonicity_analysis& tp, std::size_t expected_concave)
+{
+  std::size_t concave = 0;
+  for(std::size_t b = 0; b < seg.number_of_boundaries(); ++b)
+  {
+    const std::size_t n = seg.boundary_halfedges(b).size();
+    int sum = 0;
+    for(std::size_t i = 0; i < n; ++i)
+      sum += tp.edge_signs[tp.boundaries[b].first_edge + i];
+    EXPECT_EQ(std::size_t(std::abs(sum)), n) << "boundary " << b << " mixes signs";
+    if(sum < 0)
+      ++concave;
+  }
+  EXPECT_EQ(concave, expected_concave);
+}
+
+void check_clean_polycube(const Mesh& m, const Expected& e, std::size_t max_loops_per_chart = 1,
+                          std::size_t concave_edges = 0)
 {
   const std::vector<std::size_t> labels = normal_labeling(m);
   Seg seg(m, labels);
@@ -264,6 +284,7 @@ void check_clean_polycube(const Mesh& m, const Expected& e, std::size_t max_loop
     EXPECT_TRUE(b.has_axis);
     EXPECT_EQ(b.number_of_segments, 1u);
   }
+  check_signs(seg, tp, concave_edges);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -377,12 +398,12 @@ TEST(Segmentation, Sphere)
 
 TEST(Segmentation, LShape)
 {
-  check_clean_polycube(make_l_shape(4), {8, 12, 18});
+  check_clean_polycube(make_l_shape(4), {8, 12, 18}, 1, 1);
 }
 
 TEST(Segmentation, Stepped)
 {
-  check_clean_polycube(make_stepped(3, 3), {10, 16, 24});
+  check_clean_polycube(make_stepped(3, 3), {10, 16, 24}, 1, 2);
 }
 
 TEST(Segmentation, BoxWithSquareHole)
@@ -390,7 +411,7 @@ TEST(Segmentation, BoxWithSquareHole)
   const Mesh m = make_box_with_hole(3);
   long chi = long(m.number_of_vertices()) - long(m.number_of_edges()) + long(m.number_of_faces());
   ASSERT_EQ(chi, 0); // genus 1
-  check_clean_polycube(m, {10, 16, 24}, 2);
+  check_clean_polycube(m, {10, 16, 24}, 2, 4);
   Seg seg(m, normal_labeling(m));
   std::size_t annuli = 0;
   for(std::size_t c = 0; c < seg.number_of_charts(); ++c)

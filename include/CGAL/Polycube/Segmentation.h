@@ -116,7 +116,7 @@ inline std::ostream& operator<<(std::ostream& os, const Segmentation_validity& v
  * `halfedge(h)` gives the corresponding mesh halfedge.
  *
  * <b>Definitions.</b> A chart is a maximal set of faces with the same label connected through
- * edges. Around a vertex, a sector is a maximal run of consecutive faces (in the one-ring) of the
+ * edges; charts are numbered in increasing order of their smallest face index. Around a vertex, a sector is a maximal run of consecutive faces (in the one-ring) of the
  * same chart; the valence of a vertex is its number of sectors (1 inside a chart, 2 on a
  * boundary). A corner is a vertex of valence 3 or more; a vertex where the same chart appears twice
  * around counts both sectors. A boundary is a maximal chain of mesh edges separating the same two
@@ -151,7 +151,8 @@ public:
   /// @{
 
   /*!
-   * caches the connectivity and geometry of `tm`; the analysis is empty until `update()` is called.
+   * caches the connectivity and geometry of `tm`; only the mesh accessors may be used until the
+   * first call to `update()`.
    * \param tm the mesh; it must outlive this object and its connectivity must not change.
    * \param vpm the vertex point map of `tm`.
    */

@@ -271,12 +271,13 @@ inline std::vector<Order_pair> order_pairs(int a, const Chart_decomposition& cd,
  *   \cgalParamNBegin{number_of_deformation_iterations}
  *     \cgalParamDescription{rotation + Eq. 4 passes without planarity terms, before the soft planarity passes}
  *     \cgalParamType{unsigned int}
- *     \cgalParamDefault{`3`}
+ *     \cgalParamDefault{`0`}
  *   \cgalParamNEnd
  *   \cgalParamNBegin{number_of_planarity_iterations}
- *     \cgalParamDescription{rotation + Eq. 4 passes with soft planarity terms, before the hard solve}
+ *     \cgalParamDescription{maximal number of rotation + Eq. 4 passes with soft planarity terms, before the hard solve;
+ *                           after the first three, the passes stop when the misalignment improves by less than 1%}
  *     \cgalParamType{unsigned int}
- *     \cgalParamDefault{`3`}
+ *     \cgalParamDefault{`5`}
  *   \cgalParamNEnd
  *   \cgalParamNBegin{soft_planarity_weight}
  *     \cgalParamDescription{weight of the soft planarity terms, relative to the unit weight of the Eq. 4 edge terms}
@@ -322,8 +323,8 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   using parameters::get_parameter;
   typedef std::chrono::steady_clock Clock;
   const std::string switches = choose_parameter(get_parameter(np, internal_np::tetgen_switches), std::string("q2.0"));
-  const unsigned int n_def = choose_parameter(get_parameter(np, internal_np::number_of_deformation_iterations), 3u);
-  const unsigned int n_soft = choose_parameter(get_parameter(np, internal_np::number_of_planarity_iterations), 3u);
+  const unsigned int n_def = choose_parameter(get_parameter(np, internal_np::number_of_deformation_iterations), 0u);
+  const unsigned int n_soft = choose_parameter(get_parameter(np, internal_np::number_of_planarity_iterations), 5u);
   const double w_soft = choose_parameter(get_parameter(np, internal_np::soft_planarity_weight), 1.0);
   const unsigned int n_untangle = choose_parameter(get_parameter(np, internal_np::number_of_untangling_iterations), 100u);
   const bool verbose = choose_parameter(get_parameter(np, ::CGAL::internal_np::verbose), false);
@@ -358,19 +359,24 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   double mis = def.misalignment(u);
   for(unsigned int k = 0; k < n_def + n_soft; ++k)
   {
+    def.set_rest_points(u);
     def.update_rotations(u);
     u = def.solve(k < n_def ? 0. : w_soft);
     const double m = def.misalignment(u);
     if(verbose)
       std::cerr << "polycube: pass " << k + 1 << (k < n_def ? " (Eq. 4)" : " (soft planarity)")
-                << ", misalignment " << m << std::endl;
+                << ", misalignment " << m << ", " << std::chrono::duration<double>(Clock::now() - t1).count() << " s"
+                << std::endl;
     if(k >= n_def)
       ++res.iterations;
+    const bool stalled = k >= n_def && k > n_def + 1 && m > 0.99 * mis;
     mis = m;
+    if(stalled)
+      break;
   }
-  (void)mis;
 
   // hard planarity by variable elimination, chart order kept
+  def.set_rest_points(u);
   def.update_rotations(u);
   std::vector<internal::Vec3> h = u;
   for(int a = 0; a < 3; ++a)
@@ -421,6 +427,9 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   if(res.order_violations > 0)
     warn(std::to_string(res.order_violations) + " pairs of charts could not keep their order along their axis");
 
+  if(verbose)
+    std::cerr << "polycube: hard planarity done, " << std::chrono::duration<double>(Clock::now() - t1).count() << " s"
+              << std::endl;
   // inverted elements: count, untangle, count again
   res.flipped_tetrahedra_before_untangling = internal::count_inverted_tetrahedra(res.tets, h);
   res.flipped_triangles_before_untangling = internal::count_flipped_triangles(tris, labels, h);
@@ -435,7 +444,8 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   res.flipped_tetrahedra = internal::count_inverted_tetrahedra(res.tets, h);
   res.flipped_triangles = internal::count_flipped_triangles(tris, labels, h);
   if(verbose)
-    std::cerr << "polycube: inverted tetrahedra " << res.flipped_tetrahedra_before_untangling << " -> "
+    std::cerr << "polycube: " << std::chrono::duration<double>(Clock::now() - t1).count() << " s, inverted tetrahedra "
+              << res.flipped_tetrahedra_before_untangling << " -> "
               << res.flipped_tetrahedra << ", inverted triangles " << res.flipped_triangles_before_untangling
               << " -> " << res.flipped_triangles << std::endl;
   if(res.flipped_tetrahedra > 0)

@@ -30,6 +30,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <unordered_set>
 #include <utility>
 #include <vector>
@@ -103,11 +104,14 @@ inline void check_labels(const std::vector<Tri>& triangles, const std::vector<st
  * It stores one rotation per vertex and solves, for new positions `u`, the least squares
  * \f$ \sum_{(i,j)} \| (u_j - u_i) - \frac{R_i + R_j}{2} (v_j - v_i) \|^2 \f$ over all edges of the
  * tetrahedral mesh, `v` being the rest positions, optionally with the soft planarity terms of §4
- * (`w` times the squared difference, along the label axis, of the two ends of every edge of a
- * labeled surface triangle) or with hard planarity by variable elimination. The sparse Cholesky
- * (`Eigen::SimplicialLDLT`) factorizations depend only on the mesh, the labels and the weight, so
- * each is computed once and reused for the three coordinates (when they share it) and for every
- * iteration. Translation is fixed by a unit-weight anchor of vertex 0 at its rest position.
+ * or with hard planarity by variable elimination. Soft planarity adds, for every surface edge and
+ * every coordinate, `w` times a squared difference: along the axis of a label of an incident
+ * triangle, the difference of the two end coordinates (planarity); along the other axes, the
+ * Eq. 4 residual of that edge (so the surface edges weigh `1 + w` there). This keeps one matrix
+ * for the three coordinates. The sparse Cholesky (`Eigen::SimplicialLDLT`) factorizations depend
+ * only on the mesh and the weight, so each is computed once and reused for the three coordinates
+ * and for every iteration; hard planarity needs one reduced factorization per axis.
+ * Translation is fixed by a unit-weight anchor of vertex 0 at its rest position.
  */
 class Polycube_deformation
 {
@@ -138,15 +142,17 @@ public:
         if(v >= ns_)
           throw Deformation_error("a surface triangle refers to a non-surface point of the tetrahedral mesh");
     edges_ = internal::tetrahedral_mesh_edges(tets);
-    for(int a = 0; a < 3; ++a)
-    {
-      std::unordered_set<std::uint64_t> keys;
-      for(std::size_t f = 0; f < triangles_.size(); ++f)
-        if(int(label_axis(labels_[f])) == a)
-          for(int k = 0; k < 3; ++k)
-            if(keys.insert(internal::edge_key(triangles_[f][k], triangles_[f][(k + 1) % 3])).second)
-              axis_edges_[a].emplace_back(triangles_[f][k], triangles_[f][(k + 1) % 3]);
-    }
+    // surface edges, with the axes of their incident labeled triangles
+    std::unordered_map<std::uint64_t, std::size_t> index;
+    for(std::size_t f = 0; f < triangles_.size(); ++f)
+      for(int k = 0; k < 3; ++k)
+      {
+        const std::size_t i = triangles_[f][k], j = triangles_[f][(k + 1) % 3];
+        auto ins = index.emplace(internal::edge_key(i, j), surface_edges_.size());
+        if(ins.second)
+          surface_edges_.push_back(Surface_edge{i, j, 0u});
+        surface_edges_[ins.first->second].planar_axes |= 1u << label_axis(labels_[f]);
+      }
     reset_rotations();
   }
 
@@ -169,8 +175,20 @@ public:
   }
 
   /*!
-   * composes the rotation of every surface vertex with the minimal rotation taking its normal on
-   * the current positions `u` (angle-weighted mean of the incident triangle normals) to its target
+   * replaces the rest positions by `u` (one per point): each pass of §3.2.2 deforms the result of
+   * the previous one, as in Gregson et al. 2011. The factorizations do not depend on the rest
+   * positions and are kept.
+   */
+  void set_rest_points(const std::vector<Vector>& u)
+  {
+    if(u.size() != rest_.size())
+      throw Deformation_error("set_rest_points: one position per point expected");
+    rest_ = u;
+  }
+
+  /*!
+   * sets the rotation of every surface vertex to the minimal rotation taking its normal on
+   * the positions `u` (angle-weighted mean of the incident triangle normals) to its target
    * (the label direction inside a chart, the normalized angle-weighted mean of the incident label
    * directions on chart boundaries), then propagates the rotations to the interior points by
    * harmonic diffusion of the quaternions (uniform weights, surface rotations fixed), renormalized.
@@ -209,8 +227,7 @@ public:
         n[v][c] /= ln;
         d[v][c] /= ld;
       }
-      rotations_[v] = internal::quat_normalized(
-        internal::quat_mul(internal::quat_from_two_unit_vectors(n[v], d[v]), rotations_[v]));
+      rotations_[v] = internal::quat_from_two_unit_vectors(n[v], d[v]);
     }
     diffuse_rotations();
   }
@@ -237,36 +254,25 @@ public:
 
   /*!
    * returns the positions minimizing Eq. 4 with the current rotations, plus `soft_weight` times
-   * the soft planarity terms when `soft_weight > 0`. The factorization for a given weight is kept:
-   * one shared by the three coordinates without planarity terms, one per axis with them.
+   * the soft planarity terms when `soft_weight > 0`. The factorization for a given weight is kept
+   * and shared by the three coordinates.
    */
   std::vector<Vector> solve(double soft_weight = 0.)
   {
-    const Eigen::MatrixXd b = right_hand_side();
     std::vector<Vector> u(rest_.size());
-    if(!(soft_weight > 0.))
-    {
-      if(!plain_)
-        plain_ = factorize(build_matrix(-1, 0.), "Eq. 4");
-      const Eigen::MatrixXd x = plain_->solve(b);
-      check_solution(x, "Eq. 4");
-      for(std::size_t i = 0; i < u.size(); ++i)
-        u[i] = {{x(i, 0), x(i, 1), x(i, 2)}};
-      return u;
-    }
-    if(soft_weight != soft_weight_)
-      for(auto& s : soft_)
-        s.reset();
-    soft_weight_ = soft_weight;
-    for(int a = 0; a < 3; ++a)
-    {
-      if(!soft_[a])
-        soft_[a] = factorize(build_matrix(a, soft_weight), "Eq. 4 with soft planarity");
-      const Eigen::VectorXd x = soft_[a]->solve(b.col(a));
-      check_solution(x, "Eq. 4 with soft planarity");
-      for(std::size_t i = 0; i < u.size(); ++i)
-        u[i][a] = x(i);
-    }
+    const bool soft = soft_weight > 0.;
+    const Eigen::MatrixXd b = right_hand_side(soft ? soft_weight : 0.);
+    std::unique_ptr<Solver>& solver = soft ? soft_ : plain_;
+    if(soft && soft_weight != soft_weight_)
+      soft_.reset();
+    if(soft)
+      soft_weight_ = soft_weight;
+    if(!solver)
+      solver = factorize(build_matrix(soft ? soft_weight : 0.), soft ? "Eq. 4 with soft planarity" : "Eq. 4");
+    const Eigen::MatrixXd x = solver->solve(b);
+    check_solution(x, "Eq. 4");
+    for(std::size_t i = 0; i < u.size(); ++i)
+      u[i] = {{x(Eigen::Index(i), 0), x(Eigen::Index(i), 1), x(Eigen::Index(i), 2)}};
     return u;
   }
 
@@ -334,12 +340,12 @@ private:
       throw Deformation_error(std::string("the solution of ") + what + " is not finite (singular system)");
   }
 
-  // graph Laplacian of the tetrahedral edges (+ soft planarity terms of axis a), anchor at vertex 0
-  Eigen::SparseMatrix<double> build_matrix(int a, double w) const
+  // graph Laplacian of the tetrahedral edges (+ w times that of the surface edges), anchor at vertex 0
+  Eigen::SparseMatrix<double> build_matrix(double w) const
   {
     const Eigen::Index n = Eigen::Index(rest_.size());
     std::vector<Eigen::Triplet<double> > trip;
-    trip.reserve(4 * edges_.size() + 1 + (a >= 0 ? 4 * axis_edges_[a].size() : 0));
+    trip.reserve(4 * edges_.size() + 1 + (w > 0. ? 4 * surface_edges_.size() : 0));
     auto add_edge = [&trip](std::size_t i, std::size_t j, double we) {
       trip.emplace_back(i, i, we);
       trip.emplace_back(j, j, we);
@@ -348,35 +354,41 @@ private:
     };
     for(const auto& e : edges_)
       add_edge(e.first, e.second, 1.);
-    if(a >= 0)
-      for(const auto& e : axis_edges_[a])
-        add_edge(e.first, e.second, w);
+    if(w > 0.)
+      for(const Surface_edge& e : surface_edges_)
+        add_edge(e.i, e.j, w);
     trip.emplace_back(0, 0, 1.);
     Eigen::SparseMatrix<double> A(n, n);
     A.setFromTriplets(trip.begin(), trip.end());
     return A;
   }
 
-  // b_i = sum_j (R_i + R_j)/2 (v_i - v_j), plus the anchor of vertex 0
-  Eigen::MatrixXd right_hand_side() const
+  // b_i = sum_j (R_i + R_j)/2 (v_i - v_j), plus the soft planarity targets (weight w) and the
+  // anchor of vertex 0
+  Eigen::MatrixXd right_hand_side(double w = 0.) const
   {
     std::vector<std::array<double, 9> > R(rotations_.size());
     for(std::size_t i = 0; i < R.size(); ++i)
       R[i] = internal::quat_to_matrix(rotations_[i]);
     Eigen::MatrixXd b = Eigen::MatrixXd::Zero(Eigen::Index(rest_.size()), 3);
-    for(const auto& e : edges_)
-    {
-      const std::size_t i = e.first, j = e.second;
+    auto add = [&](std::size_t i, std::size_t j, double we, unsigned int planar) {
       const Vector d = internal::sub3(rest_[j], rest_[i]);
       for(int r = 0; r < 3; ++r)
       {
+        if(planar & (1u << r))
+          continue; // target difference 0
         double s = 0.;
         for(int c = 0; c < 3; ++c)
           s += 0.5 * (R[i][3 * r + c] + R[j][3 * r + c]) * d[c];
-        b(Eigen::Index(i), r) -= s;
-        b(Eigen::Index(j), r) += s;
+        b(Eigen::Index(i), r) -= we * s;
+        b(Eigen::Index(j), r) += we * s;
       }
-    }
+    };
+    for(const auto& e : edges_)
+      add(e.first, e.second, 1., 0u);
+    if(w > 0.)
+      for(const Surface_edge& e : surface_edges_)
+        add(e.i, e.j, w, e.planar_axes);
     for(int c = 0; c < 3; ++c)
       b(0, c) += rest_[0][c];
     return b;
@@ -430,10 +442,14 @@ private:
   std::vector<std::size_t> labels_;
   std::size_t ns_;
   std::vector<std::pair<std::size_t, std::size_t> > edges_;
-  std::array<std::vector<std::pair<std::size_t, std::size_t> >, 3> axis_edges_;
+  struct Surface_edge
+  {
+    std::size_t i, j;
+    unsigned int planar_axes; // bit a: a triangle of this edge is labeled along axis a
+  };
+  std::vector<Surface_edge> surface_edges_;
   std::vector<Quaternion> rotations_;
-  std::unique_ptr<Solver> plain_, diffusion_;
-  std::array<std::unique_ptr<Solver>, 3> soft_;
+  std::unique_ptr<Solver> plain_, diffusion_, soft_;
   double soft_weight_ = -1.;
 };
 
@@ -521,6 +537,7 @@ Polycube_deformation_result compute_polycube_deformation(const TriangleMesh& tm,
   res.initial_misalignment = res.misalignment = def.misalignment(res.points);
   for(unsigned int k = 0; k < iterations; ++k)
   {
+    def.set_rest_points(res.points);
     def.update_rotations(res.points);
     std::vector<internal::Vec3> u = def.solve(0.);
     const double m = def.misalignment(u);

@@ -60,11 +60,18 @@ inline std::size_t untangle(const Tetrahedral_mesh& tm, const std::vector<Tri>& 
     const Tet& T = tm.tetrahedra[t];
     return signed_volume6(p[T[0]], p[T[1]], p[T[2]], p[T[3]]);
   };
-  // quality of v: smallest incident volume, and number of incident inverted surface triangles
-  auto quality = [&](std::size_t v, double& minvol, std::size_t& badtris) {
+  // quality of v: number of incident inverted surface triangles, of incident inverted tetrahedra,
+  // smallest incident volume (compared in this order)
+  auto quality = [&](std::size_t v, double& minvol, std::size_t& badtris, std::size_t& badtets) {
     minvol = std::numeric_limits<double>::infinity();
+    badtets = 0;
     for(std::size_t t : vt[v])
-      minvol = std::min(minvol, volume(t));
+    {
+      const double vol = volume(t);
+      minvol = std::min(minvol, vol);
+      if(!(vol > 0.))
+        ++badtets;
+    }
     badtris = 0;
     for(std::size_t f : vf[v])
       if(!(signed_label_area2(tris[f], labels[f], p) > 0.))
@@ -112,8 +119,8 @@ inline std::size_t untangle(const Tetrahedral_mesh& tm, const std::vector<Tri>& 
       if(fixed[v][0] && fixed[v][1] && fixed[v][2])
         continue;
       double q0;
-      std::size_t b0;
-      quality(v, q0, b0);
+      std::size_t b0, c0;
+      quality(v, q0, b0, c0);
       const Vec3 p0 = p[v];
       // candidate directions: to the centroid of the neighbours, and along the volume gradient of the worst tetrahedron
       Vec3 c{{0., 0., 0.}};
@@ -170,9 +177,9 @@ inline std::size_t untangle(const Tetrahedral_mesh& tm, const std::vector<Tri>& 
           for(int k = 0; k < 3; ++k)
             p[v][k] = p0[k] + step * d[k];
           double q1;
-          std::size_t b1;
-          quality(v, q1, b1);
-          if(b1 <= b0 && (q1 > q0 || b1 < b0))
+          std::size_t b1, c1;
+          quality(v, q1, b1, c1);
+          if(b1 < b0 || (b1 == b0 && (c1 < c0 || (c1 == c0 && q1 > q0))))
             accepted = true;
           else
             p[v] = p0;

@@ -130,8 +130,9 @@ struct Alpha_expansion_move_info
  * pair so that `H` never enters the constant or the terminal edges through a cancellation. Pairs whose two
  * mixed assignments are both forbidden tie their nodes; such nodes are contracted into one. Capacities are
  * rounded to multiples of a power of two `q` close to `H * 2^-45`, which makes every operation of the max flow exact;
- * `constant + flow` then differs from the direct evaluation of the move by at most `q / 2` per capacity
- * (about `1e-14 H` in total on meshes with 10^5 faces).
+ * `constant + flow` then differs from the direct evaluation of the move by at most `q / 2` times the number
+ * of rounded capacities (in practice about `1e-12 H` or less). A greedy pre-push along the paths
+ * source -> node -> neighbour -> sink removes many small terminal excesses before BK runs.
  *
  * <b>Reuse.</b> The flow graph is a static compressed-sparse-row graph whose topology (the variable nodes, their
  * terminal edges, one edge pair per pairwise term) is built once per set of active nodes: by the constructor

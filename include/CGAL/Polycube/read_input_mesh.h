@@ -954,9 +954,9 @@ void make_input_mesh(std::vector<Point> points, std::vector<Polygon> polygons, T
   }
 
   // build the mesh
+  // (the soup is closed, edge- and vertex-manifold and consistently oriented here, which is what
+  // PMP::is_polygon_soup_a_polygon_mesh() would check, more slowly)
   CGAL::clear(tm);
-  if(!PMP::is_polygon_soup_a_polygon_mesh(tris))
-    input_fail(Input_error::NON_MANIFOLD_VERTEX, "non-manifold surface: the repaired faces do not form a manifold mesh");
   {
     typedef typename boost::property_traits<
       typename boost::property_map<TriangleMesh, CGAL::vertex_point_t>::type>::value_type Mesh_point;
@@ -965,6 +965,9 @@ void make_input_mesh(std::vector<Point> points, std::vector<Polygon> polygons, T
     for(const Input_point& p : pts) mpts.push_back(Mesh_point(p.x(), p.y(), p.z()));
     PMP::polygon_soup_to_polygon_mesh(mpts, tris, tm);
   }
+  if(std::size_t(std::distance(faces(tm).begin(), faces(tm).end())) != tris.size())
+    input_fail(Input_error::OTHER, "cannot build the mesh: " + std::to_string(tris.size()) + " triangles given, "
+                                   + std::to_string(std::distance(faces(tm).begin(), faces(tm).end())) + " built");
   internal::collect_garbage_if_any(tm, 0);
   check_input_mesh(tm, report);
 }

@@ -12,6 +12,7 @@
 #include <CGAL/Polycube/turning_points.h>
 
 #include <CGAL/Real_timer.h>
+#include <CGAL/Timer.h>
 
 #include <gtest/gtest.h>
 
@@ -794,12 +795,15 @@ TEST(Segmentation, BunnyNormalLabeling)
   }
 
   CGAL::Real_timer timer;
+  CGAL::Timer cpu; // process CPU time: the machine is shared, wall time varies with the load
   const int runs = 50;
   timer.start();
+  cpu.start();
   for(int r = 0; r < runs; ++r)
     seg.update(labels);
   timer.stop();
-  const double update_ms = 1000. * timer.time() / runs;
+  cpu.stop();
+  const double update_ms = 1000. * timer.time() / runs, update_cpu_ms = 1000. * cpu.time() / runs;
   timer.reset();
   timer.start();
   PC::Monotonicity_analysis tp2;
@@ -809,7 +813,7 @@ TEST(Segmentation, BunnyNormalLabeling)
   std::cout << "[ bunny    ] " << m.number_of_faces() << " faces, " << seg.number_of_charts() << " charts, "
             << seg.number_of_corners() << " corners, " << seg.number_of_boundaries() << " boundaries, "
             << tp.number_of_turning_points() << " turning points; " << seg.validity() << "\n"
-            << "[ timing   ] update(): " << update_ms << " ms, compute_turning_points(): "
+            << "[ timing   ] update(): " << update_ms << " ms wall, " << update_cpu_ms << " ms CPU; compute_turning_points(): "
             << 1000. * timer.time() / runs << " ms" << std::endl;
 }
 
@@ -855,18 +859,24 @@ TEST(Segmentation, UpdateTiming50k)
   for(std::size_t f = 0; f < noisy.size(); f += 7)
     noisy[f] = (noisy[f] + 2) % 6;
   CGAL::Real_timer timer;
+  CGAL::Timer cpu;
   const int runs = 50;
-  double t[2];
+  double t[2], c[2];
   for(int k = 0; k < 2; ++k)
   {
     timer.reset();
+    cpu.reset();
     timer.start();
+    cpu.start();
     for(int r = 0; r < runs; ++r)
       seg.update(k == 0 ? labels : noisy);
     timer.stop();
+    cpu.stop();
     t[k] = 1000. * timer.time() / runs;
+    c[k] = 1000. * cpu.time() / runs;
   }
   check_invariants(m, seg);
-  std::cout << "[ timing   ] " << m.number_of_faces() << " faces: update() " << t[0] << " ms (6 charts), " << t[1]
-            << " ms (noisy, " << seg.number_of_charts() << " charts)" << std::endl;
+  std::cout << "[ timing   ] " << m.number_of_faces() << " faces: update() " << t[0] << " ms wall / " << c[0]
+            << " ms CPU (6 charts), " << t[1] << " ms wall / " << c[1] << " ms CPU (noisy, " << seg.number_of_charts()
+            << " charts)" << std::endl;
 }

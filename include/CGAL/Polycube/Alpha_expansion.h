@@ -232,11 +232,7 @@ private:
     CGAL_precondition(labels.size() == n_);
     CGAL_precondition_msg(energy_.number_of_pairs() == np_ && energy_.number_of_nodes() == n_,
                           "the pairs of the energy changed after the solver was created");
-#ifndef CGAL_NO_PRECONDITIONS
-    for(std::size_t p = 0; p < n_; ++p)
-      CGAL_precondition(labels[p] < l_);
-#endif
-    CGAL_USE(labels);
+    CGAL_USE(labels); // the labels are checked in run(), over the solved part only
   }
 
   // builds the local problem over `nodes` and its flow graph (buffers are reused)
@@ -278,6 +274,8 @@ private:
       }
     }
     // flow graph: locals 0..m-1, source m, sink m+1
+    CGAL_precondition_msg(4 * m + 2 * v.internal.size() < (std::size_t(1) << 32),
+                          "the flow graph must have fewer than 2^32 edges");
     const std::uint32_t s = static_cast<std::uint32_t>(m), t = s + 1;
     internal::Flow_graph& g = v.graph;
     g.reset(t + 1);
@@ -463,6 +461,12 @@ private:
   {
     Alpha_expansion_result result;
     const std::size_t m = v.nodes.size();
+#ifndef CGAL_NO_PRECONDITIONS
+    for(std::uint32_t p : v.nodes)
+      CGAL_precondition(labels[p] < l_);
+    for(const Boundary_pair& bp : v.boundary)
+      CGAL_precondition(labels[bp.fixed] < l_);
+#endif
     const double inf = std::numeric_limits<double>::infinity();
 
     // --- feasible start

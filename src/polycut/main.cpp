@@ -203,7 +203,7 @@ int main(int argc, char** argv)
   }
   catch(const PC::Input_error& e)
   {
-    std::cerr << "polycut: error: " << opt.input << ": " << e.what() << '\n';
+    std::cerr << "polycut: error: " << e.what() << '\n'; // the message names the file
   }
   catch(const std::bad_alloc&)
   {

@@ -73,6 +73,7 @@ struct Hill_climbing_shared
     const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                                   (hi[2] - lo[2]) * (hi[2] - lo[2]));
     radius = radius_fraction * diag;
+    window = 1.5 * radius;
     total_area = 0.;
     for(std::size_t f = 0; f < nf; ++f)
       total_area += E.area(f);
@@ -190,7 +191,8 @@ struct Hill_climbing_shared
   std::vector<std::size_t> newly_frozen;
   std::size_t number_of_frozen_faces = 0;
   std::size_t freeze_source = 0;
-  double radius = 0., total_area = 0., delta = 0.01;
+  double radius = 0., window = 0., total_area = 0., delta = 0.01;
+  std::size_t max_cycles = 4;
 };
 
 template <typename Seg>
@@ -304,13 +306,13 @@ struct Hill_climbing_branch
   void relabel(const Hill_climbing_shared& shared)
   {
     const std::size_t nf = labels.size();
-    const double w2 = 4. * shared.radius * shared.radius;
+    const double w2 = shared.window * shared.window;
     active.clear();
     for(std::size_t f = 0; f < nf; ++f)
     {
       if(shared.frozen[f])
         continue;
-      bool in = stalled;
+      bool in = false;
       for(std::size_t k = 0; !in && k < defects.size(); ++k)
         in = defects[k].kind == Hill_climbing_defect::SMALL_CHART ? dirty[f] != 0
                                                                    : shared.squared_distance(f, defects[k].position) <= w2;
@@ -322,6 +324,7 @@ struct Hill_climbing_branch
     {
       Alpha_expansion_options options;
       options.find_feasible_start = false;
+      options.max_cycles = shared.max_cycles;
       solver->solve(labels, active, options);
     }
     const bool changed = labels != previous_labels;

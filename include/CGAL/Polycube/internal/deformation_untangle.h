@@ -122,49 +122,91 @@ inline std::size_t untangle(const Tetrahedral_mesh& tm, const std::vector<Tri>& 
       std::size_t b0, c0;
       quality(v, q0, b0, c0);
       const Vec3 p0 = p[v];
-      // candidate directions: to the centroid of the neighbours, and along the volume gradient of the worst tetrahedron
+      std::vector<Vec3> dirs;
+      // 1. Gauss-Newton on the convex piecewise quadratic sum of max(0, eps - f)^2 over the incident
+      //    tetrahedron volumes and surface triangle areas f, all linear in p[v]
+      {
+        double lv = 0.;
+        for(std::size_t w : vn[v])
+          lv = std::max(lv, norm3(sub3(p[w], p0)));
+        double mv = 0., ma = 0.;
+        for(std::size_t t : vt[v])
+          mv += std::abs(volume(t)) / double(vt[v].size());
+        for(std::size_t f : vf[v])
+          ma += std::abs(signed_label_area2(tris[f], labels[f], p)) / double(vf[v].size());
+        const double eps_v = std::max(0.2 * mv, 1e-3 * mean_volume), eps_a = 0.2 * ma;
+        Vec3 x = p0;
+        for(int it = 0; it < 8 && lv > 0.; ++it)
+        {
+          double H[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, g[3] = {0, 0, 0};
+          bool active = false;
+          auto accumulate = [&](auto f, double eps) {
+            p[v] = x;
+            const double f0 = f();
+            if(f0 >= eps)
+              return;
+            active = true;
+            double gr[3];
+            for(int k = 0; k < 3; ++k)
+            {
+              p[v] = x;
+              p[v][k] += lv;
+              gr[k] = fixed[v][k] ? 0. : (f() - f0) / lv;
+            }
+            for(int r = 0; r < 3; ++r)
+            {
+              g[r] += gr[r] * (eps - f0);
+              for(int c = 0; c < 3; ++c)
+                H[r][c] += gr[r] * gr[c];
+            }
+          };
+          for(std::size_t t : vt[v])
+            accumulate([&]() { return volume(t); }, eps_v);
+          for(std::size_t f : vf[v])
+            accumulate([&]() { return signed_label_area2(tris[f], labels[f], p); }, eps_a);
+          p[v] = p0;
+          if(!active)
+            break;
+          const double tr = H[0][0] + H[1][1] + H[2][2];
+          if(!(tr > 0.))
+            break;
+          for(int k = 0; k < 3; ++k)
+            H[k][k] += 1e-9 * tr + (fixed[v][k] ? tr : 0.);
+          // solve the 3x3 system by Cramer's rule
+          const double det = H[0][0] * (H[1][1] * H[2][2] - H[1][2] * H[2][1]) -
+                             H[0][1] * (H[1][0] * H[2][2] - H[1][2] * H[2][0]) +
+                             H[0][2] * (H[1][0] * H[2][1] - H[1][1] * H[2][0]);
+          if(!(std::abs(det) > 0.))
+            break;
+          Vec3 dx;
+          for(int k = 0; k < 3; ++k)
+          {
+            double M[3][3];
+            for(int r = 0; r < 3; ++r)
+              for(int c = 0; c < 3; ++c)
+                M[r][c] = (c == k) ? g[r] : H[r][c];
+            dx[k] = (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+                     M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) / det;
+            if(fixed[v][k])
+              dx[k] = 0.;
+          }
+          // keep steps local
+          const double ldx = norm3(dx);
+          if(ldx > lv)
+            for(double& c : dx)
+              c *= lv / ldx;
+          for(int k = 0; k < 3; ++k)
+            x[k] += dx[k];
+        }
+        p[v] = p0;
+        dirs.push_back(sub3(x, p0));
+      }
+      // 2. to the centroid of the neighbours
       Vec3 c{{0., 0., 0.}};
       for(std::size_t w : vn[v])
         for(int k = 0; k < 3; ++k)
           c[k] += p[w][k] / double(vn[v].size());
-      std::vector<Vec3> dirs;
       dirs.push_back(sub3(c, p0));
-      std::size_t worst = vt[v].empty() ? 0 : vt[v][0];
-      for(std::size_t t : vt[v])
-        if(volume(t) < volume(worst))
-          worst = t;
-      if(!vt[v].empty())
-      {
-        const Tet& T = tm.tetrahedra[worst];
-        int i = 0;
-        while(T[i] != v)
-          ++i;
-        // the volume is linear in p_i, its gradient is +-(B - A) x (C - A): the sign from one evaluation
-        const Vec3& A = p[T[tet_facets[i][0]]];
-        const Vec3& B = p[T[tet_facets[i][1]]];
-        const Vec3& C = p[T[tet_facets[i][2]]];
-        Vec3 g = cross3(sub3(B, A), sub3(C, A));
-        Vec3 probe = p0;
-        for(int k = 0; k < 3; ++k)
-          probe[k] += g[k];
-        const double before = volume(worst);
-        p[v] = probe;
-        const double after = volume(worst);
-        p[v] = p0;
-        if(after < before)
-          for(double& x : g)
-            x = -x;
-        for(int k = 0; k < 3; ++k)
-          if(fixed[v][k])
-            g[k] = 0.;
-        const double gg = dot3(g, g);
-        if(gg > 0.)
-        {
-          const double target = 0.5 * mean_volume;
-          const double s = (target - before) / gg;
-          dirs.push_back(Vec3{{s * g[0], s * g[1], s * g[2]}});
-        }
-      }
       bool accepted = false;
       for(const Vec3& d0 : dirs)
       {

@@ -150,16 +150,16 @@ Value read_json(const fs::path& p)
 }
 
 // ---------------------------------------------------------------------------------------------
-struct Run
+struct Command_result
 {
   int status = -1;
   std::string output; // stdout + stderr
 };
 
-Run run_polycut(const std::string& args)
+Command_result run_polycut(const std::string& args)
 {
   const std::string cmd = std::string("\"") + POLYCUT_EXECUTABLE + "\" " + args + " 2>&1";
-  Run r;
+  Command_result r;
   FILE* p = popen(cmd.c_str(), "r");
   if(!p)
     return r;
@@ -271,13 +271,13 @@ TEST(PolycutOptions, HelpExplainsEveryOption)
 
 TEST(PolycutCommand, HelpAndVersion)
 {
-  Run h = run_polycut("--help");
+  Command_result h = run_polycut("--help");
   EXPECT_EQ(h.status, 0);
   EXPECT_NE(h.output.find("usage: polycut"), std::string::npos);
-  Run v = run_polycut("--version");
+  Command_result v = run_polycut("--version");
   EXPECT_EQ(v.status, 0);
   EXPECT_NE(v.output.find("polycut (CGAL Polycube)"), std::string::npos);
-  Run u = run_polycut("--no-such-option x.off");
+  Command_result u = run_polycut("--no-such-option x.off");
   EXPECT_EQ(u.status, 2);
 }
 
@@ -285,7 +285,7 @@ namespace {
 
 void check_run(const std::string& mesh, const fs::path& out, const std::string& extra, bool expect_final = true)
 {
-  Run r = run_polycut("\"" + mesh + "\" -o \"" + out.string() + "\" " + extra);
+  Command_result r = run_polycut("\"" + mesh + "\" -o \"" + out.string() + "\" " + extra);
   ASSERT_EQ(r.status, 0) << r.output;
   for(const char* f : {"labels.txt", "initial_labels.txt", "segmentation.ply", "report.json"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
@@ -375,11 +375,11 @@ TEST(PolycutCommand, CompactnessIsRecordedAndChangesTheResult)
 TEST(PolycutCommand, ProgressOnStderrAndQuiet)
 {
   const fs::path out = temp_dir("progress");
-  Run loud = run_polycut("\"" + default_mesh + "\" -o \"" + out.string() + "\"");
+  Command_result loud = run_polycut("\"" + default_mesh + "\" -o \"" + out.string() + "\"");
   ASSERT_EQ(loud.status, 0) << loud.output;
   for(const char* stage : {"load", "graphcut", "write", "results in"})
     EXPECT_NE(loud.output.find(stage), std::string::npos) << stage;
-  Run quiet = run_polycut("\"" + default_mesh + "\" -o \"" + out.string() + "\" --quiet");
+  Command_result quiet = run_polycut("\"" + default_mesh + "\" -o \"" + out.string() + "\" --quiet");
   ASSERT_EQ(quiet.status, 0);
   EXPECT_TRUE(quiet.output.empty()) << quiet.output;
 }
@@ -398,10 +398,10 @@ TEST(PolycutCommand, SharedMeshes)
 
 TEST(PolycutCommand, MissingInputAndUnwritableOutput)
 {
-  Run r = run_polycut("/no/such/mesh.off");
+  Command_result r = run_polycut("/no/such/mesh.off");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find("error"), std::string::npos);
-  Run w = run_polycut("\"" + default_mesh + "\" -o /proc/polycut_cannot_write_here --quiet");
+  Command_result w = run_polycut("\"" + default_mesh + "\" -o /proc/polycut_cannot_write_here --quiet");
   EXPECT_EQ(w.status, 1) << w.output;
   EXPECT_NE(w.output.find("output folder"), std::string::npos) << w.output;
 }
@@ -425,7 +425,7 @@ TEST(PolycutCommand, BadInputs)
   {
     SCOPED_TRACE(f);
     const fs::path out = temp_dir("bad_" + f);
-    Run r = run_polycut("\"" + (bad / f).string() + "\" -o \"" + out.string() + "\"");
+    Command_result r = run_polycut("\"" + (bad / f).string() + "\" -o \"" + out.string() + "\"");
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("polycut: error: "), std::string::npos) << r.output;
     // one clear line
@@ -436,7 +436,7 @@ TEST(PolycutCommand, BadInputs)
   {
     SCOPED_TRACE(f);
     const fs::path out = temp_dir("rep_" + f);
-    Run r = run_polycut("\"" + (bad / f).string() + "\" -o \"" + out.string() + "\"");
+    Command_result r = run_polycut("\"" + (bad / f).string() + "\" -o \"" + out.string() + "\"");
     EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("warning"), std::string::npos) << r.output;
     ASSERT_TRUE(fs::exists(out / "report.json"));
@@ -448,7 +448,7 @@ TEST(PolycutCommand, BadInputs)
   {
     SCOPED_TRACE(f);
     const fs::path out = temp_dir("open_" + f);
-    Run r = run_polycut("\"" + (bad / f).string() + "\" -o \"" + out.string() + "\"");
+    Command_result r = run_polycut("\"" + (bad / f).string() + "\" -o \"" + out.string() + "\"");
     EXPECT_TRUE(r.status == 0 || r.status == 1) << r.output;
     if(r.status == 1)
       EXPECT_NE(r.output.find("polycut: error: "), std::string::npos) << r.output;

@@ -85,9 +85,16 @@ inline Initial_labeling_result label_faces_impl(const Labeling_energy& E,
   Initial_labeling_result result;
   const std::size_t nf = E.number_of_faces();
   Multilabel_energy me = E.make_multilabel_energy();
+  std::vector<std::vector<std::size_t> > neighbors = face_neighbors(E);
   {
     Alpha_expansion solver(me);
-    labels.assign(nf, 0); // a constant labeling is always feasible
+    // start from the best-fidelity labeling made feasible (much faster than a constant start);
+    // a constant labeling is always feasible and is the fallback
+    labels = E.normal_labeling();
+    const std::vector<char> none(nf, 0);
+    const auto fidelity = [&E](std::size_t f, std::size_t l) { return E.fidelity(f, l); };
+    if(!make_feasible(neighbors, none, fidelity, labels))
+      labels.assign(nf, 0);
     Alpha_expansion_result r = solver.solve(labels);
     if(!r.is_success())
     {
@@ -100,7 +107,6 @@ inline Initial_labeling_result label_faces_impl(const Labeling_energy& E,
 
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<std::size_t> forced(nf, NUMBER_OF_LABELS); // NUMBER_OF_LABELS = free
-  std::vector<std::vector<std::size_t> > neighbors;
   for(std::size_t round = 0; round < max_rounds; ++round)
   {
     std::size_t split_this_round = 0;
@@ -121,8 +127,6 @@ inline Initial_labeling_result label_faces_impl(const Labeling_energy& E,
       for(std::size_t l = 1; l < NUMBER_OF_LABELS; ++l)
         if(count[l] > count[best] || (count[l] == count[best] && area[l] > area[best]))
           best = l;
-      if(neighbors.empty())
-        neighbors = face_neighbors(E);
       bool compatible = true;
       for(std::size_t f : ring)
       {

@@ -12,9 +12,14 @@
 #include <CGAL/Polycube/polycube_deformation.h>
 #include <CGAL/Polycube/surface_metrics.h>
 
+#include <CGAL/boost/graph/IO/OFF.h>
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <map>
 #include <set>
 #include <vector>
@@ -376,4 +381,91 @@ TEST(SurfaceMetrics, FlippedTrianglesAreCountedNotAveraged)
   const auto h = m.halfedge(*m.faces().begin());
   q2[std::size_t(m.target(h))] = q2[std::size_t(m.source(h))];
   EXPECT_GE(PC::compute_surface_map_metrics(m, q2).flipped_triangles, 1u);
+}
+
+TEST(ExactPolycube, WritesPolycubeOffWithInputVerticesAndFaces)
+{
+  const Mesh m = make_l_shape(2);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, labels);
+  const std::string file = ::testing::TempDir() + "polycube_test_l.off";
+  ASSERT_TRUE(PC::write_polycube_off(file, m, r));
+  Mesh back;
+  ASSERT_TRUE(CGAL::IO::read_OFF(file, back));
+  EXPECT_EQ(back.number_of_vertices(), m.number_of_vertices());
+  EXPECT_EQ(back.number_of_faces(), m.number_of_faces());
+  for(Vertex v : back.vertices())
+    for(int c = 0; c < 3; ++c)
+      EXPECT_DOUBLE_EQ(back.point(v)[c], r.polycube_points[std::size_t(v)][c]);
+  for(Face f : back.faces())
+  {
+    auto h = back.halfedge(f), h0 = m.halfedge(f);
+    for(int k = 0; k < 3; ++k, h = back.next(h), h0 = m.next(h0))
+      EXPECT_EQ(std::size_t(back.target(h)), std::size_t(m.target(h0)));
+  }
+  std::remove(file.c_str());
+}
+
+TEST(ExactPolycube, SelfIntersectingInputThrowsTetrahedralizationError)
+{
+  Mesh m = make_subdivided_cube(2);
+  const Mesh other = make_subdivided_cube(2);
+  std::map<Vertex, Vertex> vmap;
+  for(Vertex v : other.vertices())
+  {
+    const Point& p = other.point(v);
+    vmap[v] = m.add_vertex(Point(p.x() + 0.5, p.y() + 0.25, p.z() + 0.3));
+  }
+  for(Face f : other.faces())
+  {
+    std::vector<Vertex> vs;
+    for(Vertex v : CGAL::vertices_around_face(other.halfedge(f), other))
+      vs.push_back(vmap[v]);
+    m.add_face(vs);
+  }
+  EXPECT_THROW(PC::compute_exact_polycube(m, normal_labeling(m)), PC::Tetrahedralization_error);
+}
+
+TEST(ExactPolycube, InvertedTetrahedraAreCountedAndUntangled)
+{
+  const Mesh m = make_sphere(6);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  PC::Polycube_result r = PC::compute_exact_polycube(m, labels);
+  ASSERT_EQ(r.flipped_tetrahedra, 0u);
+  // mirrored: every tetrahedron is inverted (exact predicate)
+  std::vector<V3> mirrored = r.polycube_points;
+  for(auto& p : mirrored)
+    p[0] = -p[0];
+  EXPECT_EQ(PC::internal::count_inverted_tetrahedra(r.tets, mirrored), r.tets.tetrahedra.size());
+  // push an interior point far through its neighbours, then untangle with the chart planes fixed
+  std::vector<V3> p = r.polycube_points;
+  const std::size_t v = r.tets.number_of_surface_points; // first interior point
+  ASSERT_LT(v, p.size());
+  std::vector<std::size_t> nb;
+  for(const auto& t : r.tets.tetrahedra)
+    if(std::find(t.begin(), t.end(), v) != t.end())
+      for(std::size_t w : t)
+        if(w != v)
+          nb.push_back(w);
+  ASSERT_FALSE(nb.empty());
+  const std::size_t w = nb.front();
+  for(int c = 0; c < 3; ++c)
+    p[v][c] = p[w][c] + 0.7 * (p[w][c] - p[v][c]);
+  const std::size_t before = PC::internal::count_inverted_tetrahedra(r.tets, p);
+  EXPECT_GT(before, 0u);
+  std::vector<V3> pts;
+  std::vector<PC::internal::Tri> tris;
+  surface_arrays(m, pts, tris);
+  std::vector<std::array<bool, 3> > fixed(p.size(), std::array<bool, 3>{{false, false, false}});
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    for(std::size_t u : tris[f])
+      fixed[u][PC::label_axis(labels[f])] = true;
+  const std::vector<V3> q = p;
+  EXPECT_GT(PC::internal::untangle(r.tets, tris, labels, fixed, p, 100), 0u);
+  EXPECT_EQ(PC::internal::count_inverted_tetrahedra(r.tets, p), 0u);
+  EXPECT_EQ(PC::internal::count_flipped_triangles(tris, labels, p), 0u);
+  for(std::size_t u = 0; u < p.size(); ++u)
+    for(int c = 0; c < 3; ++c)
+      if(fixed[u][c])
+        EXPECT_EQ(p[u][c], q[u][c]); // chart planes untouched
 }

@@ -20,6 +20,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -312,7 +314,9 @@ inline std::vector<Order_pair> order_pairs(int a, const Chart_decomposition& cd,
  * \cgalNamedParamsEnd
  * \returns the tetrahedral mesh, its PolyCube image and what was measured; inverted elements left
  *          are counted in `flipped_tetrahedra` / `flipped_triangles` and named in `warnings`
- * \throws Tetrahedralization_error when TetGen fails (self-intersecting or degenerate input)
+ * \throws Tetrahedralization_error when the surface self-intersects (checked with
+ *         `CGAL::Polygon_mesh_processing::does_self_intersect()` first: TetGen 1.5 crashes on such input)
+ *         or TetGen fails (degenerate input)
  * \throws Deformation_error when the labels do not match the faces or a solve fails
  */
 template <class TriangleMesh, class NamedParameters = parameters::Default_named_parameters>
@@ -343,6 +347,7 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   };
 
   const auto t0 = Clock::now();
+  internal::check_no_self_intersection(tm, np);
   res.tets = tetrahedralize_surface(points, tris, switches);
   const internal::Tet_preparation_statistics st = internal::prepare_tetrahedral_mesh(res.tets, tris);
   res.split_edges = st.split_edges;
@@ -460,6 +465,34 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   res.time_tet_mesh = std::chrono::duration<double>(t1 - t0).count();
   res.time_deformation = std::chrono::duration<double>(t2 - t1).count();
   return res;
+}
+
+/*!
+ * \ingroup PkgPolycubeRef
+ * writes the PolyCube surface of `result` as an ASCII OFF file: the vertices of `tm` in vertex-index
+ * order at their PolyCube positions (the first `num_vertices(tm)` entries of
+ * `result.polycube_points`), and the faces of `tm` in face-index order.
+ *
+ * \tparam TriangleMesh a model of `FaceListGraph`
+ * \returns `false` if the file cannot be written or `result` does not match `tm`
+ */
+template <class TriangleMesh>
+bool write_polycube_off(const std::string& filename, const TriangleMesh& tm, const Polycube_result& result)
+{
+  std::vector<internal::Vec3> points;
+  std::vector<internal::Tri> tris;
+  internal::extract_surface(tm, points, tris, parameters::default_values());
+  if(result.polycube_points.size() < points.size())
+    return false;
+  std::ofstream os(filename);
+  if(!os)
+    return false;
+  os << std::setprecision(17) << "OFF\n" << points.size() << ' ' << tris.size() << " 0\n";
+  for(std::size_t i = 0; i < points.size(); ++i)
+    os << result.polycube_points[i][0] << ' ' << result.polycube_points[i][1] << ' ' << result.polycube_points[i][2] << '\n';
+  for(const internal::Tri& t : tris)
+    os << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+  return bool(os);
 }
 
 } // namespace Polycube

@@ -84,6 +84,10 @@ inline std::size_t untangle(const Tetrahedral_mesh& tm, const std::vector<Tri>& 
 
   std::size_t moves = 0;
   std::vector<char> mark(n, 0);
+  // candidates: the vertices of the inverted elements, grown by one ring of neighbours each time a
+  // sweep does not lower the number of inverted elements (at most 3 rings), so that vertices far
+  // from the inverted elements are not moved
+  std::size_t rings = 0, last_count = std::size_t(-1);
   for(unsigned int sweep = 0; sweep < max_sweeps; ++sweep)
   {
     std::vector<std::size_t> cand;
@@ -95,22 +99,35 @@ inline std::size_t untangle(const Tetrahedral_mesh& tm, const std::vector<Tri>& 
         cand.push_back(v);
       }
     };
+    std::size_t count = 0;
     for(std::size_t t = 0; t < tm.tetrahedra.size(); ++t)
       if(!(volume(t) > 0.))
+      {
+        ++count;
         for(std::size_t v : tm.tetrahedra[t])
-        {
           add(v);
-          for(std::size_t w : vn[v])
-            add(w);
-        }
+      }
     for(std::size_t f = 0; f < tris.size(); ++f)
       if(!(signed_label_area2(tris[f], labels[f], p) > 0.))
+      {
+        ++count;
         for(std::size_t v : tris[f])
-        {
           add(v);
-          for(std::size_t w : vn[v])
-            add(w);
-        }
+      }
+    if(count >= last_count)
+    {
+      if(rings == 3)
+        break;
+      ++rings;
+    }
+    last_count = std::min(last_count, count);
+    for(std::size_t r = 0; r < rings; ++r)
+    {
+      const std::size_t m = cand.size();
+      for(std::size_t i = 0; i < m; ++i)
+        for(std::size_t w : vn[cand[i]])
+          add(w);
+    }
     if(cand.empty())
       break;
     std::size_t sweep_moves = 0;
@@ -233,7 +250,7 @@ inline std::size_t untangle(const Tetrahedral_mesh& tm, const std::vector<Tri>& 
         ++sweep_moves;
     }
     moves += sweep_moves;
-    if(sweep_moves == 0)
+    if(sweep_moves == 0 && rings == 3)
       break;
   }
   return moves;

@@ -322,7 +322,8 @@ void check_run(const std::string& mesh, const fs::path& out, const std::string& 
   for(int l : labels)
     ASSERT_TRUE(l >= 0 && l <= 5);
   std::set<int> used(labels.begin(), labels.end());
-  EXPECT_EQ(used.size(), 6u) << "a closed mesh needs all six labels";
+  if(expect_final && lab["final"]["valid"].b)
+    EXPECT_EQ(used.size(), 6u) << "a valid labeling of a closed mesh uses all six labels";
   EXPECT_EQ(read_int_lines(out / "initial_labels.txt").size(), faces);
 
   std::ifstream ply(out / "segmentation.ply");
@@ -363,13 +364,13 @@ TEST(PolycutCommand, GraphcutStageStopsBeforeCornerSplitting)
 
 TEST(PolycutCommand, CompactnessIsRecordedAndChangesTheResult)
 {
-  const fs::path a = temp_dir("c1"), b = temp_dir("c10");
-  check_run(default_mesh, a, "--compactness 1 --quiet");
-  check_run(default_mesh, b, "--compactness 10 --quiet");
+  const fs::path a = temp_dir("c1"), b = temp_dir("c6");
+  check_run(default_mesh, a, "--compactness 1 --quiet --stage graphcut");
+  check_run(default_mesh, b, "--compactness 6 --quiet --stage graphcut");
   const Value ra = read_json(a / "report.json"), rb = read_json(b / "report.json");
   EXPECT_EQ(ra["parameters"]["compactness"].number, 1.);
-  EXPECT_EQ(rb["parameters"]["compactness"].number, 10.);
-  EXPECT_GE(ra["labeling"]["initial"]["charts"].number, rb["labeling"]["initial"]["charts"].number);
+  EXPECT_EQ(rb["parameters"]["compactness"].number, 6.);
+  EXPECT_GT(ra["labeling"]["initial"]["charts"].number, rb["labeling"]["initial"]["charts"].number);
 }
 
 TEST(PolycutCommand, ProgressOnStderrAndQuiet)

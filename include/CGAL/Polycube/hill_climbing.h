@@ -234,6 +234,8 @@ Hill_climbing_result hill_climb(const TriangleMesh& tm, const Labeling_energy& e
     result.branch = br.direction;
   };
 
+  const std::vector<std::size_t> start_labels = labels;
+  const std::size_t start_score = branches[0]->score;
   if(branches[0]->is_done())
   {
     finish(*branches[0], "the start labeling is valid and all-monotone");
@@ -352,6 +354,14 @@ Hill_climbing_result hill_climb(const TriangleMesh& tm, const Labeling_energy& e
   {
     Branch& best = *shared.best_branch(branches);
     result.merged_charts = best.merge_small_charts(shared, np);
+    if(best.score > start_score)
+    {
+      // the search made things worse: return the start labeling, analysed
+      best.labels = start_labels;
+      best.analyse(shared, np);
+      result.merged_charts = 0;
+      result.stop_reason += "; no branch got closer to a valid labeling than the start, which is returned";
+    }
     finish(best, result.stop_reason.empty() ? "stopped" : result.stop_reason);
     if(result.valid && result.all_monotone)
       result.stop_reason += "; valid and all-monotone after merging small charts";

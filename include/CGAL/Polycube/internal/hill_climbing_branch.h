@@ -170,10 +170,10 @@ struct Hill_climbing_shared
     double best_energy = E.evaluate(best->labels);
     for(auto& br : branches)
     {
-      if(br->defects.size() > best->defects.size())
+      if(br->score > best->score)
         continue;
       const double e = E.evaluate(br->labels);
-      if(br->defects.size() < best->defects.size() || e < best_energy)
+      if(br->score < best->score || e < best_energy)
       {
         best = br.get();
         best_energy = e;
@@ -181,6 +181,7 @@ struct Hill_climbing_shared
     }
     return best;
   }
+
 
   const Labeling_energy& E;
   std::vector<std::vector<std::size_t> > neighbors;
@@ -246,8 +247,10 @@ struct Hill_climbing_branch
         has_loop = has_loop || seg.boundary_is_loop(b);
       // a chart with fewer than four neighbours that no turning point or loop will resolve:
       // penalize its label so that it is absorbed by its neighbours
+      // (never a large chart: absorbing it would collapse the labeling)
       const bool tiny = seg.chart_area(c) < 0.005 * shared.total_area;
-      if(few && (tiny || (!has_turning_point[c] && !has_loop)))
+      const bool small = seg.chart_area(c) < 0.02 * shared.total_area;
+      if(few && (tiny || (small && !has_turning_point[c] && !has_loop)))
       {
         bool all_frozen = true;
         for(std::size_t f : seg.chart_faces(c))
@@ -257,6 +260,17 @@ struct Hill_climbing_branch
           defects.push_back(Hill_climbing_defect{Hill_climbing_defect::SMALL_CHART, {{0., 0., 0.}}, c});
       }
     }
+
+    // how far from a valid, all-monotone labeling: defects, invalid charts, and (heavily) labels
+    // that do not appear at all (a closed surface needs all six)
+    std::array<bool, NUMBER_OF_LABELS> used{};
+    for(std::size_t c = 0; c < nc; ++c)
+      used[seg.chart_label(c)] = true;
+    score = defects.size();
+    for(std::size_t c = 0; c < nc; ++c)
+      score += good_chart[c] ? 0 : 1;
+    for(bool u : used)
+      score += u ? 0 : 100;
   }
 
   // adds this iteration's perturbation around every defect
@@ -388,7 +402,7 @@ struct Hill_climbing_branch
       bool any = false;
       for(std::size_t c = 0; c < seg.number_of_charts(); ++c)
       {
-        if(!seg.chart_has_few_neighbors(c))
+        if(!seg.chart_has_few_neighbors(c) || seg.chart_area(c) > 0.02 * shared.total_area)
           continue;
         std::array<double, NUMBER_OF_LABELS> shared_length{};
         for(std::size_t b : seg.chart_boundaries(c))
@@ -403,7 +417,7 @@ struct Hill_climbing_branch
             order.push_back(l);
         std::sort(order.begin(), order.end(),
                   [&](std::size_t a, std::size_t b) { return shared_length[a] > shared_length[b]; });
-        const std::size_t before = defects.size() + seg.validity().opposite_adjacencies;
+        const std::size_t before = score + seg.validity().opposite_adjacencies;
         const std::vector<std::size_t> saved = labels;
         bool done = false;
         for(std::size_t L : order)
@@ -419,7 +433,7 @@ struct Hill_climbing_branch
           for(std::size_t f : faces)
             labels[f] = L;
           analyse(shared, np);
-          if(defects.size() + seg.validity().opposite_adjacencies < before)
+          if(score + seg.validity().opposite_adjacencies < before)
           {
             ++merged;
             any = done = true;
@@ -448,7 +462,7 @@ struct Hill_climbing_branch
   std::vector<char> good_chart, has_turning_point, dirty;
   double step;
   bool stalled = false, chart_split = false, needs_analysis = false;
-  std::size_t previous_charts = 0, frozen_here = 0;
+  std::size_t previous_charts = 0, frozen_here = 0, score = 0;
 };
 
 } // namespace internal

@@ -1,0 +1,426 @@
+// Tests of the §3.1 initial labeling (Labeling_energy, label_faces) and of the §3.2 hill climbing.
+
+#include "test_shapes.h"
+
+#include <CGAL/Polycube/IO/labels.h>
+#include <CGAL/Polycube/Labeling_energy.h>
+#include <CGAL/Polycube/Segmentation.h>
+#include <CGAL/Polycube/chart_validity.h>
+#include <CGAL/Polycube/hill_climbing.h>
+#include <CGAL/Polycube/label_faces.h>
+#include <CGAL/Polycube/read_input_mesh.h>
+#include <CGAL/Polycube/turning_points.h>
+
+#include <CGAL/Polygon_mesh_processing/compute_normal.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/global_control.h>
+#endif
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <vector>
+
+namespace PC = CGAL::Polycube;
+using Polycube_test::Mesh;
+
+namespace {
+
+std::vector<std::size_t> run_label_faces(const Mesh& m, double c, PC::Initial_labeling_result* out = nullptr,
+                                         std::size_t rounds = 3)
+{
+  auto lm = const_cast<Mesh&>(m).add_property_map<Mesh::Face_index, std::size_t>("f:test_label", 0).first;
+  PC::Initial_labeling_result r =
+    PC::label_faces(m, lm, PC::parameters::max_corner_split_rounds(rounds, PC::parameters::compactness(c)));
+  std::vector<std::size_t> labels(m.number_of_faces());
+  for(Mesh::Face_index f : faces(m))
+    labels[std::size_t(f)] = lm[f];
+  const_cast<Mesh&>(m).remove_property_map(lm);
+  if(out)
+    *out = r;
+  return labels;
+}
+
+// independent check of the hard constraint: faces sharing a vertex never carry opposite labels
+std::size_t opposite_pairs_by_vertex(const Mesh& m, const std::vector<std::size_t>& labels)
+{
+  std::size_t n = 0;
+  for(Mesh::Vertex_index v : vertices(m))
+  {
+    std::vector<std::size_t> ring;
+    for(Mesh::Face_index f : CGAL::faces_around_target(m.halfedge(v), m))
+      ring.push_back(labels[std::size_t(f)]);
+    for(std::size_t i = 0; i < ring.size(); ++i)
+      for(std::size_t j = i + 1; j < ring.size(); ++j)
+        if((ring[i] ^ ring[j]) == 1)
+          ++n;
+  }
+  return n;
+}
+
+// Eq. 1 evaluated straight from the mesh, with the paper's formulas (an independent code path)
+double direct_energy(const Mesh& m, const std::vector<std::size_t>& labels, double c, bool area_length)
+{
+  double total_area = 0., total_length = 0.;
+  for(Mesh::Face_index f : faces(m))
+    total_area += CGAL::to_double(CGAL::Polygon_mesh_processing::face_area(f, m));
+  for(Mesh::Edge_index e : edges(m))
+    total_length += std::sqrt(CGAL::to_double(CGAL::squared_distance(m.point(m.source(m.halfedge(e))),
+                                                                       m.point(m.target(m.halfedge(e))))));
+  const double mean_area = total_area / double(m.number_of_faces());
+  const double mean_length = total_length / double(m.number_of_edges());
+  double E = 0.;
+  for(Mesh::Face_index f : faces(m))
+  {
+    const auto n = CGAL::Polygon_mesh_processing::compute_face_normal(f, m);
+    const std::size_t l = labels[std::size_t(f)];
+    const double d = (l % 2 == 0 ? 1. : -1.) * n[int(l / 2)];
+    const double w = area_length ? CGAL::to_double(CGAL::Polygon_mesh_processing::face_area(f, m)) / mean_area : 1.;
+    E += w * (1. - std::exp(-0.5 * std::pow((d - 1.) / 0.2, 2)));
+  }
+  for(Mesh::Edge_index e : edges(m))
+  {
+    const auto h = m.halfedge(e);
+    const Mesh::Face_index p = m.face(h), q = m.face(m.opposite(h));
+    if(labels[std::size_t(p)] == labels[std::size_t(q)])
+      continue;
+    const double dot = CGAL::Polygon_mesh_processing::compute_face_normal(p, m) *
+                       CGAL::Polygon_mesh_processing::compute_face_normal(q, m);
+    const double len = std::sqrt(CGAL::to_double(CGAL::squared_distance(m.point(m.source(h)), m.point(m.target(h)))));
+    const double w = area_length ? len / mean_length : 1.;
+    E += c * w * std::exp(-0.5 * std::pow((dot - 1.) / 0.25, 2));
+  }
+  return E;
+}
+
+struct Analysis
+{
+  std::size_t charts, corners, turning_points;
+  bool valid, monotone;
+};
+
+Analysis analyse(const Mesh& m, const std::vector<std::size_t>& labels)
+{
+  PC::Segmentation<Mesh> seg(m);
+  seg.update(labels);
+  const PC::Monotonicity_analysis mono = PC::compute_turning_points(seg);
+  return Analysis{seg.number_of_charts(), seg.number_of_corners(), mono.number_of_turning_points(), seg.is_valid(),
+                  mono.all_monotone()};
+}
+
+} // namespace
+
+// ---------------------------------------------------------------------------------------------
+// §3.1
+
+TEST(LabelFaces, AxisAlignedPolycubesGetTheirNormalLabeling)
+{
+  struct Case { const char* name; Mesh mesh; std::size_t charts, corners; };
+  std::vector<Case> cases;
+  cases.push_back({"cube", Polycube_test::make_subdivided_cube(6), 6, 8});
+  cases.push_back({"L-shape", Polycube_test::make_l_shape(4), 8, 12});
+  cases.push_back({"stepped", Polycube_test::make_stepped(3, 4), 10, 16});
+  cases.push_back({"box with hole", Polycube_test::make_box_with_hole(4), 10, 16});
+  for(const Case& c : cases)
+  {
+    SCOPED_TRACE(c.name);
+    const std::vector<std::size_t> labels = run_label_faces(c.mesh, 3.);
+    EXPECT_EQ(labels, Polycube_test::normal_labeling(c.mesh));
+    const Analysis a = analyse(c.mesh, labels);
+    EXPECT_EQ(a.charts, c.charts);
+    EXPECT_EQ(a.corners, c.corners);
+    EXPECT_EQ(a.turning_points, 0u);
+    EXPECT_TRUE(a.valid);
+  }
+}
+
+TEST(LabelFaces, SphereAndRotatedBoxGiveSixValidCharts)
+{
+  for(int k = 0; k < 2; ++k)
+  {
+    const Mesh m = k == 0 ? Polycube_test::make_sphere(12) : Polycube_test::make_rotated_box(8., 6);
+    SCOPED_TRACE(k == 0 ? "sphere" : "rotated box");
+    const std::vector<std::size_t> labels = run_label_faces(m, 3.);
+    const Analysis a = analyse(m, labels);
+    EXPECT_EQ(a.charts, 6u);
+    EXPECT_EQ(a.corners, 8u);
+    EXPECT_TRUE(a.valid);
+    EXPECT_TRUE(a.monotone);
+  }
+}
+
+TEST(LabelFaces, EnergyMatchesDirectEvaluationForBothWeightings)
+{
+  const Mesh m = Polycube_test::make_sphere(10);
+  for(bool area_length : {false, true})
+  {
+    const PC::Energy_weighting w = area_length ? PC::Energy_weighting::AREA_LENGTH : PC::Energy_weighting::NONE;
+    const PC::Labeling_energy E(m, PC::parameters::energy_weighting(w, PC::parameters::compactness(2.5)));
+    // a few labelings: the normal one and perturbed ones
+    std::vector<std::size_t> labels = Polycube_test::normal_labeling(m);
+    EXPECT_NEAR(E.evaluate(labels), direct_energy(m, labels, 2.5, area_length), 1e-9 * E.evaluate(labels));
+    for(std::size_t f = 0; f < labels.size(); f += 7)
+      labels[f] = (labels[f] + 2) % 6;
+    const double e = E.evaluate(labels);
+    if(opposite_pairs_by_vertex(m, labels) == 0)
+      EXPECT_NEAR(e, direct_energy(m, labels, 2.5, area_length), 1e-9 * e);
+    else
+      EXPECT_EQ(e, std::numeric_limits<double>::infinity());
+  }
+}
+
+TEST(LabelFaces, GraphCutIsFeasibleAndSingleFaceLocallyOptimal)
+{
+  const std::string bunny = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/bunny.off";
+  std::vector<Mesh> meshes;
+  meshes.push_back(Polycube_test::make_sphere(14));
+  meshes.push_back(Polycube_test::make_rotated_box(20., 8));
+  if(std::filesystem::exists(bunny))
+  {
+    Mesh m;
+    PC::Input_report rep;
+    PC::read_input_mesh(bunny, m, rep);
+    meshes.push_back(m);
+  }
+  else
+    std::cout << "[ SKIPPED  ] bunny part: " << bunny << " is absent\n";
+  for(const Mesh& m : meshes)
+  {
+    PC::Initial_labeling_result r;
+    const std::vector<std::size_t> labels = run_label_faces(m, 3., &r, 0); // pure graph cut
+    EXPECT_EQ(labels, r.graphcut_labels);
+    EXPECT_EQ(opposite_pairs_by_vertex(m, labels), 0u);
+    const PC::Labeling_energy E(m, PC::parameters::compactness(3.));
+    const double e = E.evaluate(labels);
+    EXPECT_NEAR(e, direct_energy(m, labels, 3., true), 1e-9 * e);
+    EXPECT_NEAR(e, r.graphcut_energy, 1e-9 * e);
+    // no single-face change that keeps feasibility lowers the energy (an expansion local optimum
+    // contains every single-face move); local energy differences, checked against a full
+    // evaluation on a sample
+    std::vector<std::vector<std::pair<std::size_t, double> > > edge_nb(labels.size());
+    std::vector<std::vector<std::size_t> > vertex_nb(labels.size());
+    for(const auto& ep : E.edge_pairs())
+    {
+      edge_nb[ep.p].emplace_back(ep.q, ep.compactness);
+      edge_nb[ep.q].emplace_back(ep.p, ep.compactness);
+    }
+    for(const auto& vp : E.vertex_pairs())
+    {
+      vertex_nb[vp.first].push_back(vp.second);
+      vertex_nb[vp.second].push_back(vp.first);
+    }
+    std::vector<std::size_t> trial = labels;
+    std::size_t improving = 0, checked = 0;
+    for(std::size_t f = 0; f < labels.size(); ++f)
+      for(std::size_t l = 0; l < 6; ++l)
+      {
+        if(l == labels[f])
+          continue;
+        bool feasible = true;
+        double delta = E.fidelity(f, l) - E.fidelity(f, labels[f]);
+        for(const auto& n : edge_nb[f])
+        {
+          feasible = feasible && (labels[n.first] ^ l) != 1;
+          delta += (labels[n.first] != l ? n.second : 0.) - (labels[n.first] != labels[f] ? n.second : 0.);
+        }
+        for(std::size_t g : vertex_nb[f])
+          feasible = feasible && (labels[g] ^ l) != 1;
+        if(feasible && delta < -1e-9 * e)
+          ++improving;
+        if(f % 997 == 0) // the local difference is the global one
+        {
+          trial[f] = l;
+          const double e2 = E.evaluate(trial);
+          if(feasible)
+            EXPECT_NEAR(e2 - e, delta, 1e-9 * e);
+          else
+            EXPECT_EQ(e2, std::numeric_limits<double>::infinity());
+          trial[f] = labels[f];
+          ++checked;
+        }
+      }
+    EXPECT_GT(checked, 0u);
+    EXPECT_EQ(improving, 0u);
+  }
+}
+
+TEST(LabelFaces, CornerSplittingRemovesHighValenceCorners)
+{
+  // A sphere with a compactness so low that the cut is noisy: corners of valence > 3 appear.
+  const Mesh m = Polycube_test::make_sphere(16);
+  PC::Initial_labeling_result r;
+  const std::vector<std::size_t> labels = run_label_faces(m, 0.05, &r, 5);
+  PC::Segmentation<Mesh> seg(m);
+  seg.update(r.graphcut_labels);
+  std::size_t before = 0;
+  for(std::size_t v : seg.corners())
+    before += seg.vertex_valence(v) > 3 ? 1 : 0;
+  seg.update(labels);
+  std::size_t after = 0;
+  for(std::size_t v : seg.corners())
+    after += seg.vertex_valence(v) > 3 ? 1 : 0;
+  EXPECT_EQ(after, r.remaining_high_valence_corners);
+  if(before > 0)
+  {
+    EXPECT_GT(r.split_corners, 0u);
+    EXPECT_LT(after, before);
+  }
+  EXPECT_EQ(opposite_pairs_by_vertex(m, labels), 0u);
+}
+
+TEST(LabelFaces, CompactnessReducesCharts)
+{
+  // the embedded default mesh (CGAL's elephant): a real shape, shipped with the project
+  Mesh m;
+  PC::Input_report rep;
+  PC::read_input_mesh(std::string(POLYCUBE_SOURCE_DIR) + "/examples/data/elephant.off", m, rep);
+  std::size_t previous = std::numeric_limits<std::size_t>::max();
+  for(double c : {0.5, 2., 6.})
+  {
+    const std::size_t charts = analyse(m, run_label_faces(m, c, nullptr, 0)).charts;
+    EXPECT_LT(charts, previous) << "c = " << c;
+    previous = charts;
+  }
+  const Mesh sphere = Polycube_test::make_sphere(16);
+  EXPECT_EQ(analyse(sphere, run_label_faces(sphere, 5., nullptr, 0)).charts, 6u);
+}
+
+TEST(LabelsFile, RoundTrip)
+{
+  const Mesh m = Polycube_test::make_l_shape(3);
+  const std::vector<std::size_t> labels = Polycube_test::normal_labeling(m);
+  const std::string file = (std::filesystem::temp_directory_path() / "polycube_labels_roundtrip.txt").string();
+  ASSERT_TRUE(PC::IO::write_labels(file, labels));
+  std::vector<std::size_t> back;
+  std::string error;
+  ASSERT_TRUE(PC::IO::read_labels(file, back, error, labels.size())) << error;
+  EXPECT_EQ(back, labels);
+  EXPECT_FALSE(PC::IO::read_labels(file, back, error, labels.size() + 1));
+  EXPECT_NE(error.find("labels"), std::string::npos);
+  {
+    std::ofstream os(file);
+    os << "0 1 7\n";
+  }
+  EXPECT_FALSE(PC::IO::read_labels(file, back, error));
+  EXPECT_NE(error.find("'7'"), std::string::npos);
+}
+
+// ---------------------------------------------------------------------------------------------
+// §3.2
+
+namespace {
+
+PC::Hill_climbing_result climb(const Mesh& m, std::vector<std::size_t>& labels, PC::Hill_climbing_mode mode,
+                               double c = 3.)
+{
+  const PC::Labeling_energy E(m, PC::parameters::compactness(c));
+  return PC::hill_climb(m, E, labels,
+                        PC::parameters::hill_climbing_mode(mode, PC::parameters::max_hill_climbing_iterations(std::size_t(400))));
+}
+
+} // namespace
+
+TEST(HillClimbing, ValidMonotoneStartIsKept)
+{
+  const Mesh m = Polycube_test::make_stepped(3, 3);
+  std::vector<std::size_t> labels = Polycube_test::normal_labeling(m);
+  const std::vector<std::size_t> start = labels;
+  const PC::Hill_climbing_result r = climb(m, labels, PC::Hill_climbing_mode::FAST);
+  EXPECT_EQ(labels, start);
+  EXPECT_EQ(r.iterations, 0u);
+  EXPECT_TRUE(r.valid);
+  EXPECT_TRUE(r.all_monotone);
+}
+
+TEST(HillClimbing, ZigZagBoundaryIsStraightened)
+{
+  // A cube whose +Z/+X boundary is made non-monotone by hand: a zig-zag band of +X faces
+  // climbing onto the top.
+  const Mesh m = Polycube_test::make_subdivided_cube(12);
+  std::vector<std::size_t> labels = Polycube_test::normal_labeling(m);
+  for(Mesh::Face_index f : faces(m))
+  {
+    const auto c = Polycube_test::face_centroid(m, f);
+    if(labels[std::size_t(f)] == PC::POSITIVE_Z && c.x() > 0.8 && c.y() > 0.3 && c.y() < 0.6)
+      labels[std::size_t(f)] = PC::POSITIVE_X;
+  }
+  const Analysis before = analyse(m, labels);
+  ASSERT_FALSE(before.monotone);
+  ASSERT_GT(before.turning_points, 0u);
+  for(PC::Hill_climbing_mode mode : {PC::Hill_climbing_mode::FAST, PC::Hill_climbing_mode::RESTARTABLE})
+  {
+    std::vector<std::size_t> l = labels;
+    const PC::Hill_climbing_result r = climb(m, l, mode);
+    const Analysis after = analyse(m, l);
+    EXPECT_TRUE(r.valid);
+    EXPECT_TRUE(r.all_monotone);
+    EXPECT_TRUE(after.valid); // checked again by an independent analysis
+    EXPECT_TRUE(after.monotone);
+    EXPECT_EQ(after.charts, 6u);
+    EXPECT_EQ(opposite_pairs_by_vertex(m, l), 0u);
+    EXPECT_FALSE(r.cap_reached);
+  }
+}
+
+TEST(HillClimbing, NoneModeOnlyAnalyses)
+{
+  const Mesh m = Polycube_test::make_sphere(10);
+  std::vector<std::size_t> labels = run_label_faces(m, 0.3, nullptr, 0);
+  const std::vector<std::size_t> start = labels;
+  const PC::Hill_climbing_result r = climb(m, labels, PC::Hill_climbing_mode::NONE, 0.3);
+  EXPECT_EQ(labels, start);
+  EXPECT_EQ(r.iterations, 0u);
+  EXPECT_EQ(r.valid, analyse(m, labels).valid);
+}
+
+TEST(HillClimbing, DeterministicWhateverTheThreads)
+{
+  // the embedded elephant needs dozens of iterations with all six branches
+  Mesh m;
+  PC::Input_report rep;
+  PC::read_input_mesh(std::string(POLYCUBE_SOURCE_DIR) + "/examples/data/elephant.off", m, rep);
+  std::vector<std::size_t> a = run_label_faces(m, 3.);
+  std::vector<std::size_t> b = a;
+  const PC::Hill_climbing_result ra = climb(m, a, PC::Hill_climbing_mode::FAST);
+  EXPECT_GT(ra.iterations, 5u);
+  PC::Hill_climbing_result rb;
+  {
+#ifdef CGAL_LINKED_WITH_TBB
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+#endif
+    rb = climb(m, b, PC::Hill_climbing_mode::FAST);
+  }
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(ra.iterations, rb.iterations);
+  EXPECT_EQ(ra.frozen_charts, rb.frozen_charts);
+}
+
+// The acceptance check of the topological step on small real meshes (the benchmark runs all).
+TEST(HillClimbing, RealMeshesEndValidAndMonotone)
+{
+  for(const char* name : {"fandisk.off", "kitten.off", "cuboid_torus_with_step_remeshed.off"})
+  {
+    const std::string path = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/" + name;
+    if(!std::filesystem::exists(path))
+      GTEST_SKIP() << path << " is absent (the shared data folder is not next to the project)";
+    SCOPED_TRACE(name);
+    Mesh m;
+    PC::Input_report rep;
+    PC::read_input_mesh(path, m, rep);
+    std::vector<std::size_t> labels = run_label_faces(m, 3.);
+    const PC::Labeling_energy E(m, PC::parameters::compactness(3.));
+    const PC::Hill_climbing_result r = PC::hill_climb(m, E, labels);
+    const Analysis a = analyse(m, labels);
+    EXPECT_TRUE(r.valid) << r.stop_reason;
+    EXPECT_TRUE(r.all_monotone) << r.stop_reason;
+    EXPECT_TRUE(a.valid);
+    EXPECT_TRUE(a.monotone);
+    EXPECT_EQ(opposite_pairs_by_vertex(m, labels), 0u);
+    EXPECT_NEAR(r.energy, E.evaluate(labels), 1e-9 * r.energy);
+  }
+}

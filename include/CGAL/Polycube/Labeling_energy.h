@@ -45,7 +45,8 @@ public:
   /// a pair of faces sharing an edge.
   struct Edge_pair
   {
-    std::size_t p, q;   ///< the two faces
+    std::size_t p;      ///< the face of smaller index
+    std::size_t q;      ///< the face of larger index
     double compactness; ///< \f$c \cdot w_{pq} C_{pq}\f$, paid when the labels differ
     double length;      ///< the length of the shared edge
   };

@@ -83,6 +83,8 @@ inline bool read_labels(const std::string& filename, std::vector<std::size_t>& l
  * and the label itself as a `label` face property.
  *
  * \tparam TriangleMesh a model of `FaceListGraph`
+ * \param filename the PLY file to write
+ * \param tm the mesh
  * \param labels one label per face, in face index order
  * \returns `false` if the file could not be written
  */

@@ -1,7 +1,9 @@
-// Labels the faces of a closed triangle mesh with the PolyCut initial labeling (§3.1) and writes
-// the labels and a coloured PLY.
+// Labels the faces of a closed triangle mesh with the PolyCut initial labeling (§3.1), improves it
+// by hill climbing (§3.2) into a valid labeling with monotone boundaries, and writes the labels and
+// a coloured PLY.
 //   label_faces_example [mesh.off] [compactness]
 #include <CGAL/Polycube/IO/labels.h>
+#include <CGAL/Polycube/hill_climbing.h>
 #include <CGAL/Polycube/label_faces.h>
 #include <CGAL/Polycube/read_input_mesh.h>
 
@@ -52,6 +54,15 @@ int main(int argc, char** argv)
             << r.split_corners << " corners split\n";
   for(std::size_t l = 0; l < PC::NUMBER_OF_LABELS; ++l)
     std::cout << "  " << PC::label_name(l) << ": " << per_label[l] << " faces\n";
+
+  // §3.2: hill climbing on the same energy
+  const PC::Labeling_energy energy(mesh, PC::parameters::compactness(compactness));
+  const PC::Hill_climbing_result hc = PC::hill_climb(mesh, energy, labels);
+  PC::Segmentation<Mesh> seg(mesh, labels);
+  std::cout << "hill climbing: " << hc.iterations << " iterations, " << hc.stop_reason << "; "
+            << seg.number_of_charts() << " charts, " << seg.number_of_corners() << " corners, "
+            << (hc.valid ? "valid" : "not valid") << ", " << (hc.all_monotone ? "all-monotone" : "not all-monotone")
+            << "\n";
   PC::IO::write_labels("labels.txt", labels);
   PC::IO::write_segmentation_PLY("segmentation.ply", mesh, labels);
   std::cout << "wrote labels.txt and segmentation.ply\n";

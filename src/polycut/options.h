@@ -49,10 +49,12 @@ inline const char* usage()
 "  --compactness C         compactness factor c of Eq. 1, C > 0 (default 3; larger = fewer charts)\n"
 "  --stage S               last stage to run (default: label, the last implemented stage):\n"
 "                            graphcut  the pure graph-cut labeling of section 3.1 (no corner splitting)\n"
-"                            label     the whole topological step implemented so far\n"
-"                                      (graph cut + corner splitting)\n"
-"  --hill-climbing M       hill-climbing strategy of section 3.2: fast, restartable or none (default fast);\n"
-"                          recorded in report.json; the search itself is not implemented yet\n"
+"                            label     the whole topological step: graph cut, corner splitting and\n"
+"                                      hill climbing to a valid, all-monotone labeling\n"
+"  --hill-climbing M       hill-climbing strategy of section 3.2 (default fast):\n"
+"                            fast         charts found valid in any branch are frozen in all branches\n"
+"                            restartable  also restart all branches after each freeze or chart split\n"
+"                            none         no search: the corner-split graph cut is the result\n"
 "  --energy-weighting W    none: Eq. 1 as printed (plain sums); area_length (default): fidelity terms\n"
 "                          weighted by face area / mean area, compactness by edge length / mean length\n"
 "  --threads N             worker threads (default: all cores); results do not depend on it\n"
@@ -62,7 +64,8 @@ inline const char* usage()
 "\n"
 "outputs in OUTDIR: initial_labels.txt (graph-cut labeling), labels.txt (final labeling, one label\n"
 "per input face), segmentation.ply (mesh coloured by label: X blue, Y red, Z grey, - darker),\n"
-"turning_points.xyz, report.json (input, parameters, labeling statistics, timings).\n"
+"turning_points.xyz (turning points of initial_labels.txt), final_turning_points.xyz, report.json\n"
+"(input, parameters, labeling statistics, hill climbing, timings).\n"
 "exit status: 0 on success, 1 on bad input or failure, 2 on a usage error.\n";
 }
 

@@ -19,6 +19,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <sstream>
 #include <string>
 #include <map>
 #include <set>
@@ -468,4 +472,76 @@ TEST(ExactPolycube, InvertedTetrahedraAreCountedAndUntangled)
     for(int c = 0; c < 3; ++c)
       if(fixed[u][c])
         EXPECT_EQ(p[u][c], q[u][c]); // chart planes untouched
+}
+
+// Benchmark on the shared meshes (not a test: run with --gtest_also_run_disabled_tests
+// --gtest_filter='*SharedMeshes*'). POLYCUBE_BENCH_MESHES: space-separated stems (default: all
+// of data/meshes); POLYCUBE_BENCH_LABELS: a folder with <stem>/labels.txt (e.g. polycut outputs),
+// otherwise the argmax-normal labeling is used. Prints one Markdown table row per mesh.
+TEST(ExactPolycube, DISABLED_SharedMeshes)
+{
+  const std::string dir = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/";
+  std::vector<std::string> stems;
+  if(const char* e = std::getenv("POLYCUBE_BENCH_MESHES"))
+  {
+    std::istringstream is(e);
+    for(std::string s; is >> s;)
+      stems.push_back(s);
+  }
+  else
+  {
+    std::ifstream manifest(dir + "manifest.tsv");
+    if(!manifest)
+      GTEST_SKIP() << "no " << dir << "manifest.tsv (shared data absent)";
+    for(std::string line; std::getline(manifest, line);)
+    {
+      const std::size_t p = line.find(".off");
+      if(p != std::string::npos)
+      {
+        const std::size_t b = line.find_last_of(" \t/", p);
+        stems.push_back(line.substr(b == std::string::npos ? 0 : b + 1, p - (b == std::string::npos ? 0 : b + 1)));
+      }
+    }
+  }
+  const char* label_dir = std::getenv("POLYCUBE_BENCH_LABELS");
+  std::cout << "| mesh | faces | labels | charts | tets | flipped tets before/after | flipped tris before/after | planarity | "
+               "tet mesh s | deformation s | angle | area | L2 | stretch eff. |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for(const std::string& stem : stems)
+  {
+    Mesh m;
+    if(!CGAL::IO::read_OFF(dir + stem + ".off", m))
+    {
+      std::cout << "| " << stem << " | unreadable |\n";
+      continue;
+    }
+    std::vector<std::size_t> labels = normal_labeling(m);
+    std::string source = "argmax";
+    if(label_dir)
+    {
+      std::ifstream in(std::string(label_dir) + "/" + stem + "/labels.txt");
+      std::vector<std::size_t> l;
+      for(std::size_t x; in >> x;)
+        l.push_back(x);
+      if(l.size() == labels.size())
+      {
+        labels = l;
+        source = "polycut";
+      }
+    }
+    try
+    {
+      const PC::Polycube_result r = PC::compute_exact_polycube(m, labels);
+      const PC::Surface_map_metrics mm = PC::compute_surface_map_metrics(m, r.polycube_points, labels);
+      std::cout << "| " << stem << " | " << m.number_of_faces() << " | " << source << " | " << r.charts << " | "
+                << r.tets.tetrahedra.size() << " | " << r.flipped_tetrahedra_before_untangling << " / " << r.flipped_tetrahedra
+                << " | " << r.flipped_triangles_before_untangling << " / " << r.flipped_triangles << " | "
+                << r.max_planarity_deviation << " | " << r.time_tet_mesh << " | " << r.time_deformation << " | "
+                << mm.angle_distortion << " | " << mm.area_distortion << " | " << mm.l2_stretch << " | "
+                << mm.stretch_efficiency << " |" << std::endl;
+    }
+    catch(const std::exception& e)
+    {
+      std::cout << "| " << stem << " | " << m.number_of_faces() << " | " << source << " | error: " << e.what() << " |" << std::endl;
+    }
+  }
 }

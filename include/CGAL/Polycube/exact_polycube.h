@@ -254,7 +254,8 @@ inline std::vector<Order_pair> order_pairs(int a, const Chart_decomposition& cd,
  * tetrahedra with two or more surface facets are split), deformed by the iterations of §3.2.2 with
  * soft planarity terms, then solved once more with hard planarity by variable elimination (the
  * points of each chart share one unknown for the coordinate of its axis, so every chart is exactly
- * planar). The order of the charts along each axis is kept (a chart bounded by two charts of
+ * planar; this last solve keeps the edge vectors of the soft solution as close as possible, i.e.
+ * Eq. 4 with identity rotations on the soft result). The order of the charts along each axis is kept (a chart bounded by two charts of
  * another axis keeps a positive extent between them); inverted tetrahedra and triangles are
  * counted with exact orientation predicates and, when there are any, untangled by local moves
  * that keep every chart plane.
@@ -380,9 +381,10 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
       break;
   }
 
-  // hard planarity by variable elimination, chart order kept
+  // hard planarity by variable elimination, chart order kept: the planar configuration closest (in
+  // the Eq. 4 sense, identity rotations) to the converged soft solution
   def.set_rest_points(u);
-  def.update_rotations(u);
+  def.reset_rotations();
   std::vector<internal::Vec3> h = u;
   for(int a = 0; a < 3; ++a)
   {

@@ -6,6 +6,14 @@
 // The volumetric deformation of PolyCut §3.2.2 (Eq. 4), after Gregson et al. 2011: per surface
 // vertex the minimal rotation of its normal to its label direction, rotations diffused through
 // the tetrahedral mesh, positions from the least squares of Eq. 4 over all tetrahedral edges.
+//
+// Tetrahedral mesh: TetGen (`-pY`, through src/tetgen_wrapper.cpp) because the PolyCube surface must
+// keep the input vertices and triangles (polycube.off has the input's faces). CGAL's Mesh_3 resamples
+// the surface (it meshes an implicit or polyhedral domain with its own surface points), so it cannot
+// be used; CGAL's tetrahedral remeshing could improve the interior with the boundary protected, but it
+// works on a Mesh_3 triangulation and the q2.0 TetGen quality bound has been enough here, so it is not
+// used. The default `q2.0` matters: a plain constrained Delaunay tetrahedralization has so many
+// interior edges between surface vertices (31k on a 30k-face sphere) that the splits leave slivers.
 
 #ifndef CGAL_POLYCUBE_POLYCUBE_DEFORMATION_H
 #define CGAL_POLYCUBE_POLYCUBE_DEFORMATION_H

@@ -129,8 +129,13 @@ hill_climbing_callback(const K& k, const CGAL::Named_function_parameters<T, Tag,
  *
  * Where the paper is silent: perturbations accumulate (a defect that persists is biased again at
  * the next iteration, at its new position, so no matching of turning points between iterations is
- * needed); a branch whose labeling did not change doubles its next bias increment (up to 1) and
- * relabels all its non-frozen faces, and returns to `perturbation_delta` once it changes; when a
+ * needed); a branch whose labeling did not change multiplies its next bias increment by 1.25 (up to
+ * three times `perturbation_delta`), and returns to `perturbation_delta` once it changes; after a
+ * freeze, the other branches take the frozen charts, are repaired greedily where they conflict with
+ * them and relabeled by graph cut four rings around the repair (or take the labeling of the branch
+ * that froze the charts when the repair fails); when the best branch has not improved for 15
+ * iterations, its charts with fewer than four neighbours are merged into a neighbour, which ends the
+ * search if that makes it valid and all-monotone; when a
  * cap is hit the labeling of the branch with the fewest defects (then the lowest energy) is
  * returned, with `valid` / `all_monotone` saying what it is — never silently. At the end, charts
  * with fewer than four neighbours are merged into the neighbour they share the longest boundary
@@ -263,6 +268,7 @@ Hill_climbing_result hill_climb(const TriangleMesh& tm, const Labeling_energy& e
   };
 
   Branch* winner = nullptr;
+  std::size_t best_score_seen = (std::numeric_limits<std::size_t>::max)(), iterations_without_progress = 0;
   for(std::size_t it = 0; it < max_iterations; ++it)
   {
     if(elapsed() > time_limit)
@@ -278,9 +284,15 @@ Hill_climbing_result hill_climb(const TriangleMesh& tm, const Labeling_energy& e
       br.analyse(shared, np);
     });
 #ifdef CGAL_POLYCUBE_DEBUG
+    std::cerr << "it " << it << " frozen faces " << shared.number_of_frozen_faces << " |";
     for(auto& br : branches)
+    {
       if(!(energy.evaluate(br->labels) < std::numeric_limits<double>::infinity()))
         std::cerr << "hill_climb: iteration " << it << " branch " << br->direction << " infeasible after relabel\n";
+      std::cerr << " b" << br->direction << ": ch " << br->seg.number_of_charts() << " def " << br->defects.size()
+                << " tp " << br->mono.number_of_turning_points() << " sc " << br->score << " st " << br->step;
+    }
+    std::cerr << "\n";
 #endif
     result.graph_cuts += branches.size();
 
@@ -300,6 +312,32 @@ Hill_climbing_result hill_climb(const TriangleMesh& tm, const Labeling_energy& e
     {
       finish(*winner, "valid and all-monotone");
       break;
+    }
+
+    // the paper merges a chart with fewer than four neighbours into a neighbour when the search
+    // cannot remove it; do it as soon as the best branch has not improved for a while
+    {
+      Branch& best = *shared.best_branch(branches);
+      if(best.score < best_score_seen)
+      {
+        best_score_seen = best.score;
+        iterations_without_progress = 0;
+      }
+      else if(++iterations_without_progress >= 15)
+      {
+        iterations_without_progress = 0;
+        const std::vector<std::size_t> saved = best.labels;
+        const std::size_t merged = best.merge_small_charts(shared, np);
+        if(merged > 0 && best.is_done())
+        {
+          result.merged_charts = merged;
+          winner = &best;
+          finish(best, "valid and all-monotone after merging small charts");
+          break;
+        }
+        best.labels = saved; // the merge ignores frozen charts: keep searching from the saved state
+        best.analyse(shared, np);
+      }
     }
 
     // freeze what became good, in branch order, in every branch

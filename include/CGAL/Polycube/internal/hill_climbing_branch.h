@@ -349,7 +349,7 @@ struct Hill_climbing_branch
     }
     else
     {
-      step = (std::min)(1.25 * step, 10. * shared.delta);
+      step = (std::min)(1.25 * step, 3. * shared.delta);
       stalled = true;
     }
   }
@@ -374,8 +374,40 @@ struct Hill_climbing_branch
         refresh_unary(shared, f);
     const double* b = bias.data();
     const auto cost = [&shared, b](std::size_t f, std::size_t l) { return shared.cost(f, l, b); };
+    const std::vector<std::size_t> before = labels;
     if(!make_feasible(shared.neighbors, shared.frozen, cost, labels) && source != nullptr && source != this)
       labels = source->labels; // feasible with every frozen chart by construction
+    else
+    {
+      // the greedy repair leaves fragments: relabel by graph cut a few rings around what it changed
+      std::vector<char> in(labels.size(), 0);
+      active.clear();
+      for(std::size_t f = 0; f < labels.size(); ++f)
+        if(labels[f] != before[f] && !shared.frozen[f])
+        {
+          in[f] = 1;
+          active.push_back(f);
+        }
+      for(std::size_t ring = 0, first = 0; ring < 4; ++ring)
+      {
+        const std::size_t last = active.size();
+        for(std::size_t i = first; i < last; ++i)
+          for(std::size_t g : shared.neighbors[active[i]])
+            if(!in[g] && !shared.frozen[g])
+            {
+              in[g] = 1;
+              active.push_back(g);
+            }
+        first = last;
+      }
+      if(!active.empty())
+      {
+        Alpha_expansion_options options;
+        options.find_feasible_start = false;
+        options.max_cycles = shared.max_cycles;
+        solver->solve(labels, active, options);
+      }
+    }
     analyse(shared, np);
   }
 

@@ -113,14 +113,13 @@ int run(const polycut::Options& opt)
   PC::Segmentation<Mesh> seg(mesh);
   polycut::Json& labeling = report["labeling"];
   PC::Monotonicity_analysis initial_mono;
-  labeling["initial"] = polycut::labeling_section(seg, initial_labels, lr.energy, np, &initial_mono);
-  labeling["graphcut"] = polycut::labeling_section(seg, lr.graphcut_labels, lr.graphcut_energy, np);
+  labeling["initial"] = polycut::labeling_section(seg, energy, initial_labels, np, &initial_mono);
+  labeling["graphcut"] = polycut::labeling_section(seg, energy, lr.graphcut_labels, np);
   labeling["corner_split"]["rounds"] = lr.corner_split_rounds;
   labeling["corner_split"]["split_corners"] = lr.split_corners;
   labeling["corner_split"]["remaining_high_valence_corners"] = lr.remaining_high_valence_corners;
 
   // --- hill climbing (§3.2) -------------------------------------------------------------
-  double final_energy = lr.energy;
   if(opt.stage == polycut::Stage::LABEL)
   {
     progress.begin("hill climbing");
@@ -136,7 +135,6 @@ int run(const polycut::Options& opt)
       };
     const PC::Hill_climbing_result hc =
       PC::hill_climb(mesh, energy, labels, PC::parameters::hill_climbing_mode(mode, PC::parameters::hill_climbing_callback(on_iteration, np)));
-    final_energy = hc.energy;
     polycut::Json& h = labeling["hill_climbing"];
     h["mode"] = PC::hill_climbing_mode_name(hc.mode);
     h["iterations"] = hc.iterations;
@@ -153,7 +151,7 @@ int run(const polycut::Options& opt)
   // --- outputs ---------------------------------------------------------------------------
   progress.begin("write");
   PC::Monotonicity_analysis final_mono;
-  labeling["final"] = polycut::labeling_section(seg, labels, final_energy, np, &final_mono);
+  labeling["final"] = polycut::labeling_section(seg, energy, labels, np, &final_mono);
   const bool valid = seg.is_valid(), monotone = final_mono.all_monotone();
   const auto write_or_throw = [](bool ok, const fs::path& p) {
     if(!ok)

@@ -8,11 +8,14 @@
 
 #include "json.h"
 
+#include <CGAL/Polycube/Labeling_energy.h>
 #include <CGAL/Polycube/Segmentation.h>
 #include <CGAL/Polycube/chart_validity.h>
 #include <CGAL/Polycube/read_input_mesh.h>
 #include <CGAL/Polycube/turning_points.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -33,10 +36,25 @@ inline Json input_section(const CGAL::Polycube::Input_report& in)
 }
 
 /// the statistics of a labeling: charts, corners, turning points, validity
-template <typename Mesh, typename Np>
-Json labeling_section(CGAL::Polycube::Segmentation<Mesh>& seg, const std::vector<std::size_t>& labels, double energy,
-                      const Np& np, CGAL::Polycube::Monotonicity_analysis* mono_out = nullptr)
+/// the area-weighted mean angle, in degrees, between the face normals and their label directions
+inline double mean_label_angle(const CGAL::Polycube::Labeling_energy& E, const std::vector<std::size_t>& labels)
 {
+  double sum = 0., area = 0.;
+  for(std::size_t f = 0; f < labels.size(); ++f)
+  {
+    const double d = CGAL::Polycube::label_sign(labels[f]) * E.normal(f)[CGAL::Polycube::label_axis(labels[f])];
+    sum += E.area(f) * std::acos((std::max)(-1., (std::min)(1., d)));
+    area += E.area(f);
+  }
+  return area > 0. ? sum / area * 180. / 3.14159265358979323846 : 0.;
+}
+
+template <typename Mesh, typename Np>
+Json labeling_section(CGAL::Polycube::Segmentation<Mesh>& seg, const CGAL::Polycube::Labeling_energy& E,
+                      const std::vector<std::size_t>& labels, const Np& np,
+                      CGAL::Polycube::Monotonicity_analysis* mono_out = nullptr)
+{
+  const double energy = E.evaluate(labels);
   namespace PC = CGAL::Polycube;
   seg.update(labels);
   PC::Monotonicity_analysis mono;
@@ -62,6 +80,7 @@ Json labeling_section(CGAL::Polycube::Segmentation<Mesh>& seg, const std::vector
   j["valid"] = v.valid;
   j["all_monotone"] = mono.all_monotone();
   j["energy"] = energy;
+  j["fidelity_mean_angle_deg"] = mean_label_angle(E, labels);
   if(mono_out)
     *mono_out = mono;
   return j;

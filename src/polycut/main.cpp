@@ -10,10 +10,13 @@
 
 #include <CGAL/Polycube/IO/labels.h>
 #include <CGAL/Polycube/Segmentation.h>
+#include <CGAL/Polycube/exact_polycube.h>
 #include <CGAL/Polycube/hill_climbing.h>
 #include <CGAL/Polycube/label_faces.h>
 #include <CGAL/Polycube/turning_points.h>
 #include <CGAL/Polycube/read_input_mesh.h>
+#include <CGAL/Polycube/surface_metrics.h>
+#include <CGAL/Polycube/tetrahedralize.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
@@ -120,7 +123,7 @@ int run(const polycut::Options& opt)
   labeling["corner_split"]["remaining_high_valence_corners"] = lr.remaining_high_valence_corners;
 
   // --- hill climbing (§3.2) -------------------------------------------------------------
-  if(opt.stage == polycut::Stage::LABEL)
+  if(opt.stage != polycut::Stage::GRAPHCUT)
   {
     progress.begin("hill climbing");
     const PC::Hill_climbing_mode mode = opt.hill_climbing == "none" ? PC::Hill_climbing_mode::NONE
@@ -167,17 +170,59 @@ int run(const polycut::Options& opt)
   write_or_throw(PC::write_turning_points_xyz((outdir / "final_turning_points.xyz").string(), final_mono),
                  outdir / "final_turning_points.xyz");
   timing["write"] = progress.end("write", outdir.string());
-  timing["total"] = progress.total();
   if(!valid || !monotone)
     progress.warning(std::string("the final labeling is ") + (valid ? "valid" : "not valid") + " and " +
                      (monotone ? "all-monotone" : "not all-monotone") + " (see report.json labeling.final)");
+
+  // --- exact PolyCube (§4) ---------------------------------------------------------------
+  if(opt.stage == polycut::Stage::POLYCUBE)
+  {
+    progress.begin("polycube");
+    const PC::Polycube_result pc = PC::compute_exact_polycube(mesh, labels);
+    polycut::Json& j = report["polycube"];
+    j["tetrahedra"] = pc.tets.tetrahedra.size();
+    j["points"] = pc.tets.points.size();
+    j["flipped_tetrahedra"] = pc.flipped_tetrahedra;
+    j["flipped_triangles"] = pc.flipped_triangles;
+    j["flipped_tetrahedra_before_untangling"] = pc.flipped_tetrahedra_before_untangling;
+    j["flipped_triangles_before_untangling"] = pc.flipped_triangles_before_untangling;
+    j["max_planarity_deviation"] = pc.max_planarity_deviation;
+    j["iterations"] = pc.iterations;
+    j["split_edges"] = pc.split_edges;
+    j["split_tetrahedra"] = pc.split_tetrahedra;
+    j["order_violations"] = pc.order_violations;
+    j["warnings"] = polycut::Json::array(pc.warnings);
+    timing["tet_mesh"] = pc.time_tet_mesh;
+    timing["deformation"] = pc.time_deformation;
+    std::vector<std::array<double, 3> > surface(pc.polycube_points.begin(),
+                                                pc.polycube_points.begin() + std::ptrdiff_t(mesh.number_of_vertices()));
+    const PC::Surface_map_metrics m = PC::compute_surface_map_metrics(mesh, surface, labels);
+    polycut::Json& mj = report["metrics"];
+    mj["direction"] = "angle and area distortion: input -> polycube; L2 stretch: polycube -> input";
+    mj["angle_distortion"] = m.angle_distortion;
+    mj["area_distortion"] = m.area_distortion;
+    mj["l2_stretch"] = m.l2_stretch;
+    mj["stretch_efficiency"] = m.stretch_efficiency;
+    mj["flipped_triangles"] = m.flipped_triangles;
+    mj["degenerate_input_triangles"] = m.degenerate_input_triangles;
+    write_or_throw(PC::write_polycube_off((outdir / "polycube.off").string(), mesh, pc), outdir / "polycube.off");
+    write_or_throw(PC::write_medit((outdir / "tets.mesh").string(), pc.tets), outdir / "tets.mesh");
+    write_or_throw(PC::write_medit((outdir / "polycube_tets.mesh").string(), pc.tets, pc.polycube_points),
+                   outdir / "polycube_tets.mesh");
+    progress.end("polycube", std::to_string(pc.tets.tetrahedra.size()) + " tetrahedra, " +
+                               std::to_string(pc.flipped_tetrahedra) + " inverted, " +
+                               std::to_string(pc.flipped_triangles) + " flipped triangles");
+    for(const std::string& w : pc.warnings)
+      progress.warning(w);
+  }
+  timing["total"] = progress.total();
 
   const fs::path report_path = outdir / "report.json";
   std::ofstream os(report_path);
   report.write(os);
   os << '\n';
   write_or_throw(bool(os), report_path);
-  progress.message("results in " + outdir.string() + "/ (labels.txt, segmentation.ply, turning_points.xyz, report.json)");
+  progress.message("results in " + outdir.string() + "/ (labels.txt, segmentation.ply, report.json, ...)");
   return 0;
 }
 

@@ -15,9 +15,12 @@
 
 namespace polycut {
 
-enum class Stage { GRAPHCUT, LABEL };
+enum class Stage { GRAPHCUT, LABEL, POLYCUBE };
 
-inline const char* stage_name(Stage s) { return s == Stage::GRAPHCUT ? "graphcut" : "label"; }
+inline const char* stage_name(Stage s)
+{
+  return s == Stage::GRAPHCUT ? "graphcut" : s == Stage::LABEL ? "label" : "polycube";
+}
 
 struct Options
 {
@@ -36,7 +39,7 @@ enum class Parse_outcome { RUN, HELP, VERSION, ERROR };
 inline const char* usage()
 {
   return
-"usage: polycut INPUT [-o OUTDIR] [--compactness C] [--stage graphcut|label]\n"
+"usage: polycut INPUT [-o OUTDIR] [--compactness C] [--stage graphcut|label|polycube]\n"
 "               [--hill-climbing fast|restartable|none] [--energy-weighting none|area_length]\n"
 "               [--threads N] [--quiet] [--help] [--version]\n"
 "\n"
@@ -47,10 +50,13 @@ inline const char* usage()
 "options:\n"
 "  -o, --output DIR        folder for the results (default: polycut_out/<input stem>); created if needed\n"
 "  --compactness C         compactness factor c of Eq. 1, C > 0 (default 3; larger = fewer charts)\n"
-"  --stage S               last stage to run (default: label, the last implemented stage):\n"
+"  --stage S               last stage to run (default: label):\n"
 "                            graphcut  the pure graph-cut labeling of section 3.1 (no corner splitting)\n"
 "                            label     the whole topological step: graph cut, corner splitting and\n"
 "                                      hill climbing to a valid, all-monotone labeling\n"
+"                            polycube  also the tetrahedral mesh (TetGen) and its deformation into the\n"
+"                                      exact PolyCube (section 4), with the distortion metrics; opt-in\n"
+"                                      while inverted elements can remain on real meshes (reported)\n"
 "  --hill-climbing M       hill-climbing strategy of section 3.2 (default fast):\n"
 "                            fast         charts found valid in any branch are frozen in all branches\n"
 "                            restartable  also restart all branches after each freeze or chart split\n"
@@ -62,7 +68,7 @@ inline const char* usage()
 "  -h, --help              print this help and exit\n"
 "  --version               print the version and exit\n"
 "\n"
-"outputs in OUTDIR: initial_labels.txt (graph-cut labeling), labels.txt (final labeling, one label\n"
+"outputs in OUTDIR (stage polycube adds polycube.off, tets.mesh and polycube_tets.mesh): initial_labels.txt (graph-cut labeling), labels.txt (final labeling, one label\n"
 "per input face), segmentation.ply (mesh coloured by label: X blue, Y red, Z grey, - darker),\n"
 "turning_points.xyz (turning points of initial_labels.txt), final_turning_points.xyz, report.json\n"
 "(input, parameters, labeling statistics, hill climbing, timings).\n"
@@ -141,9 +147,10 @@ inline Parse_outcome parse_options(const std::vector<std::string>& args, Options
       if(!need_value(v)) return Parse_outcome::ERROR;
       if(v == "graphcut") opt.stage = Stage::GRAPHCUT;
       else if(v == "label") opt.stage = Stage::LABEL;
-      else if(v == "polycube" || v == "hex" || v == "all")
-      { error = "--stage " + v + " is not implemented yet (implemented: graphcut, label)"; return Parse_outcome::ERROR; }
-      else { error = "--stage expects graphcut or label, got '" + v + "'"; return Parse_outcome::ERROR; }
+      else if(v == "polycube") opt.stage = Stage::POLYCUBE;
+      else if(v == "hex" || v == "all")
+      { error = "--stage " + v + " is not implemented yet (implemented: graphcut, label, polycube)"; return Parse_outcome::ERROR; }
+      else { error = "--stage expects graphcut, label or polycube, got '" + v + "'"; return Parse_outcome::ERROR; }
     }
     else if(a == "--hill-climbing")
     {

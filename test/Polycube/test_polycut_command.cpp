@@ -242,6 +242,7 @@ TEST(PolycutOptions, HelpVersionAndErrors)
     {"a.off", "--compactness", "nan"},    // not finite
     {"a.off", "--stage", "foo"},          // unknown stage
     {"a.off", "--stage", "hex"},          // not implemented yet
+    {"a.off", "--stage", "all"},
     {"a.off", "--hill-climbing", "slow"}, // unknown mode
     {"a.off", "--threads", "0"},          // not positive
     {"a.off", "--threads", "two"},
@@ -360,6 +361,38 @@ TEST(PolycutCommand, GraphcutStageStopsBeforeCornerSplitting)
   EXPECT_EQ(read_int_lines(out / "labels.txt"), read_int_lines(out / "initial_labels.txt"));
   const Value rep = read_json(out / "report.json");
   EXPECT_EQ(rep["parameters"]["stage"].string, "graphcut");
+}
+
+TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
+{
+  const fs::path out = temp_dir("polycube");
+  check_run(default_mesh, out, "--stage polycube --quiet");
+  for(const char* f : {"polycube.off", "tets.mesh", "polycube_tets.mesh"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const Value rep = read_json(out / "report.json");
+  ASSERT_TRUE(rep.has("polycube"));
+  for(const char* k : {"tetrahedra", "flipped_tetrahedra", "flipped_triangles", "max_planarity_deviation", "iterations"})
+    EXPECT_TRUE(rep["polycube"].has(k)) << k;
+  EXPECT_GT(rep["polycube"]["tetrahedra"].number, 0.);
+  EXPECT_LE(rep["polycube"]["max_planarity_deviation"].number, 1e-9);
+  ASSERT_TRUE(rep.has("metrics"));
+  for(const char* k : {"angle_distortion", "area_distortion", "stretch_efficiency", "l2_stretch", "flipped_triangles"})
+    EXPECT_TRUE(rep["metrics"].has(k)) << k;
+  EXPECT_GE(rep["metrics"]["angle_distortion"].number, 1.);
+  EXPECT_GE(rep["metrics"]["area_distortion"].number, 1.);
+  EXPECT_TRUE(rep["timing_s"].has("tet_mesh"));
+  EXPECT_TRUE(rep["timing_s"].has("deformation"));
+  // polycube.off: same vertex count and faces as the input
+  std::ifstream off(out / "polycube.off");
+  std::string head;
+  std::size_t nv = 0, nf = 0;
+  off >> head >> nv >> nf;
+  EXPECT_EQ(head, "OFF");
+  EXPECT_EQ(nv, std::size_t(rep["input"]["vertices"].number));
+  EXPECT_EQ(nf, std::size_t(rep["input"]["faces"].number));
+  // an inverted element is never written silently
+  if(rep["polycube"]["flipped_tetrahedra"].number > 0 || rep["polycube"]["flipped_triangles"].number > 0)
+    EXPECT_FALSE(rep["polycube"]["warnings"].array.empty());
 }
 
 TEST(PolycutCommand, CompactnessIsRecordedAndChangesTheResult)

@@ -6,6 +6,7 @@
 #ifndef CGAL_POLYCUBE_READ_INPUT_MESH_H
 #define CGAL_POLYCUBE_READ_INPUT_MESH_H
 
+#include <CGAL/Polycube/internal/union_find.h>
 #include <CGAL/Polycube/internal/input_prescan.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -137,7 +138,7 @@ auto coordinate(const T& p, int i, int) -> decltype(CGAL::to_double(p.x())) { re
 template <class T>
 double coordinate(const T& p, int i, long) { return static_cast<double>(p[i]); }
 
-inline std::pair<std::size_t, std::size_t> edge_key(std::size_t a, std::size_t b)
+inline std::pair<std::size_t, std::size_t> undirected_edge(std::size_t a, std::size_t b)
 {
   return a < b ? std::make_pair(a, b) : std::make_pair(b, a);
 }
@@ -150,17 +151,6 @@ struct Pair_hash
   }
 };
 
-struct Union_find
-{
-  std::vector<std::size_t> parent;
-  explicit Union_find(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), std::size_t(0)); }
-  std::size_t find(std::size_t x)
-  {
-    while(parent[x] != x) { parent[x] = parent[parent[x]]; x = parent[x]; }
-    return x;
-  }
-  void unite(std::size_t a, std::size_t b) { parent[find(a)] = find(b); }
-};
 
 // For each undirected edge, the (polygon, position) pairs using it.
 struct Edge_use { std::size_t poly, pos; };
@@ -172,7 +162,7 @@ inline Edge_table make_edge_table(const std::vector<Input_polygon>& polys)
   table.reserve(2 * polys.size());
   for(std::size_t f = 0; f < polys.size(); ++f)
     for(std::size_t j = 0, n = polys[f].size(); j < n; ++j)
-      table[edge_key(polys[f][j], polys[f][(j + 1) % n])].push_back(Edge_use{f, j});
+      table[undirected_edge(polys[f][j], polys[f][(j + 1) % n])].push_back(Edge_use{f, j});
   return table;
 }
 
@@ -289,7 +279,7 @@ inline std::size_t orient_consistently(std::vector<Input_polygon>& polys, const 
       for(std::size_t j = 0; j < m; ++j)
       {
         const std::size_t a = polys[f][j], b = polys[f][(j + 1) % m];
-        const auto it = table.find(edge_key(a, b));
+        const auto it = table.find(undirected_edge(a, b));
         for(const Edge_use& u : it->second)
         {
           if(u.poly == f) continue;

@@ -9,6 +9,7 @@
 #ifndef CGAL_POLYCUBE_INTERNAL_DEFORMATION_TET_MESH_H
 #define CGAL_POLYCUBE_INTERNAL_DEFORMATION_TET_MESH_H
 
+#include <CGAL/Polycube/internal/union_find.h>
 #include <CGAL/Polycube/tetrahedralize.h>
 
 #include <algorithm>
@@ -184,27 +185,6 @@ inline std::vector<std::pair<std::size_t, std::size_t> > tetrahedral_mesh_edges(
   return edges;
 }
 
-struct Union_find
-{
-  std::vector<std::size_t> parent;
-  explicit Union_find(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), std::size_t(0)); }
-  std::size_t find(std::size_t x)
-  {
-    while(parent[x] != x)
-    {
-      parent[x] = parent[parent[x]];
-      x = parent[x];
-    }
-    return x;
-  }
-  void unite(std::size_t a, std::size_t b)
-  {
-    a = find(a);
-    b = find(b);
-    if(a != b)
-      parent[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 // charts (connected components of faces with equal labels across edges) of a triangle soup
 struct Chart_decomposition

@@ -53,9 +53,11 @@ struct Polycube_result
   std::size_t untangling_moves = 0;                   ///< vertex moves accepted by the untangling
   double bbox_diagonal = 0;                           ///< of the input
   std::vector<std::string> warnings;                  ///< e.g. inverted elements left (each a sentence)
-  double time_tet_mesh = 0, time_deformation = 0;     ///< seconds
+  double time_tet_mesh = 0;   ///< seconds spent in TetGen and the tet-mesh preparation
+  double time_deformation = 0; ///< seconds spent in the deformation
 };
 
+/// \cond SKIP_IN_MANUAL
 namespace internal {
 
 typedef CGAL::Exact_predicates_inexact_constructions_kernel Polycube_kernel;
@@ -246,6 +248,7 @@ inline std::vector<Order_pair> order_pairs(int a, const Chart_decomposition& cd,
 }
 
 } // namespace internal
+/// \endcond
 
 /*!
  * \ingroup PkgPolycubeRef
@@ -261,10 +264,10 @@ inline std::vector<Order_pair> order_pairs(int a, const Chart_decomposition& cd,
  * that keep every chart plane.
  *
  * \tparam TriangleMesh a model of `FaceListGraph`
- * \tparam NamedParameters a sequence of \ref bgl_namedparameters "Named Parameters"
+ * \tparam NamedParameters a sequence of \ref Polycube_namedparameters "Named Parameters"
  * \param tm a closed, outward-oriented triangle mesh without self-intersections
  * \param labels one label (0..5, see `Label`) per face, indexed by face index
- * \param np an optional sequence of \ref bgl_namedparameters "Named Parameters" among the ones listed below
+ * \param np an optional sequence of \ref Polycube_namedparameters "Named Parameters" among the ones listed below
  * \cgalNamedParamsBegin
  *   \cgalParamNBegin{tetgen_switches}
  *     \cgalParamDescription{extra TetGen quality switches, added to `pYzQ`}

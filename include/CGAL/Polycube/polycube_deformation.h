@@ -57,6 +57,7 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// \cond SKIP_IN_MANUAL
 namespace internal {
 
 // copies the surface of `tm` into arrays: points in vertex-index order, triangles in face-index order
@@ -115,6 +116,7 @@ inline void check_labels(const std::vector<Tri>& triangles, const std::vector<st
 }
 
 } // namespace internal
+/// \endcond
 
 /*!
  * \ingroup PkgPolycubeRef
@@ -142,8 +144,10 @@ public:
   /// a soft relation `weight * (z[hi] - z[lo] - gap)^2` between two reduced variables of one axis
   struct Order_penalty
   {
-    std::size_t hi, lo;
-    double gap, weight;
+    std::size_t hi;  ///< the variable that must be the larger
+    std::size_t lo;  ///< the variable that must be the smaller
+    double gap;      ///< the wanted difference
+    double weight;   ///< the weight of the term
   };
 
   /*!
@@ -485,7 +489,8 @@ struct Polycube_deformation_result
   double misalignment = 0;                           ///< the same on the deformed surface
   std::size_t split_edges = 0;                       ///< interior edges with both ends on the surface split
   std::size_t split_tetrahedra = 0;                  ///< tetrahedra with 2 or more surface facets split
-  double time_tet_mesh = 0, time_deformation = 0;    ///< seconds
+  double time_tet_mesh = 0;   ///< seconds spent in TetGen and the tet-mesh preparation
+  double time_deformation = 0; ///< seconds spent in the deformation
 };
 
 /*!
@@ -496,10 +501,10 @@ struct Polycube_deformation_result
  * edges whose two ends are on the surface and tetrahedra with two or more surface facets are split.
  *
  * \tparam TriangleMesh a model of `FaceListGraph`
- * \tparam NamedParameters a sequence of \ref bgl_namedparameters "Named Parameters"
+ * \tparam NamedParameters a sequence of \ref Polycube_namedparameters "Named Parameters"
  * \param tm a closed, outward-oriented triangle mesh without self-intersections
  * \param labels one label (0..5) per face, indexed by face index
- * \param np an optional sequence of \ref bgl_namedparameters "Named Parameters" among the ones listed below
+ * \param np an optional sequence of \ref Polycube_namedparameters "Named Parameters" among the ones listed below
  * \cgalNamedParamsBegin
  *   \cgalParamNBegin{tetgen_switches}
  *     \cgalParamDescription{extra TetGen quality switches, added to `pYzQ`}

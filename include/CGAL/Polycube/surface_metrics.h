@@ -48,6 +48,7 @@ struct Surface_map_metrics
   double polycube_area = 0;       ///< total area of the PolyCube (before scaling)
 };
 
+/// \cond SKIP_IN_MANUAL
 namespace internal {
 
 typedef std::array<double, 3> Metric_vec;
@@ -172,6 +173,7 @@ Surface_map_metrics surface_map_metrics_impl(const TriangleMesh& input, const st
 }
 
 } // namespace internal
+/// \endcond
 
 /*!
  * \ingroup PkgPolycubeRef

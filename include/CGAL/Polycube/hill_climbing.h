@@ -92,20 +92,7 @@ namespace internal_np {
 enum hill_climbing_callback_t { hill_climbing_callback };
 }
 namespace parameters {
-template <typename K>
-CGAL::Named_function_parameters<K, ::CGAL::Polycube::internal_np::hill_climbing_callback_t>
-hill_climbing_callback(const K& k)
-{
-  return CGAL::Named_function_parameters<K, ::CGAL::Polycube::internal_np::hill_climbing_callback_t>(k);
-}
-template <typename K, typename T, typename Tag, typename Base>
-CGAL::Named_function_parameters<K, ::CGAL::Polycube::internal_np::hill_climbing_callback_t,
-                                CGAL::Named_function_parameters<T, Tag, Base> >
-hill_climbing_callback(const K& k, const CGAL::Named_function_parameters<T, Tag, Base>& np)
-{
-  return CGAL::Named_function_parameters<K, ::CGAL::Polycube::internal_np::hill_climbing_callback_t,
-                                         CGAL::Named_function_parameters<T, Tag, Base> >(k, np);
-}
+CGAL_POLYCUBE_ADD_NAMED_PARAMETER(hill_climbing_callback_t, hill_climbing_callback)
 } // namespace parameters
 /// \endcond
 

@@ -43,6 +43,8 @@ enum class Energy_weighting
 namespace parameters {
 
 /// \cond SKIP_IN_MANUAL
+// declares the named parameter FNAME (tag TAG_T of CGAL::Polycube::internal_np), alone or appended
+// to an existing pack
 #define CGAL_POLYCUBE_ADD_NAMED_PARAMETER(TAG_T, FNAME)                                             \
   template <typename K>                                                                             \
   CGAL::Named_function_parameters<K, ::CGAL::Polycube::internal_np::TAG_T> FNAME(const K& k)        \
@@ -71,7 +73,8 @@ CGAL_POLYCUBE_ADD_NAMED_PARAMETER(hill_climbing_mode_t, hill_climbing_mode)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(max_hill_climbing_iterations_t, max_hill_climbing_iterations)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(time_limit_t, time_limit)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(number_of_threads_t, number_of_threads)
-#undef CGAL_POLYCUBE_ADD_NAMED_PARAMETER
+// CGAL_POLYCUBE_ADD_NAMED_PARAMETER stays defined: the package's other headers declare their own
+// parameters with it (internal/deformation_parameters.h, hill_climbing.h).
 
 // Re-export CGAL's own: inside CGAL::Polycube, `parameters::` means this namespace.
 using CGAL::parameters::Default_named_parameters;

@@ -25,27 +25,11 @@ enum number_of_untangling_iterations_t { number_of_untangling_iterations };
 
 namespace parameters {
 
-#define CGAL_POLYCUBE_ADD_NAMED_PARAMETER(TAG_T, FNAME)                                             \
-  template <typename K>                                                                             \
-  CGAL::Named_function_parameters<K, ::CGAL::Polycube::internal_np::TAG_T> FNAME(const K& k)        \
-  {                                                                                                 \
-    return CGAL::Named_function_parameters<K, ::CGAL::Polycube::internal_np::TAG_T>(k);             \
-  }                                                                                                 \
-  template <typename K, typename T, typename Tag, typename Base>                                    \
-  CGAL::Named_function_parameters<K, ::CGAL::Polycube::internal_np::TAG_T,                          \
-                                  CGAL::Named_function_parameters<T, Tag, Base> >                   \
-  FNAME(const K& k, const CGAL::Named_function_parameters<T, Tag, Base>& np)                        \
-  {                                                                                                 \
-    return CGAL::Named_function_parameters<K, ::CGAL::Polycube::internal_np::TAG_T,                 \
-                                           CGAL::Named_function_parameters<T, Tag, Base> >(k, np); \
-  }
-
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(tetgen_switches_t, tetgen_switches)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(number_of_deformation_iterations_t, number_of_deformation_iterations)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(number_of_planarity_iterations_t, number_of_planarity_iterations)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(soft_planarity_weight_t, soft_planarity_weight)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(number_of_untangling_iterations_t, number_of_untangling_iterations)
-#undef CGAL_POLYCUBE_ADD_NAMED_PARAMETER
 
 } // namespace parameters
 /// \endcond

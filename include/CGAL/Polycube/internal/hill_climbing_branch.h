@@ -316,7 +316,18 @@ struct Hill_climbing_branch
       energy->set_unary(f, l, shared.cost(f, l, bias.data()));
   }
 
-  // relabels the non-frozen faces near the defects (all non-frozen faces after a stall)
+  // graph cut over the faces in `active`, from the current (feasible) labels
+  void solve_active(const Hill_climbing_shared& shared)
+  {
+    if(active.empty())
+      return;
+    Alpha_expansion_options options;
+    options.find_feasible_start = false;
+    options.max_cycles = shared.max_cycles;
+    solver->solve(labels, active, options);
+  }
+
+  // relabels the non-frozen faces within the window of a defect
   void relabel(const Hill_climbing_shared& shared)
   {
     const std::size_t nf = labels.size();
@@ -334,13 +345,7 @@ struct Hill_climbing_branch
         active.push_back(f);
     }
     previous_labels = labels;
-    if(!active.empty())
-    {
-      Alpha_expansion_options options;
-      options.find_feasible_start = false;
-      options.max_cycles = shared.max_cycles;
-      solver->solve(labels, active, options);
-    }
+    solve_active(shared);
     const bool changed = labels != previous_labels;
     if(changed)
     {
@@ -400,13 +405,7 @@ struct Hill_climbing_branch
             }
         first = last;
       }
-      if(!active.empty())
-      {
-        Alpha_expansion_options options;
-        options.find_feasible_start = false;
-        options.max_cycles = shared.max_cycles;
-        solver->solve(labels, active, options);
-      }
+      solve_active(shared);
     }
     analyse(shared, np);
   }

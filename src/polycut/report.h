@@ -60,7 +60,9 @@ Json labeling_section(CGAL::Polycube::Segmentation<Mesh>& seg, const CGAL::Polyc
   PC::Monotonicity_analysis mono;
   PC::compute_turning_points(seg, mono, np);
   std::vector<char> valid_charts;
-  const std::size_t invalid = PC::compute_chart_validity(seg, &mono, valid_charts);
+  // invalid_charts: the validity rules only (consistent with "valid"); monotonicity is counted apart
+  const std::size_t invalid = PC::compute_chart_validity(seg, nullptr, valid_charts);
+  const std::size_t not_good = PC::compute_chart_validity(seg, &mono, valid_charts);
   const PC::Segmentation_validity& v = seg.validity();
   Json j = Json::object();
   j["charts"] = seg.number_of_charts();
@@ -69,6 +71,7 @@ Json labeling_section(CGAL::Polycube::Segmentation<Mesh>& seg, const CGAL::Polyc
   j["turning_points"] = mono.number_of_turning_points();
   j["non_monotone_boundaries"] = mono.number_of_non_monotone_boundaries;
   j["invalid_charts"] = invalid;
+  j["charts_invalid_or_non_monotone"] = not_good;
   j["opposite_adjacencies"] = v.opposite_adjacencies;
   j["charts_with_few_neighbors"] = v.charts_with_few_neighbors;
   j["invalid_corners"] = v.invalid_corners;

@@ -426,7 +426,13 @@ TEST(PolycutCommand, SharedMeshes)
     if(!fs::exists(mesh))
       GTEST_SKIP() << mesh << " is absent (the shared data folder is not next to the project)";
     SCOPED_TRACE(name);
-    check_run(mesh, temp_dir(name), "--quiet");
+    const fs::path out = temp_dir(name);
+    check_run(mesh, out, "--quiet");
+    // the topological step's acceptance on these two: valid and all-monotone
+    const Value rep = read_json(out / "report.json");
+    EXPECT_TRUE(rep["labeling"]["final"]["valid"].b);
+    EXPECT_TRUE(rep["labeling"]["final"]["all_monotone"].b);
+    EXPECT_EQ(rep["labeling"]["final"]["turning_points"].number, 0.);
   }
 }
 

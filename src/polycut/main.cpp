@@ -84,7 +84,9 @@ int run(const polycut::Options& opt)
 
   // --- parameters ----------------------------------------------------------------------
   const PC::Energy_weighting weighting =
-    opt.energy_weighting == "none" ? PC::Energy_weighting::NONE : PC::Energy_weighting::AREA_LENGTH;
+    opt.energy_weighting == "none"          ? PC::Energy_weighting::NONE
+    : opt.energy_weighting == "scale_free" ? PC::Energy_weighting::SCALE_FREE
+                                           : PC::Energy_weighting::AREA_LENGTH;
   polycut::Json& parameters = report["parameters"];
   parameters["compactness"] = opt.compactness;
   parameters["fidelity_sigma"] = 0.2;

@@ -40,7 +40,7 @@ inline const char* usage()
 {
   return
 "usage: polycut INPUT [-o OUTDIR] [--compactness C] [--stage graphcut|label|polycube]\n"
-"               [--hill-climbing fast|restartable|none] [--energy-weighting none|area_length]\n"
+"               [--hill-climbing fast|restartable|none] [--energy-weighting none|area_length|scale_free]\n"
 "               [--threads N] [--quiet] [--help] [--version]\n"
 "\n"
 "Computes a PolyCube labeling of the closed triangle mesh INPUT (OFF, OBJ, PLY or STL) with the\n"
@@ -62,7 +62,10 @@ inline const char* usage()
 "                            restartable  also restart all branches after each freeze or chart split\n"
 "                            none         no search: the corner-split graph cut is the result\n"
 "  --energy-weighting W    none: Eq. 1 as printed (plain sums); area_length (default): fidelity terms\n"
-"                          weighted by face area / mean area, compactness by edge length / mean length\n"
+"                          weighted by face area / mean area, compactness by edge length / mean length;\n"
+"                          scale_free: the area_length weights of a uniform mesh of 50,000 faces of the\n"
+"                          same area, so that results do not depend on the mesh resolution (closer to\n"
+"                          the paper's tables on meshes of 20k-60k faces, noisier on coarse meshes)\n"
 "  --threads N             worker threads (default: all cores); results do not depend on it\n"
 "  -q, --quiet             no progress on stderr (errors are still printed)\n"
 "  -h, --help              print this help and exit\n"
@@ -162,8 +165,8 @@ inline Parse_outcome parse_options(const std::vector<std::string>& args, Options
     else if(a == "--energy-weighting")
     {
       if(!need_value(v)) return Parse_outcome::ERROR;
-      if(v != "none" && v != "area_length")
-      { error = "--energy-weighting expects none or area_length, got '" + v + "'"; return Parse_outcome::ERROR; }
+      if(v != "none" && v != "area_length" && v != "scale_free")
+      { error = "--energy-weighting expects none, area_length or scale_free, got '" + v + "'"; return Parse_outcome::ERROR; }
       opt.energy_weighting = v;
     }
     else if(a == "--threads")

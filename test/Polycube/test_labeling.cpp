@@ -63,8 +63,10 @@ std::size_t opposite_pairs_by_vertex(const Mesh& m, const std::vector<std::size_
   return n;
 }
 
-// Eq. 1 evaluated straight from the mesh, with the paper's formulas (an independent code path)
-double direct_energy(const Mesh& m, const std::vector<std::size_t>& labels, double c, bool area_length)
+// Eq. 1 evaluated straight from the mesh, with the paper's formulas (an independent code path);
+// reference_faces > 0: the scale-free weights (means of a uniform mesh of that many faces)
+double direct_energy(const Mesh& m, const std::vector<std::size_t>& labels, double c, bool area_length,
+                     double reference_faces = 0.)
 {
   double total_area = 0., total_length = 0.;
   for(Mesh::Face_index f : faces(m))
@@ -72,8 +74,9 @@ double direct_energy(const Mesh& m, const std::vector<std::size_t>& labels, doub
   for(Mesh::Edge_index e : edges(m))
     total_length += std::sqrt(CGAL::to_double(CGAL::squared_distance(m.point(m.source(m.halfedge(e))),
                                                                        m.point(m.target(m.halfedge(e))))));
-  const double mean_area = total_area / double(m.number_of_faces());
-  const double mean_length = total_length / double(m.number_of_edges());
+  const double mean_area = reference_faces > 0. ? total_area / reference_faces : total_area / double(m.number_of_faces());
+  const double mean_length = reference_faces > 0. ? std::sqrt(4. / std::sqrt(3.) * total_area / reference_faces)
+                                                  : total_length / double(m.number_of_edges());
   double E = 0.;
   for(Mesh::Face_index f : faces(m))
   {
@@ -174,6 +177,27 @@ TEST(LabelFaces, EnergyMatchesDirectEvaluationForBothWeightings)
   }
 }
 
+TEST(LabelFaces, ScaleFreeEnergyMatchesDirectEvaluationAndIgnoresResolution)
+{
+  const Mesh coarse = Polycube_test::make_sphere(10), fine = Polycube_test::make_sphere(20);
+  double energies[2];
+  int k = 0;
+  for(const Mesh* m : {&coarse, &fine})
+  {
+    const PC::Labeling_energy E(*m, PC::parameters::energy_weighting(PC::Energy_weighting::SCALE_FREE,
+                                                                     PC::parameters::compactness(3.)));
+    const std::vector<std::size_t> labels = Polycube_test::normal_labeling(*m);
+    const double e = E.evaluate(labels);
+    EXPECT_NEAR(e, direct_energy(*m, labels, 3., true, PC::SCALE_FREE_REFERENCE_FACES), 1e-9 * e);
+    energies[k++] = e;
+  }
+  // four times the faces, same shape and same labeling: the same energy up to discretization
+  EXPECT_NEAR(energies[1], energies[0], 0.05 * energies[0]);
+  // while AREA_LENGTH grows with the resolution
+  const PC::Labeling_energy Ec(coarse, PC::parameters::compactness(3.)), Ef(fine, PC::parameters::compactness(3.));
+  EXPECT_GT(Ef.evaluate(Polycube_test::normal_labeling(fine)), 2. * Ec.evaluate(Polycube_test::normal_labeling(coarse)));
+}
+
 TEST(LabelFaces, GraphCutIsFeasibleAndSingleFaceLocallyOptimal)
 {
   const std::string bunny = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/bunny.off";
@@ -197,7 +221,7 @@ TEST(LabelFaces, GraphCutIsFeasibleAndSingleFaceLocallyOptimal)
     EXPECT_EQ(opposite_pairs_by_vertex(m, labels), 0u);
     const PC::Labeling_energy E(m, PC::parameters::compactness(3.));
     const double e = E.evaluate(labels);
-    EXPECT_NEAR(e, direct_energy(m, labels, 3., true), 1e-9 * e);
+    EXPECT_NEAR(e, direct_energy(m, labels, 3., true), 1e-9 * e); // AREA_LENGTH, the default
     EXPECT_NEAR(e, r.graphcut_energy, 1e-9 * e);
     // no single-face change that keeps feasibility lowers the energy (an expansion local optimum
     // contains every single-face move); local energy differences, checked against a full

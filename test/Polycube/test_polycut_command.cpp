@@ -211,7 +211,7 @@ TEST(PolycutOptions, DefaultsAndValues)
 
   polycut::Options p;
   ASSERT_EQ(polycut::parse_options({"-o", "out", "--compactness=4.5", "--stage", "graphcut", "--hill-climbing",
-                                    "restartable", "--threads", "2", "-q", "m.obj", "--energy-weighting", "none"},
+                                    "restartable", "--threads", "2", "-q", "m.obj", "--energy-weighting", "scale_free"},
                                    p, err),
             polycut::Parse_outcome::RUN)
     << err;
@@ -222,7 +222,7 @@ TEST(PolycutOptions, DefaultsAndValues)
   EXPECT_EQ(p.threads, 2u);
   EXPECT_TRUE(p.quiet);
   EXPECT_EQ(p.input, "m.obj");
-  EXPECT_EQ(p.energy_weighting, "none");
+  EXPECT_EQ(p.energy_weighting, "scale_free");
 }
 
 TEST(PolycutOptions, HelpVersionAndErrors)
@@ -247,6 +247,7 @@ TEST(PolycutOptions, HelpVersionAndErrors)
     {"a.off", "--threads", "0"},          // not positive
     {"a.off", "--threads", "two"},
     {"a.off", "--frobnicate"},            // unknown option
+    {"a.off", "--energy-weighting", "x"}, // unknown weighting
     {"a.off", "-o", ""},                  // empty folder
   };
   for(const auto& args : bad)
@@ -415,7 +416,10 @@ TEST(PolycutCommand, ProgressOnStderrAndQuiet)
     EXPECT_NE(loud.output.find(stage), std::string::npos) << stage;
   Command_result quiet = run_polycut("\"" + default_mesh + "\" -o \"" + out.string() + "\" --quiet");
   ASSERT_EQ(quiet.status, 0);
-  EXPECT_TRUE(quiet.output.empty()) << quiet.output;
+  // no progress; only warnings, which --quiet keeps
+  std::istringstream lines(quiet.output);
+  for(std::string line; std::getline(lines, line);)
+    EXPECT_EQ(line.rfind("polycut: warning: ", 0), 0u) << line;
 }
 
 TEST(PolycutCommand, SharedMeshes)

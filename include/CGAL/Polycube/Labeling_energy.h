@@ -33,7 +33,8 @@ namespace Polycube {
  * \f$C_{pq} = e^{-\frac12((n_p\cdot n_q - 1)/\sigma_C)^2}\f$ paid when the labels of the
  * edge-adjacent faces `p` and `q` differ. The weights \f$w\f$ are 1 (`Energy_weighting::NONE`) or
  * the face area over the mean face area and the edge length over the mean edge length
- * (`Energy_weighting::AREA_LENGTH`). Opposite labels on two faces sharing an edge or a vertex are
+ * (`Energy_weighting::AREA_LENGTH`), or the same with the means of a uniform mesh of
+ * `SCALE_FREE_REFERENCE_FACES` faces of the same total area (`Energy_weighting::SCALE_FREE`). Opposite labels on two faces sharing an edge or a vertex are
  * forbidden (infinite cost).
  *
  * The class keeps the geometric terms so that later stages (hill climbing, boundary
@@ -242,13 +243,17 @@ public:
       areas_[fi] = 0.5 * len;
       total_area += 0.5 * len;
     }
-    const double mean_area = nf > 0 ? total_area / double(nf) : 1.;
+    // SCALE_FREE: the mean face area and edge length of a uniform mesh of the same total area with
+    // SCALE_FREE_REFERENCE_FACES faces (equilateral triangles: |e| = sqrt(4 a / sqrt(3)) ~ 1.52 sqrt(a))
+    const double mean_area = weighting_ == Energy_weighting::SCALE_FREE ? total_area / SCALE_FREE_REFERENCE_FACES
+                             : nf > 0                                   ? total_area / double(nf)
+                                                                        : 1.;
 
     fidelity_.assign(nf * NUMBER_OF_LABELS, 0.);
     face_weights_.assign(nf, 1.);
     for(std::size_t f = 0; f < nf; ++f)
     {
-      const double w = (weighting_ == Energy_weighting::AREA_LENGTH && mean_area > 0.) ? areas_[f] / mean_area : 1.;
+      const double w = (weighting_ != Energy_weighting::NONE && mean_area > 0.) ? areas_[f] / mean_area : 1.;
       face_weights_[f] = w;
       for(std::size_t l = 0; l < NUMBER_OF_LABELS; ++l)
         fidelity_[f * NUMBER_OF_LABELS + l] = w * fidelity(normals_[f], l, fidelity_sigma_);
@@ -267,10 +272,13 @@ public:
       edge_pairs_.push_back(Edge_pair{(std::min)(p, q), (std::max)(p, q), 0., len});
       total_length += len;
     }
-    const double mean_length = edge_pairs_.empty() ? 1. : total_length / double(edge_pairs_.size());
+    const double mean_length = weighting_ == Energy_weighting::SCALE_FREE
+                                 ? std::sqrt(4. / std::sqrt(3.)) * std::sqrt(total_area / SCALE_FREE_REFERENCE_FACES)
+                               : edge_pairs_.empty() ? 1.
+                                                     : total_length / double(edge_pairs_.size());
     for(Edge_pair& ep : edge_pairs_)
     {
-      const double w = (weighting_ == Energy_weighting::AREA_LENGTH && mean_length > 0.) ? ep.length / mean_length : 1.;
+      const double w = (weighting_ != Energy_weighting::NONE && mean_length > 0.) ? ep.length / mean_length : 1.;
       ep.compactness = compactness_ * w * compactness_cost(normals_[ep.p], normals_[ep.q], compactness_sigma_);
     }
 

@@ -37,8 +37,16 @@ enum number_of_threads_t { number_of_threads };
 enum class Energy_weighting
 {
   NONE,       ///< Eq. 1 as printed: plain sums over faces and edges.
-  AREA_LENGTH ///< each fidelity term times A_t / mean A, each compactness term times |e| / mean |e|.
+  AREA_LENGTH, ///< each fidelity term times A_t / mean A, each compactness term times |e| / mean |e|.
+  SCALE_FREE   ///< each fidelity term times A_t / (A / N), each compactness term times |e| / (1.52 sqrt(A / N)),
+               ///< where A is the total area and N = `SCALE_FREE_REFERENCE_FACES`: the weights of
+               ///< `AREA_LENGTH` on a uniform mesh of N faces, whatever the actual resolution.
 };
+
+/// \ingroup PkgPolycubeRef
+/// the face count at which `Energy_weighting::SCALE_FREE` equals `Energy_weighting::AREA_LENGTH` on a
+/// uniform mesh (the paper's models have 27k to 72k faces).
+constexpr double SCALE_FREE_REFERENCE_FACES = 50000.;
 
 namespace parameters {
 

@@ -107,7 +107,7 @@ struct Turning_point_workspace
  * i.e. the unary term is the complement of a Gaussian of the dot product (like Eq. 2, zero for an
  * edge along `x d`) and the pairwise term a Gaussian of the dot product of consecutive edges (like
  * Eq. 3: cutting between collinear edges costs 1, at a sharp turn much less). The weight is
- * `w_i = l_i / mean edge length of the mesh` by default (`Energy_weighting::AREA_LENGTH`), so that
+ * `w_i = l_i / mean edge length of the mesh` by default (`Energy_weighting::AREA_LENGTH` or `SCALE_FREE`), so that
  * very short edges weigh little, or `w_i = 1` (`Energy_weighting::NONE`, the sums as printed).
  * On an open boundary (from corner to corner) the pairs are consecutive edges; on a corner-free
  * loop the last and the first edges are consecutive too. The minimum is computed exactly by
@@ -138,7 +138,7 @@ struct Turning_point_workspace
  *   \cgalParamNBegin{energy_weighting}
  *     \cgalParamDescription{whether the unary terms are weighted by relative edge length}
  *     \cgalParamType{`CGAL::Polycube::Energy_weighting`}
- *     \cgalParamDefault{`Energy_weighting::AREA_LENGTH`}
+ *     \cgalParamDefault{`Energy_weighting::AREA_LENGTH` (`SCALE_FREE` weights edge lengths the same way)}
  *   \cgalParamNEnd
  * \cgalNamedParamsEnd
  */
@@ -197,7 +197,7 @@ void compute_turning_points(const Segmentation<TriangleMesh, VertexPointMap>& se
           x /= len;
       ws.directions[i] = t;
       const double dot = t[0] * d[0] + t[1] * d[1] + t[2] * d[2];
-      const double w = (weighting == Energy_weighting::AREA_LENGTH) ? len / mean_length : 1.;
+      const double w = (weighting != Energy_weighting::NONE) ? len / mean_length : 1.;
       const double up = (dot - 1.) / sigma_u, un = (-dot - 1.) / sigma_u;
       ws.unary[i][0] = w * (1. - std::exp(-0.5 * up * up)); // label 0: positive
       ws.unary[i][1] = w * (1. - std::exp(-0.5 * un * un)); // label 1: negative

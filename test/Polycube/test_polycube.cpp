@@ -428,6 +428,25 @@ TEST(ExactPolycube, SelfIntersectingInputThrowsTetrahedralizationError)
     m.add_face(vs);
   }
   EXPECT_THROW(PC::compute_exact_polycube(m, normal_labeling(m)), PC::Tetrahedralization_error);
+
+  // the wrapper itself refuses it too (TetGen 1.5 would crash on it)
+  std::vector<std::array<double, 3> > pts;
+  for(Vertex v : m.vertices())
+    pts.push_back({{m.point(v).x(), m.point(v).y(), m.point(v).z()}});
+  std::vector<std::array<std::size_t, 3> > tris;
+  for(Face f : m.faces())
+  {
+    std::array<std::size_t, 3> t;
+    int k = 0;
+    for(Vertex v : CGAL::vertices_around_face(m.halfedge(f), m))
+      t[k++] = std::size_t(v);
+    tris.push_back(t);
+  }
+  EXPECT_THROW(PC::tetrahedralize_surface(pts, tris), PC::Tetrahedralization_error);
+  // and a non-manifold triangle set
+  std::vector<std::array<std::size_t, 3> > bad = tris;
+  bad.push_back(tris.front());
+  EXPECT_THROW(PC::tetrahedralize_surface(pts, bad), PC::Tetrahedralization_error);
 }
 
 TEST(ExactPolycube, InvertedTetrahedraAreCountedAndUntangled)

@@ -319,7 +319,7 @@ inline std::vector<Order_pair> order_pairs(int a, const Chart_decomposition& cd,
  * \returns the tetrahedral mesh, its PolyCube image and what was measured; inverted elements left
  *          are counted in `flipped_tetrahedra` / `flipped_triangles` and named in `warnings`
  * \throws Tetrahedralization_error when the surface self-intersects (checked with
- *         `CGAL::Polygon_mesh_processing::does_self_intersect()` first: TetGen 1.5 crashes on such input)
+ *         `CGAL::Polygon_mesh_processing::does_self_intersect()` by `tetrahedralize_surface()`: TetGen 1.5 crashes on such input)
  *         or TetGen fails (degenerate input)
  * \throws Deformation_error when the labels do not match the faces or a solve fails
  */
@@ -351,7 +351,6 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   };
 
   const auto t0 = Clock::now();
-  internal::check_no_self_intersection(tm, np);
   res.tets = tetrahedralize_surface(points, tris, switches);
   const internal::Tet_preparation_statistics st = internal::prepare_tetrahedral_mesh(res.tets, tris);
   res.split_edges = st.split_edges;

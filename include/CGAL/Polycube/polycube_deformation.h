@@ -27,7 +27,6 @@
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/iterator.h>
 #include <CGAL/boost/graph/named_params_helper.h>
-#include <CGAL/Polygon_mesh_processing/self_intersections.h>
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
@@ -93,16 +92,6 @@ void extract_surface(const TriangleMesh& tm, std::vector<Vec3>& points, std::vec
       throw Deformation_error("the mesh is not a triangle mesh (a face has fewer than 3 vertices)");
     triangles[get(fim, f)] = t;
   }
-}
-
-// TetGen 1.5 (Debian libtet1.5) crashes while cleaning up after it finds intersecting facets, so
-// self-intersections are detected here first, with CGAL
-template <class TriangleMesh, class NamedParameters>
-void check_no_self_intersection(const TriangleMesh& tm, const NamedParameters& np)
-{
-  if(CGAL::Polygon_mesh_processing::does_self_intersect(tm, np))
-    throw Tetrahedralization_error("the surface self-intersects: the interior cannot be tetrahedralized "
-                                   "(repair the input, e.g. with CGAL::Polygon_mesh_processing::autorefine)");
 }
 
 inline void check_labels(const std::vector<Tri>& triangles, const std::vector<std::size_t>& labels)
@@ -533,7 +522,7 @@ struct Polycube_deformation_result
  *   \cgalParamNEnd
  * \cgalNamedParamsEnd
  * \throws Tetrahedralization_error when the surface self-intersects (checked with
- *         `CGAL::Polygon_mesh_processing::does_self_intersect()` first) or TetGen fails
+ *         `CGAL::Polygon_mesh_processing::does_self_intersect()` by `tetrahedralize_surface()`) or TetGen fails
  * \throws Deformation_error when the labels do not match the faces or a solve fails
  */
 template <class TriangleMesh, class NamedParameters = parameters::Default_named_parameters>
@@ -552,7 +541,6 @@ Polycube_deformation_result compute_polycube_deformation(const TriangleMesh& tm,
   internal::extract_surface(tm, points, triangles, np);
   internal::check_labels(triangles, labels);
   const auto t0 = Clock::now();
-  internal::check_no_self_intersection(tm, np);
   res.tets = tetrahedralize_surface(points, triangles, switches);
   const internal::Tet_preparation_statistics st = internal::prepare_tetrahedral_mesh(res.tets, triangles);
   res.split_edges = st.split_edges;

@@ -51,7 +51,9 @@ public:
  * \param triangles the surface triangles (indices into `points`)
  * \param quality_switches extra TetGen switches, for example `"q1.5"` for a radius-edge bound
  *        or `"a0.01"` for a volume bound; `""` gives a constrained Delaunay tetrahedralization
- * \throws Tetrahedralization_error with TetGen's reason when TetGen fails
+ * \throws Tetrahedralization_error when the triangles do not form a manifold surface, when it
+ *         self-intersects (checked before calling TetGen, which crashes on such input), or with
+ *         TetGen's reason when TetGen fails
  */
 Tetrahedral_mesh tetrahedralize_surface(const std::vector<std::array<double, 3> >& points,
                                         const std::vector<std::array<std::size_t, 3> >& triangles,

@@ -147,10 +147,15 @@ int run(const polycut::Options& opt)
     h["frozen_charts"] = hc.frozen_charts;
     h["graph_cuts"] = hc.graph_cuts;
     h["merged_charts"] = hc.merged_charts;
+    h["collapsing_triangles_before_cleanup"] = hc.collapsing_triangles_before_cleanup;
+    h["collapsing_triangles"] = hc.collapsing_triangles;
+    h["collapse_relabeled_faces"] = hc.collapse_relabeled_faces;
     h["cap_reached"] = hc.cap_reached;
     h["stop_reason"] = hc.stop_reason;
     timing["hill_climbing"] = progress.end("hill climbing", std::to_string(hc.iterations) + " iterations, " +
-                                                              hc.stop_reason);
+                                                              hc.stop_reason + "; collapsing triangles " +
+                                                              std::to_string(hc.collapsing_triangles_before_cleanup) +
+                                                              " -> " + std::to_string(hc.collapsing_triangles));
   }
 
   // --- outputs ---------------------------------------------------------------------------

@@ -11,6 +11,7 @@
 #include <CGAL/Polycube/Labeling_energy.h>
 #include <CGAL/Polycube/Segmentation.h>
 #include <CGAL/Polycube/chart_validity.h>
+#include <CGAL/Polycube/internal/collapsed_triangles.h>
 #include <CGAL/Polycube/read_input_mesh.h>
 #include <CGAL/Polycube/turning_points.h>
 
@@ -84,6 +85,9 @@ Json labeling_section(CGAL::Polycube::Segmentation<Mesh>& seg, const CGAL::Polyc
   j["all_monotone"] = mono.all_monotone();
   j["energy"] = energy;
   j["fidelity_mean_angle_deg"] = mean_label_angle(E, labels);
+  // faces that necessarily degenerate in the exact PolyCube (see hill_climb())
+  j["collapsing_triangles"] = PC::internal::collapsing_triangles(PC::internal::segmentation_triangles(seg), labels,
+                                                                 seg.number_of_vertices()).size();
   if(mono_out)
     *mono_out = mono;
   return j;

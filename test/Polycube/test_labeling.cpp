@@ -19,6 +19,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -446,5 +447,161 @@ TEST(HillClimbing, RealMeshesEndValidAndMonotone)
     EXPECT_TRUE(a.monotone);
     EXPECT_EQ(opposite_pairs_by_vertex(m, labels), 0u);
     EXPECT_NEAR(r.energy, E.evaluate(labels), 1e-9 * r.energy);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Collapsing triangles (faces that degenerate in the exact PolyCube) and their clean-up
+
+namespace {
+
+// independent definition on a labeling whose charts of one label form one plane group each and
+// whose opposite labels never touch: a face collapses when its three vertices all touch a face of
+// one label L of another axis
+std::set<std::size_t> collapsing_by_definition(const Mesh& m, const std::vector<std::size_t>& labels)
+{
+  std::set<std::size_t> out;
+  for(Mesh::Face_index f : faces(m))
+    for(std::size_t L = 0; L < 6; ++L)
+    {
+      if(L / 2 == labels[std::size_t(f)] / 2)
+        continue;
+      bool all = true;
+      for(Mesh::Vertex_index v : CGAL::vertices_around_face(m.halfedge(f), m))
+      {
+        bool touches = false;
+        for(Mesh::Face_index g : CGAL::faces_around_target(m.halfedge(v), m))
+          touches = touches || labels[std::size_t(g)] == L;
+        all = all && touches;
+      }
+      if(all)
+        out.insert(std::size_t(f));
+    }
+  return out;
+}
+
+std::vector<std::array<std::size_t, 3> > mesh_triangles(const Mesh& m)
+{
+  std::vector<std::array<std::size_t, 3> > tris;
+  for(Mesh::Face_index f : faces(m))
+  {
+    std::array<std::size_t, 3> t;
+    std::size_t k = 0;
+    for(Mesh::Vertex_index v : CGAL::vertices_around_face(m.halfedge(f), m))
+      t[k++] = std::size_t(v);
+    tris.push_back(t);
+  }
+  return tris;
+}
+
+std::set<std::size_t> collapsing_faces(const Mesh& m, const std::vector<std::size_t>& labels)
+{
+  std::set<std::size_t> out;
+  for(const auto& ct : PC::internal::collapsing_triangles(mesh_triangles(m), labels, m.number_of_vertices()))
+    out.insert(ct.face);
+  return out;
+}
+
+} // namespace
+
+TEST(CollapsingTriangles, NormalLabelingsHaveNone)
+{
+  for(const Mesh& m : {Polycube_test::make_subdivided_cube(6), Polycube_test::make_l_shape(4),
+                       Polycube_test::make_stepped(3, 3)})
+    EXPECT_TRUE(collapsing_faces(m, Polycube_test::normal_labeling(m)).empty());
+}
+
+TEST(CollapsingTriangles, NotchedBoundaryIsFoundAndRemoved)
+{
+  // On the +X side of a cube, the triangle of a top-row quad that has one vertex on the top edge is
+  // relabeled +Z: the other triangle of the quad then has its three vertices on the +Z chart.
+  const Mesh m = Polycube_test::make_subdivided_cube(12);
+  std::vector<std::size_t> labels = Polycube_test::normal_labeling(m);
+  std::size_t notch = std::size_t(-1), known = std::size_t(-1);
+  for(Mesh::Face_index f : faces(m))
+  {
+    const auto c = Polycube_test::face_centroid(m, f);
+    if(labels[std::size_t(f)] != PC::POSITIVE_X || c.z() < 11. / 12. || c.y() < 5. / 12. || c.y() > 6. / 12.)
+      continue;
+    std::size_t on_top = 0;
+    for(Mesh::Vertex_index v : CGAL::vertices_around_face(m.halfedge(f), m))
+      on_top += m.point(v).z() > 1. - 1e-9 ? 1 : 0;
+    (on_top == 1 ? notch : known) = std::size_t(f);
+  }
+  ASSERT_NE(notch, std::size_t(-1));
+  ASSERT_NE(known, std::size_t(-1));
+  labels[notch] = PC::POSITIVE_Z;
+
+  const std::set<std::size_t> found = collapsing_faces(m, labels);
+  EXPECT_EQ(found, collapsing_by_definition(m, labels));
+  EXPECT_EQ(found.count(known), 1u);
+  const auto list = PC::internal::collapsing_triangles(mesh_triangles(m), labels, m.number_of_vertices());
+  for(const auto& ct : list)
+    if(ct.face == known)
+    {
+      EXPECT_EQ(ct.axis, 2u);
+      EXPECT_EQ(ct.group_label, std::size_t(PC::POSITIVE_Z));
+    }
+
+  // the clean-up runs after the search in every mode, NONE included
+  const Analysis before = analyse(m, labels);
+  const PC::Labeling_energy E(m, PC::parameters::compactness(3.));
+  std::vector<std::size_t> l = labels;
+  const PC::Hill_climbing_result r =
+    PC::hill_climb(m, E, l, PC::parameters::hill_climbing_mode(PC::Hill_climbing_mode::NONE));
+  EXPECT_EQ(r.collapsing_triangles_before_cleanup, found.size());
+  EXPECT_EQ(r.collapsing_triangles, 0u);
+  EXPECT_GT(r.collapse_relabeled_faces, 0u);
+  EXPECT_TRUE(collapsing_by_definition(m, l).empty());
+  // the notch itself collapses (its vertices are all on the +X chart): either it returns to +X or
+  // the known face joins it
+  EXPECT_EQ(found.count(notch), 1u);
+  EXPECT_TRUE(l[known] == std::size_t(PC::POSITIVE_Z) || l[notch] == std::size_t(PC::POSITIVE_X));
+  const Analysis after = analyse(m, l);
+  EXPECT_TRUE(after.valid || !before.valid);
+  EXPECT_TRUE(after.monotone || !before.monotone);
+  EXPECT_EQ(r.valid, after.valid);
+  EXPECT_EQ(r.all_monotone, after.monotone);
+  EXPECT_EQ(opposite_pairs_by_vertex(m, l), 0u);
+  EXPECT_NEAR(r.energy, E.evaluate(l), 1e-9 * std::abs(r.energy));
+
+  // counted but kept when the clean-up is disabled
+  std::vector<std::size_t> k = labels;
+  const PC::Hill_climbing_result rk = PC::hill_climb(
+    m, E, k,
+    PC::parameters::hill_climbing_mode(PC::Hill_climbing_mode::NONE, PC::parameters::remove_collapsing_triangles(false)));
+  EXPECT_EQ(k, labels);
+  EXPECT_EQ(rk.collapsing_triangles, found.size());
+}
+
+TEST(CollapsingTriangles, StaircaseBoundaryStaysValidAndMonotone)
+{
+  // a slanted +X/+Z boundary: a staircase of triangles, some with two edges on the boundary
+  const Mesh m = Polycube_test::make_subdivided_cube(12);
+  std::vector<std::size_t> labels = Polycube_test::normal_labeling(m);
+  for(Mesh::Face_index f : faces(m))
+  {
+    const auto c = Polycube_test::face_centroid(m, f);
+    if(labels[std::size_t(f)] == PC::POSITIVE_X && c.z() > 0.7 + 0.12 * c.y())
+      labels[std::size_t(f)] = PC::POSITIVE_Z;
+  }
+  const Analysis before = analyse(m, labels);
+  ASSERT_TRUE(before.valid);
+  ASSERT_TRUE(before.monotone);
+  const std::set<std::size_t> found = collapsing_faces(m, labels);
+  ASSERT_FALSE(found.empty());
+  EXPECT_EQ(found, collapsing_by_definition(m, labels));
+  for(PC::Hill_climbing_mode mode : {PC::Hill_climbing_mode::NONE, PC::Hill_climbing_mode::FAST})
+  {
+    std::vector<std::size_t> l = labels;
+    const PC::Hill_climbing_result r = climb(m, l, mode);
+    EXPECT_EQ(r.collapsing_triangles_before_cleanup, found.size());
+    EXPECT_EQ(r.collapsing_triangles, 0u);
+    EXPECT_TRUE(collapsing_faces(m, l).empty());
+    const Analysis after = analyse(m, l);
+    EXPECT_TRUE(after.valid);
+    EXPECT_TRUE(after.monotone);
+    EXPECT_TRUE(r.valid);
+    EXPECT_TRUE(r.all_monotone);
   }
 }

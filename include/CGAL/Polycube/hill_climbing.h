@@ -10,6 +10,7 @@
 #include <CGAL/Polycube/Labeling_energy.h>
 #include <CGAL/Polycube/Multilabel_energy.h>
 #include <CGAL/Polycube/Segmentation.h>
+#include <CGAL/Polycube/internal/collapsed_triangles.h>
 #include <CGAL/Polycube/internal/hill_climbing_branch.h>
 #include <CGAL/Polycube/internal/labeling_feasibility.h>
 #include <CGAL/Polycube/label.h>
@@ -85,98 +86,31 @@ struct Hill_climbing_result
   std::string stop_reason;          ///< why the search stopped, in words
   double energy = 0.;               ///< the unperturbed energy (Eq. 1) of the returned labeling
   std::size_t branch = 0;           ///< the branch (0..5: X_less, X_more, Y_less, Y_more, Z_less, Z_more) whose labeling is returned
+  /// the collapsing triangles (faces whose three vertices lie on one plane group of another axis, so that
+  /// they degenerate in the exact PolyCube, see `hill_climb()`) of the searched labeling, before the clean-up
+  std::size_t collapsing_triangles_before_cleanup = 0;
+  std::size_t collapsing_triangles = 0;      ///< the collapsing triangles of the returned labeling
+  std::size_t collapse_relabeled_faces = 0;  ///< faces relabeled by the clean-up of collapsing triangles
 };
 
 /// \cond SKIP_IN_MANUAL
 namespace internal_np {
 enum hill_climbing_callback_t { hill_climbing_callback };
+enum remove_collapsing_triangles_t { remove_collapsing_triangles };
 }
 namespace parameters {
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(hill_climbing_callback_t, hill_climbing_callback)
+CGAL_POLYCUBE_ADD_NAMED_PARAMETER(remove_collapsing_triangles_t, remove_collapsing_triangles)
 } // namespace parameters
 /// \endcond
 
-/*!
- * \ingroup PkgPolycubeRef
- * turns a labeling into a valid labeling with monotone boundaries by the hill-climbing local
- * search of PolyCut (§3.2).
- *
- * At each iteration, every chart that is valid (at least four neighbours, corners of valence 3,
- * no corner-free loop, no opposite label nearby) and whose boundaries are all monotone is
- * <em>frozen</em>: its faces keep their label, and faces sharing an edge or a vertex with it may
- * take neither its label nor the opposite one. Six branches {X_less, X_more, Y_less, Y_more,
- * Z_less, Z_more} then perturb the fidelity costs around each remaining defect (turning point,
- * corner of valence greater than 3, corner-free loop) by an additive bias `perturbation_delta`
- * within `perturbation_radius` of it (X_less adds it to the ±X labels, X_more to the four others),
- * and relabel the faces that are not frozen, within twice the radius of a defect, by graph cut.
- * A chart with fewer than four neighbours and no turning point has its own label penalized on its
- * faces in every branch, so that it is absorbed. The search stops as soon as a branch is valid and
- * all-monotone (the lowest unperturbed energy wins among branches that get there at the same
- * iteration, then the lowest branch index).
- *
- * Where the paper is silent: perturbations accumulate (a defect that persists is biased again at
- * the next iteration, at its new position, so no matching of turning points between iterations is
- * needed); a branch whose labeling did not change multiplies its next bias increment by 1.25 (up to
- * three times `perturbation_delta`), and returns to `perturbation_delta` once it changes; after a
- * freeze, the other branches take the frozen charts, are repaired greedily where they conflict with
- * them and relabeled by graph cut four rings around the repair (or take the labeling of the branch
- * that froze the charts when the repair fails); when the best branch has not improved for 15
- * iterations, its charts with fewer than four neighbours are merged into a neighbour, which ends the
- * search if that makes it valid and all-monotone; when a
- * cap is hit the labeling of the branch with the fewest defects (then the lowest energy) is
- * returned, with `valid` / `all_monotone` saying what it is — never silently. At the end, charts
- * with fewer than four neighbours are merged into the neighbour they share the longest boundary
- * with, when that keeps the labeling free of opposite labels.
- *
- * The result does not depend on the number of threads.
- *
- * \tparam TriangleMesh a model of `FaceListGraph` and `HalfedgeListGraph`
- * \param tm the closed triangle mesh of `energy`
- * \param energy the labeling energy of `tm` (its faces in face index order)
- * \param labels the start labeling (for example `Initial_labeling_result::graphcut_labels` after
- *        corner splitting), replaced by the result; it must have no opposite labels on faces sharing
- *        an edge or a vertex
- * \param np an optional sequence of \ref Polycube_namedparameters "Named Parameters" among the ones listed below
- * \cgalNamedParamsBegin
- *   \cgalParamNBegin{hill_climbing_mode}
- *     \cgalParamDescription{the strategy}
- *     \cgalParamType{`CGAL::Polycube::Hill_climbing_mode`}
- *     \cgalParamDefault{`Hill_climbing_mode::FAST`}
- *   \cgalParamNEnd
- *   \cgalParamNBegin{perturbation_delta}
- *     \cgalParamDescription{the additive fidelity bias \f$\delta\f$ per iteration (times the face weight of the energy)}
- *     \cgalParamType{double}
- *     \cgalParamDefault{`0.01`}
- *   \cgalParamNEnd
- *   \cgalParamNBegin{perturbation_radius}
- *     \cgalParamDescription{the radius of a perturbation, as a fraction of the bounding-box diagonal}
- *     \cgalParamType{double}
- *     \cgalParamDefault{`0.05`}
- *   \cgalParamNEnd
- *   \cgalParamNBegin{max_hill_climbing_iterations}
- *     \cgalParamDescription{the iteration cap}
- *     \cgalParamType{std::size_t}
- *     \cgalParamDefault{`500`}
- *   \cgalParamNEnd
- *   \cgalParamNBegin{time_limit}
- *     \cgalParamDescription{the time cap, in seconds (checked between iterations)}
- *     \cgalParamType{double}
- *     \cgalParamDefault{`300`}
- *   \cgalParamNEnd
- *   \cgalParamNBegin{turning_point_unary_sigma, turning_point_pairwise_sigma}
- *     \cgalParamDescription{passed to `compute_turning_points()`}
- *   \cgalParamNEnd
- *   \cgalParamNBegin{hill_climbing_callback}
- *     \cgalParamDescription{called after each iteration with the progress of the search}
- *     \cgalParamType{`std::function<void(const Hill_climbing_progress&)>`}
- *     \cgalParamDefault{none}
- *   \cgalParamNEnd
- * \cgalNamedParamsEnd
- * \pre `labels.size() == energy.number_of_faces()`
- */
-template <typename TriangleMesh, typename NamedParameters = parameters::Default_named_parameters>
-Hill_climbing_result hill_climb(const TriangleMesh& tm, const Labeling_energy& energy, std::vector<std::size_t>& labels,
-                                const NamedParameters& np = parameters::default_values())
+/// \cond SKIP_IN_MANUAL
+namespace internal {
+
+// the search of hill_climb(), without the final removal of collapsing triangles
+template <typename TriangleMesh, typename NamedParameters>
+Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_energy& energy,
+                                       std::vector<std::size_t>& labels, const NamedParameters& np)
 {
   using parameters::choose_parameter;
   using parameters::get_parameter;
@@ -392,6 +326,135 @@ Hill_climbing_result hill_climb(const TriangleMesh& tm, const Labeling_energy& e
       result.stop_reason += "; valid and all-monotone after merging small charts";
   }
   result.energy = energy.evaluate(labels);
+  return result;
+}
+
+} // namespace internal
+/// \endcond
+
+/*!
+ * \ingroup PkgPolycubeRef
+ * turns a labeling into a valid labeling with monotone boundaries by the hill-climbing local
+ * search of PolyCut (§3.2).
+ *
+ * At each iteration, every chart that is valid (at least four neighbours, corners of valence 3,
+ * no corner-free loop, no opposite label nearby) and whose boundaries are all monotone is
+ * <em>frozen</em>: its faces keep their label, and faces sharing an edge or a vertex with it may
+ * take neither its label nor the opposite one. Six branches {X_less, X_more, Y_less, Y_more,
+ * Z_less, Z_more} then perturb the fidelity costs around each remaining defect (turning point,
+ * corner of valence greater than 3, corner-free loop) by an additive bias `perturbation_delta`
+ * within `perturbation_radius` of it (X_less adds it to the ±X labels, X_more to the four others),
+ * and relabel the faces that are not frozen, within twice the radius of a defect, by graph cut.
+ * A chart with fewer than four neighbours and no turning point has its own label penalized on its
+ * faces in every branch, so that it is absorbed. The search stops as soon as a branch is valid and
+ * all-monotone (the lowest unperturbed energy wins among branches that get there at the same
+ * iteration, then the lowest branch index).
+ *
+ * Where the paper is silent: perturbations accumulate (a defect that persists is biased again at
+ * the next iteration, at its new position, so no matching of turning points between iterations is
+ * needed); a branch whose labeling did not change multiplies its next bias increment by 1.25 (up to
+ * three times `perturbation_delta`), and returns to `perturbation_delta` once it changes; after a
+ * freeze, the other branches take the frozen charts, are repaired greedily where they conflict with
+ * them and relabeled by graph cut four rings around the repair (or take the labeling of the branch
+ * that froze the charts when the repair fails); when the best branch has not improved for 15
+ * iterations, its charts with fewer than four neighbours are merged into a neighbour, which ends the
+ * search if that makes it valid and all-monotone; when a
+ * cap is hit the labeling of the branch with the fewest defects (then the lowest energy) is
+ * returned, with `valid` / `all_monotone` saying what it is — never silently. At the end, charts
+ * with fewer than four neighbours are merged into the neighbour they share the longest boundary
+ * with, when that keeps the labeling free of opposite labels.
+ *
+ * <b>Collapsing triangles.</b> In the exact PolyCube (`compute_exact_polycube()`), the charts of an
+ * axis \f$b\f$ that share a vertex form one <em>plane group</em>, whose vertices all get the same
+ * coordinate \f$b\f$. A face of label axis \f$a\f$ whose three vertices all lie on (faces of) one
+ * plane group of an axis \f$b \neq a\f$ shares two coordinates between its three vertices: it
+ * degenerates to a segment whatever the deformation does. After the search (in every mode, `NONE`
+ * included), such faces are relabeled: each takes the label of that plane group (alone, or with its
+ * edge-neighbours of its own label), and the change is kept only if it lowers the number of
+ * collapsing triangles, adds no opposite labels and keeps the labeling as valid and as monotone as
+ * it was (checked by the segmentation analysis; rolled back otherwise), in rounds until none is
+ * left or a round changes nothing. `Hill_climbing_result::collapsing_triangles` is what is left.
+ *
+ * The result does not depend on the number of threads.
+ *
+ * \tparam TriangleMesh a model of `FaceListGraph` and `HalfedgeListGraph`
+ * \param tm the closed triangle mesh of `energy`
+ * \param energy the labeling energy of `tm` (its faces in face index order)
+ * \param labels the start labeling (for example `Initial_labeling_result::graphcut_labels` after
+ *        corner splitting), replaced by the result; it must have no opposite labels on faces sharing
+ *        an edge or a vertex
+ * \param np an optional sequence of \ref Polycube_namedparameters "Named Parameters" among the ones listed below
+ * \cgalNamedParamsBegin
+ *   \cgalParamNBegin{hill_climbing_mode}
+ *     \cgalParamDescription{the strategy}
+ *     \cgalParamType{`CGAL::Polycube::Hill_climbing_mode`}
+ *     \cgalParamDefault{`Hill_climbing_mode::FAST`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{perturbation_delta}
+ *     \cgalParamDescription{the additive fidelity bias \f$\delta\f$ per iteration (times the face weight of the energy)}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{`0.01`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{perturbation_radius}
+ *     \cgalParamDescription{the radius of a perturbation, as a fraction of the bounding-box diagonal}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{`0.05`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{max_hill_climbing_iterations}
+ *     \cgalParamDescription{the iteration cap}
+ *     \cgalParamType{std::size_t}
+ *     \cgalParamDefault{`500`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{time_limit}
+ *     \cgalParamDescription{the time cap, in seconds (checked between iterations)}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{`300`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{turning_point_unary_sigma, turning_point_pairwise_sigma}
+ *     \cgalParamDescription{passed to `compute_turning_points()`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{remove_collapsing_triangles}
+ *     \cgalParamDescription{whether collapsing triangles are relabeled after the search (they are counted in any case)}
+ *     \cgalParamType{bool}
+ *     \cgalParamDefault{`true`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{hill_climbing_callback}
+ *     \cgalParamDescription{called after each iteration with the progress of the search}
+ *     \cgalParamType{`std::function<void(const Hill_climbing_progress&)>`}
+ *     \cgalParamDefault{none}
+ *   \cgalParamNEnd
+ * \cgalNamedParamsEnd
+ * \pre `labels.size() == energy.number_of_faces()`
+ */
+template <typename TriangleMesh, typename NamedParameters = parameters::Default_named_parameters>
+Hill_climbing_result hill_climb(const TriangleMesh& tm, const Labeling_energy& energy, std::vector<std::size_t>& labels,
+                                const NamedParameters& np = parameters::default_values())
+{
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  Hill_climbing_result result = internal::hill_climb_search(tm, energy, labels, np);
+  if(choose_parameter(get_parameter(np, internal_np::remove_collapsing_triangles), true))
+  {
+    Segmentation<TriangleMesh> seg(tm);
+    const internal::Collapse_cleanup_result c = internal::remove_collapsing_triangles(seg, labels, np);
+    result.collapsing_triangles_before_cleanup = c.before;
+    result.collapsing_triangles = c.after;
+    result.collapse_relabeled_faces = c.relabeled_faces;
+    if(c.relabeled_faces > 0)
+    {
+      Monotonicity_analysis mono;
+      compute_turning_points(seg, mono, np);
+      result.valid = seg.is_valid();
+      result.all_monotone = mono.all_monotone();
+      result.energy = energy.evaluate(labels);
+    }
+  }
+  else
+  {
+    Segmentation<TriangleMesh> seg(tm);
+    result.collapsing_triangles = result.collapsing_triangles_before_cleanup =
+      internal::collapsing_triangles(internal::segmentation_triangles(seg), labels, seg.number_of_vertices()).size();
+  }
   return result;
 }
 

@@ -13,6 +13,9 @@ resource.getrusage(RUSAGE_CHILDREN) deltas), since polycut is multi-threaded.
 Identical runs (same mesh, same arguments) are executed once and reused across tables.
 
 usage: bench/topological_step_benchmark.py POLYCUT MESHDIR OUTROOT [--json RAW.json] [--timeout S]
+                                          [--meshes STEM,STEM,...] [--no-paper-tables]
+  --meshes: only these meshes (file stems) in table 1 (and in tables 2-3 where they appear);
+  --no-paper-tables: table 1 and the summary only.
 """
 import argparse, glob, json, os, resource, subprocess, sys, time
 
@@ -86,10 +89,17 @@ def yn(b):
     return "yes" if b else "NO"
 
 
+def collapsing(rep):
+    """collapsing triangles: after the search -> after the clean-up (the final labeling)"""
+    hc = rep["labeling"].get("hill_climbing", {})
+    final = rep["labeling"]["final"].get("collapsing_triangles", "?")
+    return f"{hc.get('collapsing_triangles_before_cleanup', '?')}→{final}"
+
+
 def row_table1(res, mode):
     rep = res.get("report")
     if not rep:
-        return f"| {res['mesh']} | {mode} | | | | | | | | | | {res['wall_s']:.2f} | {res['cpu_s']:.2f} | {res['others_cpu_s']:.1f} | error: {res['stderr']} |"
+        return f"| {res['mesh']} | {mode} | | | | | | | | | | | {res['wall_s']:.2f} | {res['cpu_s']:.2f} | {res['others_cpu_s']:.1f} | error: {res['stderr']} |"
     lab = rep["labeling"]
     i, f, hc, ts = lab["initial"], lab["final"], lab.get("hill_climbing", {}), rep["timing_s"]
     reason = "" if ok(res) else hc.get("stop_reason", "")
@@ -98,7 +108,7 @@ def row_table1(res, mode):
     return (f"| {res['mesh']} | {mode} | {rep['input']['faces']} | {rep['input']['genus']} | "
             f"{i['charts']}/{i['corners']}/{i['turning_points']} | "
             f"{f['charts']}/{f['corners']}/{f['turning_points']} | {yn(f['valid'])} | {yn(f['all_monotone'])} | "
-            f"{hc.get('iterations', '')} | {ts.get('hill_climbing', 0):.2f} | {ts['total']:.2f} | "
+            f"{hc.get('iterations', '')} | {collapsing(rep)} | {ts.get('hill_climbing', 0):.2f} | {ts['total']:.2f} | "
             f"{res['wall_s']:.2f} | {res['cpu_s']:.2f} | {res['others_cpu_s']:.1f} | {reason} |")
 
 
@@ -109,8 +119,13 @@ def main():
     ap.add_argument("outroot")
     ap.add_argument("--json", default=None)
     ap.add_argument("--timeout", type=float, default=900)
+    ap.add_argument("--meshes", default=None, help="comma-separated mesh stems (default: all)")
+    ap.add_argument("--no-paper-tables", action="store_true")
     a = ap.parse_args()
     meshes = sorted(glob.glob(os.path.join(a.meshdir, "*.off")))
+    only = set(a.meshes.split(",")) if a.meshes else None
+    if only is not None:
+        meshes = [m for m in meshes if os.path.splitext(os.path.basename(m))[0] in only]
     out = []
     P = lambda s="": out.append(s)
 
@@ -120,10 +135,11 @@ def main():
     P("init / final = charts/corners/TP. `hc s` and `polycut total s` are polycut's own `timing_s`; "
       "`wall s` and `CPU s` are measured around the process (CPU = user + sys of the child, 2 cores); "
       "`others' CPU s` = busy CPU time of all other processes on the machine during the run (/proc/stat), "
-      "0 on a quiet machine.")
+      "0 on a quiet machine. `collapsing` = collapsing triangles (faces that must degenerate in the exact PolyCube) "
+      "after the search → after the clean-up (final labeling).")
     P()
-    P("| mesh | mode | faces | genus | init | final | valid | monotone | iterations | hc s | polycut total s | wall s | CPU s | others' CPU s | stop_reason (failures) |")
-    P("|---|---|---:|---:|---|---|---|---|---:|---:|---:|---:|---:|---:|---|")
+    P("| mesh | mode | faces | genus | init | final | valid | monotone | iterations | collapsing | hc s | polycut total s | wall s | CPU s | others' CPU s | stop_reason (failures) |")
+    P("|---|---|---:|---:|---|---|---|---|---:|---|---:|---:|---:|---:|---:|---|")
     fast, rest = {}, {}
     for m in meshes:
         r = run(a.polycut, m, a.outroot, [], a.timeout)
@@ -136,41 +152,43 @@ def main():
     P()
 
     # ---- 2. paper Table 1
+    table1 = [t for t in PAPER_TABLE1 if only is None or t[0] in only] if not a.no_paper_tables else []
+    table2 = PAPER_TABLE2 if not a.no_paper_tables and (only is None or "bunny" in only) else []
     P("### 2. Paper Table 1 models at the paper's compactness (fast hill climbing)")
     P()
-    P("| model | c | paper corners/charts | ours corners/charts | valid | monotone | fidelity angle (deg) | hc s | wall s | CPU s | others' CPU s |")
-    P("|---|---:|---|---|---|---|---:|---:|---:|---:|---:|")
+    P("| model | c | paper corners/charts | ours corners/charts | valid | monotone | fidelity angle (deg) | collapsing | hc s | wall s | CPU s | others' CPU s |")
+    P("|---|---:|---|---|---|---|---:|---|---:|---:|---:|---:|")
     t1 = []
-    for stem, name, c, pco, pch in PAPER_TABLE1:
+    for stem, name, c, pco, pch in table1:
         mesh = os.path.join(a.meshdir, stem + ".off")
         extra = [] if c == 3 else ["--compactness", str(c)]
         r = run(a.polycut, mesh, a.outroot, extra, a.timeout)
         t1.append((name, r))
         rep = r.get("report")
         if not rep:
-            P(f"| {name} | {c} | {pco}/{pch} | error | | | | | {r['wall_s']:.2f} | {r['cpu_s']:.2f} | {r['others_cpu_s']:.1f} |")
+            P(f"| {name} | {c} | {pco}/{pch} | error | | | | | | {r['wall_s']:.2f} | {r['cpu_s']:.2f} | {r['others_cpu_s']:.1f} |")
             continue
         f = rep["labeling"]["final"]
         P(f"| {name} | {c} | {pco}/{pch} | {f['corners']}/{f['charts']} | {yn(f['valid'])} | {yn(f['all_monotone'])} | "
-          f"{f['fidelity_mean_angle_deg']:.2f} | {rep['timing_s'].get('hill_climbing', 0):.2f} | {r['wall_s']:.2f} | {r['cpu_s']:.2f} | {r['others_cpu_s']:.1f} |")
+          f"{f['fidelity_mean_angle_deg']:.2f} | {collapsing(rep)} | {rep['timing_s'].get('hill_climbing', 0):.2f} | {r['wall_s']:.2f} | {r['cpu_s']:.2f} | {r['others_cpu_s']:.1f} |")
     P()
 
     # ---- 3. bunny compactness sweep
     P("### 3. Compactness sweep on bunny (paper Table 2, fast hill climbing)")
     P()
-    P("| c | paper corners | ours corners | ours charts | valid | monotone | fidelity angle (deg) | hc s | wall s | CPU s | others' CPU s |")
-    P("|---:|---:|---:|---:|---|---|---:|---:|---:|---:|---:|")
+    P("| c | paper corners | ours corners | ours charts | valid | monotone | fidelity angle (deg) | collapsing | hc s | wall s | CPU s | others' CPU s |")
+    P("|---:|---:|---:|---:|---|---|---:|---|---:|---:|---:|---:|")
     bunny = os.path.join(a.meshdir, "bunny.off")
-    for c, pco in PAPER_TABLE2:
+    for c, pco in table2:
         extra = [] if c == 3 else ["--compactness", str(c)]
         r = run(a.polycut, bunny, a.outroot, extra, a.timeout)
         rep = r.get("report")
         if not rep:
-            P(f"| {c} | {pco} | error | | | | | | {r['wall_s']:.2f} | {r['cpu_s']:.2f} | {r['others_cpu_s']:.1f} |")
+            P(f"| {c} | {pco} | error | | | | | | | {r['wall_s']:.2f} | {r['cpu_s']:.2f} | {r['others_cpu_s']:.1f} |")
             continue
         f = rep["labeling"]["final"]
         P(f"| {c} | {pco} | {f['corners']} | {f['charts']} | {yn(f['valid'])} | {yn(f['all_monotone'])} | "
-          f"{f['fidelity_mean_angle_deg']:.2f} | {rep['timing_s'].get('hill_climbing', 0):.2f} | {r['wall_s']:.2f} | {r['cpu_s']:.2f} | {r['others_cpu_s']:.1f} |")
+          f"{f['fidelity_mean_angle_deg']:.2f} | {collapsing(rep)} | {rep['timing_s'].get('hill_climbing', 0):.2f} | {r['wall_s']:.2f} | {r['cpu_s']:.2f} | {r['others_cpu_s']:.1f} |")
     P()
 
     # ---- 4. summary

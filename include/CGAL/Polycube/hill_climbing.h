@@ -444,9 +444,12 @@ Hill_climbing_result hill_climb(const TriangleMesh& tm, const Labeling_energy& e
     {
       Monotonicity_analysis mono;
       compute_turning_points(seg, mono, np);
+      const bool was_done = result.valid && result.all_monotone;
       result.valid = seg.is_valid();
       result.all_monotone = mono.all_monotone();
       result.energy = energy.evaluate(labels);
+      if(!was_done && result.valid && result.all_monotone)
+        result.stop_reason += "; valid and all-monotone after removing collapsing triangles";
     }
   }
   else

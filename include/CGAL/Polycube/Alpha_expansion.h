@@ -7,7 +7,7 @@
 #define CGAL_POLYCUBE_ALPHA_EXPANSION_H
 
 #include <CGAL/Polycube/Multilabel_energy.h>
-#include <CGAL/Polycube/internal/graph_cut_flow_graph.h>
+#include <CGAL/Polycube/internal/bk_max_flow.h>
 
 #include <CGAL/assertions.h>
 #include <CGAL/use.h>
@@ -216,15 +216,16 @@ public:
   double hard_cost() const { return hard_; }
 
 private:
-  struct Internal_pair { std::uint32_t pair, i, j, edge; };   // i, j: local indices of the pair's first and second node
+  // i, j: local indices of the pair's first and second node; tab: offset of its table in table_data()
+  struct Internal_pair { std::uint32_t pair, i, j, tab; };
   struct Boundary_pair { std::uint32_t pair, i, fixed; bool active_is_first; };
+  // an internal pair as a move reads it: local nodes, table offset, index in View::internal, weight
+  struct Move_pair { std::uint32_t i, j, tab, k; double w; };
   struct View
   {
     std::vector<std::uint32_t> nodes;        // local -> global
     std::vector<Internal_pair> internal;
     std::vector<Boundary_pair> boundary;
-    std::vector<std::uint32_t> edge_s;       // local i -> edge s->i
-    internal::Flow_graph graph;
   };
 
   void check_input(const std::vector<std::size_t>& labels) const
@@ -235,7 +236,7 @@ private:
     CGAL_USE(labels); // the labels are checked in run(), over the solved part only
   }
 
-  // builds the local problem over `nodes` and its flow graph (buffers are reused)
+  // builds the local problem over `nodes` (buffers are reused)
   void build_view(View& v, const std::uint32_t* nodes, std::size_t m)
   {
     CGAL_precondition(m + 2 < (std::size_t(1) << 32));
@@ -254,6 +255,8 @@ private:
     }
     const std::vector<std::uint32_t>& pp = energy_.pair_first_nodes();
     const std::vector<std::uint32_t>& pq = energy_.pair_second_nodes();
+    const std::vector<std::uint32_t>& pt = energy_.pair_tables();
+    const std::uint32_t LL = static_cast<std::uint32_t>(l_ * l_);
     v.internal.clear();
     v.boundary.clear();
     for(std::size_t i = 0; i < m; ++i)
@@ -267,42 +270,17 @@ private:
         if(stamp_[q] == current_stamp_)
         {
           if(first)
-            v.internal.push_back(Internal_pair{pair, static_cast<std::uint32_t>(i), local_of_[q], 0});
+            v.internal.push_back(Internal_pair{pair, static_cast<std::uint32_t>(i), local_of_[q], pt[pair] * LL});
         }
         else
           v.boundary.push_back(Boundary_pair{pair, static_cast<std::uint32_t>(i), q, first});
       }
     }
-    // flow graph: locals 0..m-1, source m, sink m+1
-    CGAL_precondition_msg(4 * m + 2 * v.internal.size() < (std::size_t(1) << 32),
-                          "the flow graph must have fewer than 2^32 edges");
-    const std::uint32_t s = static_cast<std::uint32_t>(m), t = s + 1;
-    internal::Flow_graph& g = v.graph;
-    g.reset(t + 1);
-    for(std::uint32_t i = 0; i < s; ++i)
-      g.count_out_edges(i, 2);
-    g.count_out_edges(s, s);
-    g.count_out_edges(t, s);
-    for(const Internal_pair& ip : v.internal)
-    {
-      g.count_out_edges(ip.i, 1);
-      g.count_out_edges(ip.j, 1);
-    }
-    g.finish_counting();
-    v.edge_s.resize(m);
-    for(std::uint32_t i = 0; i < s; ++i)
-    {
-      const std::uint32_t e_it = g.add_edge_pair(i, t);   // i->t first in i's out-edges (BK looks it up)
-      CGAL_assertion(e_it == g.first_out(i));
-      CGAL_USE(e_it);
-      v.edge_s[i] = g.add_edge_pair(s, i);               // s->i, and i->s second in i's out-edges
-    }
-    for(Internal_pair& ip : v.internal)
-      ip.edge = g.add_edge_pair(ip.i, ip.j);
-    CGAL_assertion(g.is_complete());
+    CGAL_precondition_msg(2 * v.internal.size() + 8 < (std::size_t(1) << 32),
+                          "the flow graph must have fewer than 2^32 arcs");
+    CGAL_precondition_msg(std::size_t(LL) * energy_.number_of_pair_tables() < (std::size_t(1) << 32),
+                          "too many pair tables");
   }
-
-  double value(double v, double w) const { return v == std::numeric_limits<double>::infinity() ? hard_ : w * v; }
 
   // energy of the part of the problem that depends on the view's nodes (+inf if infeasible)
   double view_energy(const View& v, const std::vector<std::size_t>& labels) const
@@ -341,9 +319,11 @@ private:
     return 2. * sum + 1.;
   }
 
-  // Capacities are rounded to multiples of a power of two q ~ H * 2^-46, so that every sum and difference BK
-  // computes is exact: no tiny residual capacities survive an augmentation (with raw doubles they keep
-  // trees alive and cause long series of useless augmentations). The rounding error per capacity is <= q/2.
+  // Capacities are rounded to multiples of a power of two q ~ H * 2^-46, so that every sum and difference the
+  // max flow computes is exact: no tiny residual capacities survive an augmentation (with raw doubles they keep
+  // trees alive and cause long series of useless augmentations), and the minimum cut that is returned (the one
+  // with the smallest source side) does not depend on the order of the augmentations. The rounding error per
+  // capacity is <= q/2.
   double quantize(double x) const
   {
     const double magic = 6755399441055744.0; // 1.5 * 2^52: (y + magic) - magic rounds y to an integer
@@ -373,77 +353,6 @@ private:
     else
       parent_[i] = j;
     return 1;
-  }
-
-  // Pairs whose two mixed assignments are both forbidden (e.g. two neighbours labelled opposite to alpha)
-  // force their nodes onto the same side of the cut. Such moves are slow for BK on the full graph (very long
-  // augmenting paths through hard edges), so their components are contracted into single nodes of a second
-  // flow graph, rebuilt in place (buffers kept), which also leaves out the pair edges without capacity
-  // (e.g. vertex-adjacent pairs that only forbid opposite labels). Capacities come from the full graph's arrays.
-  double contracted_max_flow(View& v, std::size_t m, double& constant)
-  {
-    internal::Flow_graph& g = v.graph;
-    const double* cap = g.capacities();
-    const std::uint32_t none = std::uint32_t(-1);
-    if(comp_.size() < m)
-      comp_.resize(m);
-    root_id_.assign(m, none);
-    std::uint32_t K = 0;
-    for(std::uint32_t i = 0; i < m; ++i)
-    {
-      const std::uint32_t r = find(i);
-      if(root_id_[r] == none)
-        root_id_[r] = K++;
-      comp_[i] = root_id_[r];
-    }
-    scs_.assign(K, 0.);
-    sct_.assign(K, 0.);
-    for(std::size_t i = 0; i < m; ++i)
-    {
-      scs_[comp_[i]] += cs_[i];
-      sct_[comp_[i]] += ct_[i];
-    }
-    const std::uint32_t s = K, t = K + 1;
-    internal::Flow_graph& cg = contracted_;
-    cg.reset(K + 2);
-    for(std::uint32_t k = 0; k < K; ++k)
-      cg.count_out_edges(k, 2);
-    cg.count_out_edges(s, K);
-    cg.count_out_edges(t, K);
-    for(const Internal_pair& ip : v.internal)
-    {
-      const std::uint32_t a = comp_[ip.i], b = comp_[ip.j];
-      if(a != b && (cap[ip.edge] > 0. || cap[g.reverse(ip.edge)] > 0.))
-      {
-        cg.count_out_edges(a, 1);
-        cg.count_out_edges(b, 1);
-      }
-    }
-    cg.finish_counting();
-    double* ccap = cg.capacities();
-    for(std::uint32_t k = 0; k < K; ++k)
-    {
-      const double mn = (std::min)(scs_[k], sct_[k]);
-      constant += mn;
-      ccap[cg.add_edge_pair(k, t)] = quantize(sct_[k] - mn);
-      ccap[cg.add_edge_pair(s, k)] = quantize(scs_[k] - mn);
-    }
-    for(const Internal_pair& ip : v.internal)
-    {
-      const std::uint32_t a = comp_[ip.i], b = comp_[ip.j];
-      if(a != b && (cap[ip.edge] > 0. || cap[g.reverse(ip.edge)] > 0.))
-      {
-        const std::uint32_t e = cg.add_edge_pair(a, b);
-        ccap[e] = cap[ip.edge];
-        ccap[cg.reverse(e)] = cap[g.reverse(ip.edge)];
-      }
-    }
-    CGAL_assertion(cg.is_complete());
-    double flow = cg.pre_push(s);
-    flow += cg.max_flow(s, t);
-    for(std::size_t i = 0; i < m; ++i)
-      side_[i] = cg.is_source_side(comp_[i]);
-    return flow;
   }
 
   static std::string status_message(Alpha_expansion_status s)
@@ -519,22 +428,38 @@ private:
       return result;
     }
 
-    internal::Flow_graph& g = v.graph;
-    double* cap = g.capacities();
-    const std::uint32_t s = static_cast<std::uint32_t>(m), t = s + 1;
     cs_.resize(m);
     ct_.resize(m);
     side_.resize(m);
+    lab_.resize(m);
+    for(std::size_t i = 0; i < m; ++i)
+      lab_[i] = static_cast<std::uint32_t>(labels[v.nodes[i]]);
     if(parent_.size() < m)
       parent_.resize(m);
+    const std::vector<double>& weights = energy_.pair_weights();
     changed_.clear();
     changed_.reserve(m);
-    const std::vector<double>& tables = energy_.table_data();
-    const std::vector<double>& weights = energy_.pair_weights();
+    weighted_pairs_ = 0;
+    // the pairs, weighted ones first: a pair of weight 0 only matters in a move if one of its entries is
+    // +infinity, which the second loop tests first
+    pairs_.clear();
+    for(int zero = 0; zero < 2; ++zero)
+      for(std::size_t k = 0; k < v.internal.size(); ++k)
+      {
+        const Internal_pair& ip = v.internal[k];
+        const double w = weights[ip.pair];
+        if((w == 0.) == (zero == 1))
+          pairs_.push_back(Move_pair{ip.i, ip.j, ip.tab, static_cast<std::uint32_t>(k), w});
+        if(zero == 0 && w > 0.)
+          ++weighted_pairs_;
+      }
+    const double* tables = energy_.table_data().data();
     const std::vector<std::uint32_t>& ptab = energy_.pair_tables();
     const std::size_t L = l_;
     const double H = hard_;
     const double round_off = 64. * std::numeric_limits<double>::epsilon() * H;
+    const std::uint32_t M = static_cast<std::uint32_t>(m);
+    const std::size_t n_weighted = weighted_pairs_;
 
     std::size_t failures = 0;
     bool converged = false;
@@ -545,37 +470,54 @@ private:
       ++result.cycles;
       for(std::size_t alpha = 0; alpha < L; ++alpha)
       {
-        // --- capacities
+        // --- unary and boundary terms: cs = cost of taking alpha (x = 1), ct = cost of keeping the label
         double constant = 0.;
         for(std::size_t i = 0; i < m; ++i)
         {
-          const std::uint32_t p = v.nodes[i];
-          const double* d = energy_.unary_costs(p);
-          const double da = d[alpha], df = d[labels[p]];
+          const double* d = energy_.unary_costs(v.nodes[i]);
+          const double da = d[alpha];
           cs_[i] = (da == inf) ? H : da;
-          ct_[i] = df; // finite: the current labeling is feasible
+          ct_[i] = d[lab_[i]]; // finite: the current labeling is feasible
         }
         for(const Boundary_pair& bp : v.boundary)
         {
-          const double* tab = tables.data() + std::size_t(ptab[bp.pair]) * L * L;
+          const double* tab = tables + std::size_t(ptab[bp.pair]) * L * L;
           const double w = weights[bp.pair];
-          const std::size_t la = labels[v.nodes[bp.i]], lf = labels[bp.fixed];
+          const std::size_t la = lab_[bp.i], lf = labels[bp.fixed];
           double keep, take;
           if(bp.active_is_first) { keep = tab[la * L + lf]; take = tab[alpha * L + lf]; }
           else                   { keep = tab[lf * L + la]; take = tab[lf * L + alpha]; }
           ct_[bp.i] += (keep == inf) ? H : w * keep;
           cs_[bp.i] += (take == inf) ? H : w * take;
         }
-        std::size_t unions = 0, zero_pairs = 0;
-        for(const Internal_pair& ip : v.internal)
+        // --- pairwise terms
+        flow_.reset(M);
+        std::size_t unions = 0;
+        const double* talpha = tables + alpha * L;       // row alpha of table 0; add mp.tab
+        for(std::size_t k = 0; k < pairs_.size(); ++k)
         {
-          const double* tab = tables.data() + std::size_t(ptab[ip.pair]) * L * L;
-          const double w = weights[ip.pair];
-          const std::size_t fp = labels[v.nodes[ip.i]], fq = labels[v.nodes[ip.j]];
-          const double ta = tab[fp * L + fq], tb = tab[fp * L + alpha], tc = tab[alpha * L + fq],
-                       td = tab[alpha * L + alpha];
-          const double A = (ta == inf) ? H : w * ta, B = (tb == inf) ? H : w * tb,
-                       C = (tc == inf) ? H : w * tc, D = (td == inf) ? H : w * td;
+          const Move_pair& mp = pairs_[k];
+          const std::size_t fp = lab_[mp.i], fq = lab_[mp.j];
+          const double tb = tables[mp.tab + fp * L + alpha], tc = talpha[mp.tab + fq], td = talpha[mp.tab + alpha];
+          double A, B, C, D;
+          if(k < n_weighted)
+          {
+            const double w = mp.w, ta = tables[mp.tab + fp * L + fq];
+            A = (ta == inf) ? H : w * ta;
+            B = (tb == inf) ? H : w * tb;
+            C = (tc == inf) ? H : w * tc;
+            D = (td == inf) ? H : w * td;
+          }
+          else
+          {
+            // weight 0: the finite entries cost nothing, and A is finite (the current labeling is feasible)
+            if(tb != inf && tc != inf && td != inf)
+              continue;
+            A = 0.;
+            B = (tb == inf) ? H : 0.;
+            C = (tc == inf) ? H : 0.;
+            D = (td == inf) ? H : 0.;
+          }
           // E(x_p, x_q) = A + a x_p + b x_q + c1 (1 - x_p) x_q + c2 x_p (1 - x_q), c1 + c2 = B + C - A - D.
           // Splitting the pairwise part over both directed edges keeps the hard cost H out of the
           // terminal edges and of the constant, where it would cancel catastrophically.
@@ -585,6 +527,7 @@ private:
             const double scale = (std::max)((std::max)(std::abs(A), std::abs(B)), (std::max)(std::abs(C), std::abs(D)));
             if(S < -1e-10 * scale)
             {
+              const Internal_pair& ip = v.internal[mp.k];
               std::ostringstream os;
               os << "non-submodular move: expanding label " << alpha << " on pair " << ip.pair << " (nodes "
                  << v.nodes[ip.i] << ", " << v.nodes[ip.j] << ", labels " << fp << ", " << fq
@@ -601,57 +544,81 @@ private:
           else if(C - A >= S) { c2 = S; c1 = 0.; a = D - B; b = B - A; }
           else                { c2 = C - A; c1 = B - D; a = 0.; b = D - A; }
           constant += A;
-          if(a >= 0.) cs_[ip.i] += a; else { constant += a; ct_[ip.i] -= a; }
-          if(b >= 0.) cs_[ip.j] += b; else { constant += b; ct_[ip.j] -= b; }
-          cap[ip.edge] = quantize(c1);             // p->q: cut when p keeps its label and q takes alpha
-          cap[g.reverse(ip.edge)] = quantize(c2);  // q->p: cut when p takes alpha and q keeps its label
-          zero_pairs += (S == 0.);
+          if(a >= 0.) cs_[mp.i] += a; else { constant += a; ct_[mp.i] -= a; }
+          if(b >= 0.) cs_[mp.j] += b; else { constant += b; ct_[mp.j] -= b; }
+          if(S > 0.)
+          {
+            // p->q is cut when p keeps its label and q takes alpha, q->p when p takes alpha and q keeps its label
+            const double q1 = quantize(c1), q2 = quantize(c2);
+            if(q1 > 0. || q2 > 0.)
+              flow_.add_edge(mp.i, mp.j, q1, q2);
+          }
           if(tb == inf && tc == inf)        // p and q must end on the same side of the cut
           {
             if(unions == 0)
               std::iota(parent_.begin(), parent_.begin() + m, std::uint32_t(0));
-            unions += unite(ip.i, ip.j);
+            unions += unite(mp.i, mp.j);
           }
         }
         if(non_submodular)
           break;
-        // --- cut
-        double flow;
-        if(unions == 0 && 3 * zero_pairs <= v.internal.size())
+        // --- cut. Pairs whose two mixed assignments are both forbidden (e.g. two neighbours labelled opposite
+        // to alpha) force their nodes onto the same side; their components are contracted into single nodes
+        // (on the full graph such moves need very long augmenting paths through hard edges).
+        const std::uint32_t* comp = nullptr;
+        if(unions == 0)
         {
-          for(std::size_t i = 0; i < m; ++i)
+          for(std::uint32_t i = 0; i < M; ++i)
           {
             const double mn = (std::min)(cs_[i], ct_[i]);
             constant += mn;
-            cap[v.edge_s[i]] = quantize(cs_[i] - mn);
-            cap[g.first_out(static_cast<std::uint32_t>(i))] = quantize(ct_[i] - mn);
+            flow_.set_terminal(i, quantize(cs_[i] - mn) - quantize(ct_[i] - mn));
           }
-          flow = g.pre_push(s);
-          flow += g.max_flow(s, t);
-          for(std::size_t i = 0; i < m; ++i)
-            side_[i] = g.is_source_side(static_cast<std::uint32_t>(i));
         }
         else
         {
-          // many pair edges without capacity, or components to contract: build a smaller graph
-          if(unions == 0)
-            std::iota(parent_.begin(), parent_.begin() + m, std::uint32_t(0));
-          flow = contracted_max_flow(v, m, constant);
+          const std::uint32_t none = std::uint32_t(-1);
+          comp_.resize(m);
+          root_id_.assign(m, none);
+          std::uint32_t K = 0;
+          for(std::uint32_t i = 0; i < M; ++i)
+          {
+            const std::uint32_t r = find(i);
+            if(root_id_[r] == none)
+              root_id_[r] = K++;
+            comp_[i] = root_id_[r];
+          }
+          scs_.assign(K, 0.);
+          sct_.assign(K, 0.);
+          for(std::size_t i = 0; i < m; ++i)
+          {
+            scs_[comp_[i]] += cs_[i];
+            sct_[comp_[i]] += ct_[i];
+          }
+          flow_.contract(comp_.data(), K);
+          for(std::uint32_t c = 0; c < K; ++c)
+          {
+            const double mn = (std::min)(scs_[c], sct_[c]);
+            constant += mn;
+            flow_.set_terminal(c, quantize(scs_[c] - mn) - quantize(sct_[c] - mn));
+          }
+          comp = comp_.data();
         }
+        const double flow = flow_.max_flow();
+        for(std::uint32_t i = 0; i < M; ++i)
+          side_[i] = flow_.is_source_side(comp ? comp[i] : i);
         ++result.moves;
         const double e_new = constant + flow;
         changed_.clear();
-        for(std::size_t i = 0; i < m; ++i)
-        {
-          const std::uint32_t p = v.nodes[i];
-          if(!side_[i] && labels[p] != alpha)
-            changed_.push_back(p);
-        }
+        for(std::uint32_t i = 0; i < M; ++i)
+          if(!side_[i] && lab_[i] != alpha)
+            changed_.push_back(i);
         saved_label_.clear();
-        for(std::uint32_t p : changed_)
+        for(std::uint32_t i : changed_)
         {
-          saved_label_.push_back(labels[p]);
-          labels[p] = alpha;
+          saved_label_.push_back(lab_[i]);
+          lab_[i] = static_cast<std::uint32_t>(alpha);
+          labels[v.nodes[i]] = alpha;
         }
         const double tol = options.relative_tolerance * (std::max)(std::abs(e_cur), 1.) + round_off;
         const bool accepted = !changed_.empty() && e_new < e_cur - tol;
@@ -682,7 +649,10 @@ private:
         else
         {
           for(std::size_t k = 0; k < changed_.size(); ++k)
-            labels[changed_[k]] = saved_label_[k];
+          {
+            lab_[changed_[k]] = saved_label_[k];
+            labels[v.nodes[changed_[k]]] = saved_label_[k];
+          }
           ++failures;
         }
         if(failures >= L)
@@ -714,14 +684,16 @@ private:
   std::vector<std::uint32_t> stamp_, local_of_;
   std::uint32_t current_stamp_ = 0;
   View full_, subset_;
-  internal::Flow_graph contracted_;
+  internal::Bk_max_flow flow_;
   std::vector<std::uint32_t> parent_, comp_, root_id_;
   std::vector<double> scs_, sct_;
   std::vector<char> side_;
-  std::vector<std::uint32_t> subset_nodes_;
+  std::vector<std::uint32_t> subset_nodes_, lab_;
   std::vector<double> cs_, ct_;
-  std::vector<std::uint32_t> changed_;
-  std::vector<std::size_t> saved_label_, saved_;
+  std::vector<Move_pair> pairs_;
+  std::size_t weighted_pairs_ = 0;
+  std::vector<std::uint32_t> changed_, saved_label_;
+  std::vector<std::size_t> saved_;
   double hard_ = 1., quantum_ = 1., inv_quantum_ = 1.;
   Move_callback callback_;
 };

@@ -1,0 +1,705 @@
+// Copyright (c) 2026 CGAL Polycube contributors.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// Author(s) : CGAL Polycube team
+
+#ifndef CGAL_POLYCUBE_INTERNAL_BK_MAX_FLOW_H
+#define CGAL_POLYCUBE_INTERNAL_BK_MAX_FLOW_H
+
+#include <CGAL/assertions.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace CGAL {
+namespace Polycube {
+namespace internal {
+
+// Max flow / min cut by the augmenting-path algorithm of Boykov and Kolmogorov ("An experimental comparison
+// of min-cut/max-flow algorithms for energy minimization in vision", IEEE PAMI 26(9), 2004): a search tree
+// grows from the source (S) and one from the sink (T); when they touch, the path is augmented; the nodes cut
+// off from their tree (orphans) look for a new parent in the same tree, or become free.
+//
+// Written for the expansion moves of Alpha_expansion:
+// * the terminal edges are not arcs: each node carries one residual terminal capacity `tr` (tr > 0: source ->
+//   node, tr < 0: node -> sink; an s->v and v->t pair of capacities cs, ct is given as tr = cs - ct, the
+//   min(cs, ct) being a constant of the cut);
+// * the graph is given as an edge list (one call per undirected edge with both directed capacities) and
+//   turned into a compressed-sparse-row arc array by max_flow(); every array (nodes, arcs, edge list, orphan
+//   queue) keeps its capacity between problems, so a solver reused for many problems of similar size
+//   allocates nothing once warm;
+// * the orphan adoption uses timestamps and distances to the terminal (the heuristics of the paper's
+//   implementation notes): a node whose origin was checked at the current time is known to be rooted, and
+//   among the candidate parents the closest to the terminal is chosen; growth re-parents a node to a closer one.
+//
+// The algorithm does not depend on exact arithmetic, but the caller gets a deterministic and exactly
+// balanced result when all capacities are multiples of a common power of two (no rounding then occurs).
+// At termination the source tree is the set of nodes reachable from the source in the residual graph: the
+// source side of the minimum cut with the smallest source set, which does not depend on the order of the
+// augmentations (so neither on the node order nor on the arc order).
+class Bk_max_flow
+{
+public:
+  typedef std::uint32_t Index;
+
+  // --- building ---------------------------------------------------------------------------------------
+  // starts a new problem with `n` nodes, no edge and zero terminal capacities
+  void reset(Index n)
+  {
+    CGAL_precondition(n < NONE - 3);
+    n_ = n;
+    nodes_.resize(n);
+    for(Node& v : nodes_)
+      v.tr = 0.;
+    eu_.clear();
+    ev_.clear();
+    ecap_.clear();
+  }
+  Index number_of_nodes() const { return n_; }
+  std::size_t number_of_edges() const { return eu_.size(); }
+
+  // adds `cap_source` to the capacity of source -> u and `cap_sink` to that of u -> sink (the cut
+  // constant min(cap_source, cap_sink) is not returned by max_flow(); the caller accounts for it)
+  void add_terminal(Index u, double cap_source, double cap_sink)
+  {
+    CGAL_precondition(u < n_ && cap_source >= 0. && cap_sink >= 0.);
+    nodes_[u].tr += cap_source - cap_sink;
+  }
+  // sets the residual terminal capacity of u: `tr > 0` is source -> u, `tr < 0` is u -> sink
+  void set_terminal(Index u, double tr)
+  {
+    CGAL_precondition(u < n_);
+    nodes_[u].tr = tr;
+  }
+  // renames every node u to comp[u] (comp[u] < k for all u), merging the nodes of equal image, and drops the
+  // edges whose two ends merge; the terminal capacities are reset to zero (set them afterwards); the order
+  // of the remaining edges is kept
+  void contract(const Index* comp, Index k)
+  {
+    std::size_t out = 0;
+    for(std::size_t e = 0; e < eu_.size(); ++e)
+    {
+      const Index u = comp[eu_[e]], v = comp[ev_[e]];
+      CGAL_assertion(u < k && v < k);
+      if(u == v)
+        continue;
+      eu_[out] = u;
+      ev_[out] = v;
+      ecap_[2 * out] = ecap_[2 * e];
+      ecap_[2 * out + 1] = ecap_[2 * e + 1];
+      ++out;
+    }
+    eu_.resize(out);
+    ev_.resize(out);
+    ecap_.resize(2 * out);
+    n_ = k;
+    nodes_.resize(k);
+    for(Node& v : nodes_)
+      v.tr = 0.;
+  }
+  // adds the arcs u -> v (capacity cap_uv) and v -> u (capacity cap_vu); returns the edge's index
+  std::size_t add_edge(Index u, Index v, double cap_uv, double cap_vu)
+  {
+    CGAL_precondition(u < n_ && v < n_ && u != v && cap_uv >= 0. && cap_vu >= 0.);
+    eu_.push_back(u);
+    ev_.push_back(v);
+    ecap_.push_back(cap_uv);
+    ecap_.push_back(cap_vu);
+    return eu_.size() - 1;
+  }
+
+  // --- solving ----------------------------------------------------------------------------------------
+  // computes a maximum flow and returns its value (not counting the constants min(cs, ct) of add_terminal())
+  double max_flow()
+  {
+    CGAL_precondition_msg(2 * eu_.size() < std::size_t(NONE - 3), "too many edges");
+    build_arcs();
+    flow_ = 0.;
+    pre_push();
+    init_trees();
+    if(!run(work_budget_factor_ * (std::size_t(n_) + arcs_.size())))
+    {
+      // the search trees make slow progress (typically: flow spread over many small sink capacities far
+      // from the sources): move the excess by push-relabel, then let the trees finish from scratch
+      flow_ += push_relabel();
+      init_trees();
+      run((std::numeric_limits<std::size_t>::max)());
+    }
+    return flow_;
+  }
+
+  // --- results (after max_flow()) ---------------------------------------------------------------------
+  // true if u is on the source side of the minimum cut (u is in the source tree)
+  bool is_source_side(Index u) const
+  {
+    CGAL_precondition(u < n_);
+    return nodes_[u].parent != NONE && !nodes_[u].sink;
+  }
+  // the flow on edge k, from its u to its v (negative: from v to u)
+  double edge_flow(std::size_t k) const
+  {
+    CGAL_precondition(k < eu_.size());
+    return ecap_[2 * k] - arcs_[edge_arc_[k]].rcap;
+  }
+  // the residual terminal capacity of u (same sign convention as set_terminal())
+  double residual_terminal(Index u) const
+  {
+    CGAL_precondition(u < n_);
+    return nodes_[u].tr;
+  }
+
+private:
+  static const Index NONE = Index(-1);        // parent of a free node; end of the active list
+  static const Index TERMINAL = Index(-2);    // parent of a node linked to its terminal
+  static const Index ORPHAN = Index(-3);      // parent of an orphan
+  static const Index INFINITE_DIST = Index(-1);
+
+  struct Node
+  {
+    double tr;        // residual terminal capacity (> 0: from the source, < 0: to the sink)
+    Index first;      // first out-arc
+    Index parent;     // arc from this node to its parent in its tree, or NONE / TERMINAL / ORPHAN
+    Index next;       // next active node (NONE: not active; the last active node points to itself)
+    Index ts;         // time at which dist was known to be valid
+    Index dist;       // distance to the terminal along the tree (valid at time ts)
+    bool sink;        // tree tag: false = source tree, true = sink tree (meaningful if parent != NONE)
+  };
+  struct Arc
+  {
+    double rcap;      // residual capacity
+    Index head;       // node the arc points to
+    Index sister;     // reverse arc
+  };
+
+  void build_arcs()
+  {
+    const std::size_t m = eu_.size();
+    first_.assign(std::size_t(n_) + 1, 0);
+    for(std::size_t k = 0; k < m; ++k)
+    {
+      ++first_[eu_[k] + 1];
+      ++first_[ev_[k] + 1];
+    }
+    for(Index v = 0; v < n_; ++v)
+      first_[v + 1] += first_[v];
+    arcs_.resize(2 * m);
+    edge_arc_.resize(m);
+    for(Index v = 0; v < n_; ++v)
+      nodes_[v].first = first_[v];
+    for(std::size_t k = 0; k < m; ++k)
+    {
+      const Index u = eu_[k], v = ev_[k];
+      const Index au = first_[u]++, av = first_[v]++;
+      arcs_[au].rcap = ecap_[2 * k];
+      arcs_[au].head = v;
+      arcs_[au].sister = av;
+      arcs_[av].rcap = ecap_[2 * k + 1];
+      arcs_[av].head = u;
+      arcs_[av].sister = au;
+      edge_arc_[k] = au;
+    }
+    // first_[v] now is the end of v's arcs = the start of v + 1's arcs
+    last_.swap(first_);
+  }
+  Index arc_begin(Index v) const { return nodes_[v].first; }
+  Index arc_end(Index v) const { return last_[v]; }
+
+  // Greedy saturation of the paths source -> u -> v -> sink (u with source excess, v with sink excess):
+  // one pass over the arcs; it removes most short paths before the trees are grown.
+  void pre_push()
+  {
+    for(Index u = 0; u < n_; ++u)
+    {
+      Node& nu = nodes_[u];
+      if(nu.tr <= 0.)
+        continue;
+      for(Index a = arc_begin(u), e = arc_end(u); a < e; ++a)
+      {
+        Arc& arc = arcs_[a];
+        Node& nv = nodes_[arc.head];
+        if(arc.rcap > 0. && nv.tr < 0.)
+        {
+          const double f = (std::min)((std::min)(nu.tr, -nv.tr), arc.rcap);
+          nu.tr -= f;
+          nv.tr += f;
+          arc.rcap -= f;
+          arcs_[arc.sister].rcap += f;
+          flow_ += f;
+          if(nu.tr <= 0.)
+            break;
+        }
+      }
+    }
+  }
+
+  // global relabelling: exact distances to the sink in the residual graph (nodes with sink capacity are at
+  // distance 1, unreachable nodes get `unreachable`); returns the number of reached nodes
+  void global_relabel(Index unreachable)
+  {
+    order_.clear();
+    for(Index v = 0; v < n_; ++v)
+    {
+      Node& nv = nodes_[v];
+      if(nv.tr < 0.)
+      {
+        nv.dist = 1;
+        order_.push_back(v);
+      }
+      else
+        nv.dist = unreachable;
+    }
+    for(std::size_t h = 0; h < order_.size(); ++h)
+    {
+      const Index v = order_[h];
+      const Index d = nodes_[v].dist + 1;
+      for(Index a = arc_begin(v), e = arc_end(v); a < e; ++a)
+      {
+        const Arc& arc = arcs_[a];
+        Node& nu = nodes_[arc.head];
+        if(nu.dist == unreachable && arcs_[arc.sister].rcap > 0.)
+        {
+          nu.dist = d;
+          order_.push_back(arc.head);
+        }
+      }
+    }
+  }
+
+  // Push-relabel preflow (Goldberg and Tarjan), first phase only, FIFO selection with global relabelling:
+  // moves the source excess towards the nodes with sink capacity until no excess can reach them. The excess
+  // that is left stays at its node as a source capacity, which leaves the maximum flow value and the minimum
+  // cut with the smallest source side unchanged (the nodes with excess are on the source side of every
+  // minimum cut); the search trees then only have to confirm the cut. Returns the flow that reached the sink.
+  double push_relabel()
+  {
+    const Index unreachable = n_ + 1;
+    double absorbed = 0.;
+    global_relabel(unreachable);
+    queue_.clear();
+    for(Index v = 0; v < n_; ++v)
+    {
+      Node& nv = nodes_[v];
+      nv.next = nv.first; // current arc
+      if(nv.tr > 0. && nv.dist < unreachable)
+        queue_.push_back(v);
+    }
+    const std::size_t relabel_period = 4 * std::size_t(n_) + arcs_.size();
+    std::size_t work = 0;
+    std::size_t h = 0;
+    while(h < queue_.size())
+    {
+      if(work > relabel_period)
+      {
+        work = 0;
+        global_relabel(unreachable);
+        std::size_t out = 0;
+        for(std::size_t k = h; k < queue_.size(); ++k)
+        {
+          const Index v = queue_[k];
+          nodes_[v].next = nodes_[v].first;
+          if(nodes_[v].dist < unreachable)
+            queue_[out++] = v;
+        }
+        queue_.resize(out);
+        h = 0;
+        continue;
+      }
+      const Index u = queue_[h++];
+      Node& nu = nodes_[u];
+      // discharge u
+      while(nu.tr > 0. && nu.dist < unreachable)
+      {
+        const Index target = nu.dist - 1;
+        Index a = nu.next;
+        const Index e = arc_end(u);
+        for(; a < e; ++a)
+        {
+          Arc& arc = arcs_[a];
+          if(arc.rcap <= 0.)
+            continue;
+          Node& nv = nodes_[arc.head];
+          if(nv.dist != target)
+            continue;
+          const double f = (std::min)(nu.tr, arc.rcap);
+          nu.tr -= f;
+          arc.rcap -= f;
+          arcs_[arc.sister].rcap += f;
+          const double before = nv.tr;
+          nv.tr += f;
+          if(before < 0.)
+            absorbed += (std::min)(f, -before);
+          if(before <= 0. && nv.tr > 0.)
+            queue_.push_back(arc.head);
+          if(nu.tr <= 0.)
+            break;
+        }
+        nu.next = a;
+        if(nu.tr <= 0.)
+          break;
+        // relabel
+        Index dmin = unreachable;
+        Index amin = nu.first;
+        for(Index b = nu.first; b < e; ++b)
+        {
+          const Arc& arc = arcs_[b];
+          if(arc.rcap > 0. && nodes_[arc.head].dist < dmin)
+          {
+            dmin = nodes_[arc.head].dist;
+            amin = b;
+          }
+        }
+        work += 12 + (e - nu.first);
+        nu.dist = (dmin + 1 < unreachable) ? dmin + 1 : unreachable;
+        nu.next = amin;
+      }
+    }
+    return absorbed;
+  }
+
+  void init_trees()
+  {
+    active_first_ = active_last_ = NONE;
+    orphans_.clear();
+    time_ = 0;
+    for(Index v = 0; v < n_; ++v)
+    {
+      Node& nv = nodes_[v];
+      nv.next = NONE;
+      nv.ts = 0;
+      if(nv.tr != 0.)
+      {
+        nv.sink = nv.tr < 0.;
+        nv.parent = TERMINAL;
+        nv.dist = 1;
+        activate(v);
+      }
+      else
+      {
+        nv.parent = NONE;
+        nv.sink = false;
+        nv.dist = 0;
+      }
+    }
+  }
+
+  void activate(Index v)
+  {
+    Node& nv = nodes_[v];
+    if(nv.next != NONE)
+      return;
+    nv.next = v; // last of the list
+    if(active_last_ == NONE)
+      active_first_ = v;
+    else
+      nodes_[active_last_].next = v;
+    active_last_ = v;
+  }
+  // pops the first active node that is still in a tree (NONE if there is none)
+  Index next_active()
+  {
+    while(active_first_ != NONE)
+    {
+      const Index v = active_first_;
+      Node& nv = nodes_[v];
+      active_first_ = (nv.next == v) ? NONE : nv.next;
+      if(active_first_ == NONE)
+        active_last_ = NONE;
+      nv.next = NONE;
+      if(nv.parent != NONE)
+        return v;
+    }
+    return NONE;
+  }
+
+  // runs the search-tree algorithm until termination (returns true) or until about `budget` arc visits were
+  // spent in augmentations and adoptions (returns false; the flow is then valid but not maximal)
+  bool run(std::size_t budget)
+  {
+    work_ = 0;
+    Index current = NONE;
+    for(;;)
+    {
+      Index i = current;
+      if(i != NONE)
+      {
+        nodes_[i].next = NONE;
+        if(nodes_[i].parent == NONE)
+          i = NONE;
+      }
+      if(i == NONE)
+      {
+        i = next_active();
+        if(i == NONE)
+          break;
+      }
+      // --- growth: look for an arc from the source tree to the sink tree at i
+      Index bridge = NONE; // an arc from a source-tree node to a sink-tree node
+      Node& ni = nodes_[i];
+      if(!ni.sink)
+      {
+        for(Index a = arc_begin(i), e = arc_end(i); a < e; ++a)
+        {
+          const Arc& arc = arcs_[a];
+          if(arc.rcap <= 0.)
+            continue;
+          Node& nj = nodes_[arc.head];
+          if(nj.parent == NONE)
+          {
+            nj.sink = false;
+            nj.parent = arc.sister;
+            nj.ts = ni.ts;
+            nj.dist = ni.dist + 1;
+            activate(arc.head);
+          }
+          else if(nj.sink)
+          {
+            bridge = a;
+            break;
+          }
+          else if(nj.ts <= ni.ts && nj.dist > ni.dist)
+          {
+            nj.parent = arc.sister;
+            nj.ts = ni.ts;
+            nj.dist = ni.dist + 1;
+          }
+        }
+      }
+      else
+      {
+        for(Index a = arc_begin(i), e = arc_end(i); a < e; ++a)
+        {
+          const Arc& arc = arcs_[a];
+          if(arcs_[arc.sister].rcap <= 0.)
+            continue;
+          Node& nj = nodes_[arc.head];
+          if(nj.parent == NONE)
+          {
+            nj.sink = true;
+            nj.parent = arc.sister;
+            nj.ts = ni.ts;
+            nj.dist = ni.dist + 1;
+            activate(arc.head);
+          }
+          else if(!nj.sink)
+          {
+            bridge = arc.sister;
+            break;
+          }
+          else if(nj.ts <= ni.ts && nj.dist > ni.dist)
+          {
+            nj.parent = arc.sister;
+            nj.ts = ni.ts;
+            nj.dist = ni.dist + 1;
+          }
+        }
+      }
+      ++time_;
+      if(bridge != NONE)
+      {
+        nodes_[i].next = i; // keeps i out of the active list while it is being processed
+        current = i;
+        augment(bridge);
+        adopt_orphans();
+        if(work_ > budget)
+          return false;
+      }
+      else
+        current = NONE;
+    }
+    return true;
+  }
+
+  void make_orphan(Index v)
+  {
+    nodes_[v].parent = ORPHAN;
+    orphans_.push_back(v);
+  }
+
+  // augments along source -> ... -> tail(bridge) -> head(bridge) -> ... -> sink
+  void augment(Index bridge)
+  {
+    const Index u0 = arcs_[arcs_[bridge].sister].head; // tail of the bridge
+    const Index v0 = arcs_[bridge].head;
+    // bottleneck
+    double b = arcs_[bridge].rcap;
+    Index k = u0;
+    for(;;)
+    {
+      const Index pa = nodes_[k].parent;
+      if(pa == TERMINAL)
+        break;
+      b = (std::min)(b, arcs_[arcs_[pa].sister].rcap); // parent -> k
+      ++work_;
+      k = arcs_[pa].head;
+    }
+    b = (std::min)(b, nodes_[k].tr);
+    k = v0;
+    for(;;)
+    {
+      const Index pa = nodes_[k].parent;
+      if(pa == TERMINAL)
+        break;
+      b = (std::min)(b, arcs_[pa].rcap); // k -> parent
+      ++work_;
+      k = arcs_[pa].head;
+    }
+    b = (std::min)(b, -nodes_[k].tr);
+    CGAL_assertion(b > 0.);
+    // push
+    arcs_[bridge].rcap -= b;
+    arcs_[arcs_[bridge].sister].rcap += b;
+    k = u0;
+    for(;;)
+    {
+      const Index pa = nodes_[k].parent;
+      if(pa == TERMINAL)
+        break;
+      Arc& down = arcs_[arcs_[pa].sister];
+      down.rcap -= b;
+      arcs_[pa].rcap += b;
+      const Index up = arcs_[pa].head;
+      if(down.rcap <= 0.)
+        make_orphan(k);
+      k = up;
+    }
+    nodes_[k].tr -= b;
+    if(nodes_[k].tr <= 0.)
+    {
+      nodes_[k].tr = 0.;
+      make_orphan(k);
+    }
+    k = v0;
+    for(;;)
+    {
+      const Index pa = nodes_[k].parent;
+      if(pa == TERMINAL)
+        break;
+      Arc& upa = arcs_[pa];
+      upa.rcap -= b;
+      arcs_[upa.sister].rcap += b;
+      const Index up = upa.head;
+      if(upa.rcap <= 0.)
+        make_orphan(k);
+      k = up;
+    }
+    nodes_[k].tr += b;
+    if(nodes_[k].tr >= 0.)
+    {
+      nodes_[k].tr = 0.;
+      make_orphan(k);
+    }
+    flow_ += b;
+  }
+
+  // distance from v to its terminal if v's chain of parents reaches it (INFINITE_DIST if it meets an orphan);
+  // marks the chain with the current time
+  Index origin_distance(Index j)
+  {
+    Index d = 0;
+    Index k = j;
+    for(;;)
+    {
+      Node& nk = nodes_[k];
+      if(nk.ts == time_)
+      {
+        d += nk.dist;
+        break;
+      }
+      const Index pa = nk.parent;
+      ++d;
+      if(pa == TERMINAL)
+      {
+        nk.ts = time_;
+        nk.dist = 1;
+        break;
+      }
+      if(pa == ORPHAN)
+        return INFINITE_DIST;
+      k = arcs_[pa].head;
+    }
+    // mark the chain: distances decrease by one towards the terminal
+    Index dd = d;
+    for(k = j; nodes_[k].ts != time_; k = arcs_[nodes_[k].parent].head)
+    {
+      nodes_[k].ts = time_;
+      nodes_[k].dist = dd--;
+    }
+    return d;
+  }
+
+  void adopt_orphans()
+  {
+    for(std::size_t h = 0; h < orphans_.size(); ++h)
+    {
+      const Index i = orphans_[h];
+      Node& ni = nodes_[i];
+      const bool sink = ni.sink;
+      Index best = NONE, dmin = INFINITE_DIST;
+      work_ += 1 + arc_end(i) - arc_begin(i);
+      for(Index a = arc_begin(i), e = arc_end(i); a < e; ++a)
+      {
+        const Arc& arc = arcs_[a];
+        // a parent must be able to send flow to i (source tree) or receive flow from i (sink tree)
+        const double r = sink ? arc.rcap : arcs_[arc.sister].rcap;
+        if(r <= 0.)
+          continue;
+        const Node& nj = nodes_[arc.head];
+        if(nj.sink != sink || nj.parent == NONE)
+          continue;
+        const Index d = origin_distance(arc.head);
+        if(d < dmin)
+        {
+          best = a;
+          dmin = d;
+        }
+      }
+      if(best != NONE)
+      {
+        ni.parent = best;
+        ni.ts = time_;
+        ni.dist = dmin + 1;
+        continue;
+      }
+      // no parent: i becomes free; its tree neighbours may grow into it again, its children are orphans
+      for(Index a = arc_begin(i), e = arc_end(i); a < e; ++a)
+      {
+        const Arc& arc = arcs_[a];
+        const Index j = arc.head;
+        Node& nj = nodes_[j];
+        if(nj.sink != sink || nj.parent == NONE)
+          continue;
+        const double r = sink ? arc.rcap : arcs_[arc.sister].rcap;
+        if(r > 0.)
+          activate(j);
+        if(nj.parent != TERMINAL && nj.parent != ORPHAN && arcs_[nj.parent].head == i)
+          make_orphan(j);
+      }
+      ni.parent = NONE;
+    }
+    orphans_.clear();
+  }
+
+  Index n_ = 0;
+  std::vector<Node> nodes_;
+  std::vector<Arc> arcs_;
+  std::vector<Index> first_, last_, edge_arc_;
+  std::vector<Index> eu_, ev_;
+  std::vector<double> ecap_;
+  std::vector<Index> orphans_, order_, queue_;
+  std::size_t work_ = 0;
+public:
+  std::size_t work_budget_factor_ = 4;
+private:
+  Index active_first_ = NONE, active_last_ = NONE;
+  Index time_ = 0;
+  double flow_ = 0.;
+};
+
+} // namespace internal
+} // namespace Polycube
+} // namespace CGAL
+
+#endif // CGAL_POLYCUBE_INTERNAL_BK_MAX_FLOW_H

@@ -7,9 +7,13 @@
 
 #include <CGAL/Polycube/Alpha_expansion.h>
 #include <CGAL/Polycube/Multilabel_energy.h>
+#include <CGAL/Polycube/internal/bk_max_flow.h>
 #include <CGAL/Polycube/label.h>
 
 #include <CGAL/boost/graph/alpha_expansion_graphcut.h>
+
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/boykov_kolmogorov_max_flow.hpp>
 
 #include <gtest/gtest.h>
 
@@ -21,6 +25,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <queue>
 #include <random>
 #include <set>
 #include <string>
@@ -653,4 +658,245 @@ TEST(Alpha_expansion, PolyCutEnergyOnBunnyIsFeasibleAndMoveExact)
   EXPECT_TRUE(std::isfinite(e.energy(labels)));
   std::set<std::size_t> used(labels.begin(), labels.end());
   EXPECT_EQ(used.size(), 6u); // a closed surface uses all six directions
+}
+
+// ------------------------------------------------------------------------------------------------
+// The max flow of the expansion moves (internal::Bk_max_flow) against boost::boykov_kolmogorov_max_flow.
+
+namespace {
+
+struct Flow_problem
+{
+  std::size_t n = 0;
+  std::vector<double> cs, ct;                          // source -> v, v -> sink
+  std::vector<std::array<std::size_t, 2> > edges;
+  std::vector<std::array<double, 2> > caps;            // u -> v, v -> u
+};
+
+Flow_problem random_flow_problem(std::mt19937& rng, bool integral, double sink_rate)
+{
+  Flow_problem fp;
+  fp.n = 1 + rng() % 40;
+  std::uniform_real_distribution<double> u(0., 1.);
+  auto cap = [&](double zero_rate) {
+    if(u(rng) < zero_rate)
+      return 0.;
+    return integral ? double(1 + rng() % 12) : 10. * u(rng);
+  };
+  for(std::size_t v = 0; v < fp.n; ++v)
+  {
+    fp.cs.push_back(cap(0.4));
+    fp.ct.push_back(u(rng) < sink_rate ? cap(0.) : 0.);
+  }
+  const std::size_t m = rng() % (4 * fp.n + 1);
+  for(std::size_t k = 0; k < m && fp.n > 1; ++k)
+  {
+    std::size_t a = rng() % fp.n, b = rng() % fp.n;
+    if(a == b)
+      continue;
+    fp.edges.push_back({{a, b}});
+    fp.caps.push_back({{cap(0.3), cap(0.5)}});
+  }
+  return fp;
+}
+
+// boost BK on an adjacency list with explicit terminals; returns the flow, `source_side` = black vertices
+double boost_max_flow(const Flow_problem& fp, std::vector<bool>& source_side)
+{
+  typedef boost::adjacency_list_traits<boost::vecS, boost::vecS, boost::directedS> Traits;
+  typedef boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS,
+                                boost::property<boost::vertex_index_t, long,
+                                boost::property<boost::vertex_color_t, boost::default_color_type,
+                                boost::property<boost::vertex_distance_t, long,
+                                boost::property<boost::vertex_predecessor_t, Traits::edge_descriptor> > > >,
+                                boost::property<boost::edge_capacity_t, double,
+                                boost::property<boost::edge_residual_capacity_t, double,
+                                boost::property<boost::edge_reverse_t, Traits::edge_descriptor> > > > Graph;
+  Graph g(fp.n + 2);
+  auto cap = get(boost::edge_capacity, g);
+  auto rev = get(boost::edge_reverse, g);
+  auto add = [&](std::size_t a, std::size_t b, double c_ab, double c_ba) {
+    auto e = boost::add_edge(a, b, g).first, er = boost::add_edge(b, a, g).first;
+    cap[e] = c_ab;
+    cap[er] = c_ba;
+    rev[e] = er;
+    rev[er] = e;
+  };
+  const std::size_t s = fp.n, t = fp.n + 1;
+  for(std::size_t v = 0; v < fp.n; ++v)
+  {
+    add(s, v, fp.cs[v], 0.);
+    add(v, t, fp.ct[v], 0.);
+  }
+  for(std::size_t k = 0; k < fp.edges.size(); ++k)
+    add(fp.edges[k][0], fp.edges[k][1], fp.caps[k][0], fp.caps[k][1]);
+  const double flow = boost::boykov_kolmogorov_max_flow(g, s, t);
+  auto color = get(boost::vertex_color, g);
+  source_side.assign(fp.n, false);
+  for(std::size_t v = 0; v < fp.n; ++v)
+    source_side[v] = (get(color, v) == boost::black_color);
+  return flow;
+}
+
+// solves fp with ours; checks that the result is a valid (pre)flow of that value into the sink, that the
+// cut's capacity equals it and that the source side is the set reachable in the residual graph from the
+// source (and from the nodes with excess)
+double checked_max_flow(CGAL::Polycube::internal::Bk_max_flow& mf, const Flow_problem& fp,
+                        std::vector<bool>& source_side, double tol)
+{
+  typedef CGAL::Polycube::internal::Bk_max_flow::Index Index;
+  mf.reset(static_cast<Index>(fp.n));
+  double constant = 0.;
+  for(std::size_t v = 0; v < fp.n; ++v)
+  {
+    mf.add_terminal(static_cast<Index>(v), fp.cs[v], fp.ct[v]);
+    constant += std::min(fp.cs[v], fp.ct[v]);
+  }
+  for(std::size_t k = 0; k < fp.edges.size(); ++k)
+    mf.add_edge(static_cast<Index>(fp.edges[k][0]), static_cast<Index>(fp.edges[k][1]), fp.caps[k][0], fp.caps[k][1]);
+  const double flow = constant + mf.max_flow();
+  source_side.assign(fp.n, false);
+  for(std::size_t v = 0; v < fp.n; ++v)
+    source_side[v] = mf.is_source_side(static_cast<Index>(v));
+  // flow feasibility and conservation: residual terminal tr = (cs - ct) - (net flow leaving v by its arcs)
+  std::vector<double> out(fp.n, 0.);
+  for(std::size_t k = 0; k < fp.edges.size(); ++k)
+  {
+    const double f = mf.edge_flow(k);
+    EXPECT_LE(f, fp.caps[k][0] + tol);
+    EXPECT_GE(f, -fp.caps[k][1] - tol);
+    out[fp.edges[k][0]] += f;
+    out[fp.edges[k][1]] -= f;
+  }
+  double into_sink = 0.;
+  for(std::size_t v = 0; v < fp.n; ++v)
+  {
+    const double tr = mf.residual_terminal(static_cast<Index>(v));
+    // the result may be a maximum preflow: the excess left at a node is kept in its residual source
+    // capacity; it is never negative, and only nodes of the source side have some
+    const double excess = tr - (fp.cs[v] - fp.ct[v] - out[v]);
+    EXPECT_GE(excess, -tol) << "conservation at " << v;
+    if(excess > tol)
+      EXPECT_TRUE(mf.is_source_side(static_cast<Index>(v))) << "excess on the sink side at " << v;
+    // sink flow of v: ct - (residual sink capacity), with the constant min(cs, ct) routed s -> v -> t
+    into_sink += fp.ct[v] - std::max(-tr, 0.);
+    EXPECT_LE(std::max(-tr, 0.), fp.ct[v] + tol);
+  }
+  EXPECT_NEAR(into_sink, flow, tol);
+  // capacity of the cut (source side = S)
+  double cut = 0.;
+  for(std::size_t v = 0; v < fp.n; ++v)
+    cut += source_side[v] ? fp.ct[v] : fp.cs[v];
+  for(std::size_t k = 0; k < fp.edges.size(); ++k)
+  {
+    const std::size_t a = fp.edges[k][0], b = fp.edges[k][1];
+    if(source_side[a] && !source_side[b])
+      cut += fp.caps[k][0];
+    if(source_side[b] && !source_side[a])
+      cut += fp.caps[k][1];
+  }
+  EXPECT_NEAR(cut, flow, tol);
+  // the source side is what the source reaches in the residual graph
+  std::vector<bool> reach(fp.n, false);
+  std::vector<std::vector<std::pair<std::size_t, double> > > res(fp.n);
+  for(std::size_t k = 0; k < fp.edges.size(); ++k)
+  {
+    const double f = mf.edge_flow(k);
+    res[fp.edges[k][0]].push_back({fp.edges[k][1], fp.caps[k][0] - f});
+    res[fp.edges[k][1]].push_back({fp.edges[k][0], fp.caps[k][1] + f});
+  }
+  std::queue<std::size_t> q;
+  for(std::size_t v = 0; v < fp.n; ++v)
+    if(mf.residual_terminal(static_cast<Index>(v)) > tol)
+    {
+      reach[v] = true;
+      q.push(v);
+    }
+  while(!q.empty())
+  {
+    const std::size_t v = q.front();
+    q.pop();
+    for(const auto& wr : res[v])
+      if(wr.second > tol && !reach[wr.first])
+      {
+        reach[wr.first] = true;
+        q.push(wr.first);
+      }
+  }
+  EXPECT_EQ(reach, source_side);
+  return flow;
+}
+
+} // namespace
+
+// Integral capacities (every operation exact): same flow as boost BK and the same cut (the source side with
+// the fewest nodes), whichever method runs (search trees, push-relabel first, or the fallback after a budget).
+TEST(Bk_max_flow, MatchesBoostOnRandomGraphs)
+{
+  std::mt19937 rng(2024);
+  CGAL::Polycube::internal::Bk_max_flow mf; // reused: every problem runs in the same buffers
+  for(int it = 0; it < 3000; ++it)
+  {
+    const double sink_rate = (it % 3 == 0) ? 0.2 : 0.9; // few sinks: trees; many: push-relabel first
+    Flow_problem fp = random_flow_problem(rng, true, sink_rate);
+    mf.set_work_budget_factor((it % 5 == 0) ? 0 : 16);  // 0: push-relabel after the first augmentation
+    std::vector<bool> ours, theirs;
+    const double f = checked_max_flow(mf, fp, ours, 0.);
+    const double fb = boost_max_flow(fp, theirs);
+    ASSERT_EQ(f, fb) << "iteration " << it;
+    ASSERT_EQ(ours, theirs) << "iteration " << it;
+  }
+}
+
+// Real-valued capacities: the flow value equals boost's up to round-off, and the flow is a valid one.
+TEST(Bk_max_flow, RealCapacities)
+{
+  std::mt19937 rng(7);
+  CGAL::Polycube::internal::Bk_max_flow mf;
+  for(int it = 0; it < 1000; ++it)
+  {
+    Flow_problem fp = random_flow_problem(rng, false, (it % 2) ? 0.3 : 0.9);
+    mf.set_work_budget_factor((it % 4 == 0) ? 0 : 16);
+    std::vector<bool> ours, theirs;
+    const double f = checked_max_flow(mf, fp, ours, 1e-9);
+    const double fb = boost_max_flow(fp, theirs);
+    ASSERT_TRUE(near_rel(f, fb, 1e-12)) << "iteration " << it << ": " << f << " vs " << fb;
+  }
+}
+
+// Zero-weight pairs that only forbid label pairs (as PolyCut's vertex-adjacent faces), numerous enough for
+// the solver's node-centred scan of them: every move is exact, the result feasible and expansion-local-optimal.
+TEST(Alpha_expansion, ZeroWeightForbiddingPairs)
+{
+  std::mt19937 rng(99);
+  for(int it = 0; it < 40; ++it)
+  {
+    const std::size_t n = 9 + it % 4, L = 6;
+    std::vector<std::array<std::size_t, 2> > pairs;
+    Multilabel_energy e = random_energy(n, L, n, true, it % 2 == 1, 0.1, rng, &pairs);
+    std::vector<double> only_forbidden(L * L, 0.);
+    for(std::size_t a = 0; a < L; ++a)
+      only_forbidden[a * L + (a ^ 1)] = INF;
+    const std::size_t tv = e.add_pair_table(only_forbidden);
+    std::set<std::pair<std::size_t, std::size_t> > seen;
+    for(const auto& pq : pairs)
+      seen.insert({std::min(pq[0], pq[1]), std::max(pq[0], pq[1])});
+    for(std::size_t p = 0; p < n; ++p)
+      for(std::size_t q = p + 1; q < n; ++q)
+        if(!seen.count({p, q}) && rng() % 4 != 0)
+          e.add_pair(p, q, 0., tv);
+    Alpha_expansion ae(e);
+    bool exact = true;
+    ae.set_move_callback([&](const Alpha_expansion_move_info& info) {
+      exact = exact && near_rel(info.energy_after, e.energy(*info.labels), 1e-9);
+    });
+    std::vector<std::size_t> labels(n, 0);
+    Alpha_expansion_result r = ae.solve(labels);
+    ASSERT_TRUE(r.is_success()) << r.message;
+    EXPECT_TRUE(exact);
+    ASSERT_FALSE(has_forbidden(e, labels));
+    const double en = e.energy(labels);
+    for(std::size_t alpha = 0; alpha < L; ++alpha)
+      EXPECT_GE(best_expansion_move(e, labels, alpha), en - 1e-9 * std::max(1., std::abs(en))) << "alpha " << alpha;
+  }
 }

@@ -453,6 +453,28 @@ private:
         if(zero == 0 && w > 0.)
           ++weighted_pairs_;
       }
+    // node -> zero-weight pairs (CSR), used when few labels make such pairs matter (see the moves)
+    const std::size_t n_zero = pairs_.size() - weighted_pairs_;
+    const bool use_zero_adjacency = n_zero > m && l_ * energy_.number_of_pair_tables() < n_zero;
+    if(use_zero_adjacency)
+    {
+      zfirst_.assign(m + 1, 0);
+      for(std::size_t k = weighted_pairs_; k < pairs_.size(); ++k)
+      {
+        ++zfirst_[pairs_[k].i + 1];
+        ++zfirst_[pairs_[k].j + 1];
+      }
+      for(std::size_t i = 0; i < m; ++i)
+        zfirst_[i + 1] += zfirst_[i];
+      zadj_.resize(2 * n_zero);
+      zfill_.assign(zfirst_.begin(), zfirst_.end() - 1);
+      for(std::size_t k = weighted_pairs_; k < pairs_.size(); ++k)
+      {
+        zadj_[zfill_[pairs_[k].i]++] = static_cast<std::uint32_t>(k);
+        zadj_[zfill_[pairs_[k].j]++] = static_cast<std::uint32_t>(k);
+      }
+      trigger_.resize(l_);
+    }
     const double* tables = energy_.table_data().data();
     const std::vector<std::uint32_t>& ptab = energy_.pair_tables();
     const std::size_t L = l_;
@@ -494,7 +516,8 @@ private:
         flow_.reset(M);
         std::size_t unions = 0;
         const double* talpha = tables + alpha * L;       // row alpha of table 0; add mp.tab
-        for(std::size_t k = 0; k < pairs_.size(); ++k)
+        // processes pair k of pairs_; returns false if the move is not submodular
+        auto add_pair_term = [&](std::size_t k) -> bool
         {
           const Move_pair& mp = pairs_[k];
           const std::size_t fp = lab_[mp.i], fq = lab_[mp.j];
@@ -512,7 +535,7 @@ private:
           {
             // weight 0: the finite entries cost nothing, and A is finite (the current labeling is feasible)
             if(tb != inf && tc != inf && td != inf)
-              continue;
+              return true;
             A = 0.;
             B = (tb == inf) ? H : 0.;
             C = (tc == inf) ? H : 0.;
@@ -534,7 +557,7 @@ private:
                  << "): B + C - A - D = " << S << " < 0";
               non_submodular_message = os.str();
               non_submodular = true;
-              break;
+              return false;
             }
             S = 0.;
           }
@@ -558,6 +581,49 @@ private:
             if(unions == 0)
               std::iota(parent_.begin(), parent_.begin() + m, std::uint32_t(0));
             unions += unite(mp.i, mp.j);
+          }
+          return true;
+        };
+        bool all_zero_pairs = true;                      // scan every zero-weight pair
+        if(use_zero_adjacency)
+        {
+          // a zero-weight pair contributes only if one of its labels is in the `trigger` set for alpha
+          all_zero_pairs = false;
+          for(std::size_t l = 0; l < L; ++l)
+            trigger_[l] = 0;
+          for(std::size_t t = 0; t < energy_.number_of_pair_tables() && !all_zero_pairs; ++t)
+          {
+            const double* tab = tables + t * L * L;
+            if(tab[alpha * L + alpha] == inf)
+              all_zero_pairs = true;
+            for(std::size_t l = 0; l < L; ++l)
+              if(tab[l * L + alpha] == inf || tab[alpha * L + l] == inf)
+                trigger_[l] = 1;
+          }
+        }
+        for(std::size_t k = 0; k < n_weighted && !non_submodular; ++k)
+          add_pair_term(k);
+        if(all_zero_pairs)
+        {
+          for(std::size_t k = n_weighted; k < pairs_.size() && !non_submodular; ++k)
+            add_pair_term(k);
+        }
+        else
+        {
+          for(std::uint32_t i = 0; i < M && !non_submodular; ++i)
+          {
+            if(!trigger_[lab_[i]])
+              continue;
+            for(std::uint32_t z = zfirst_[i]; z < zfirst_[i + 1]; ++z)
+            {
+              const std::uint32_t k = zadj_[z];
+              const Move_pair& mp = pairs_[k];
+              const std::uint32_t o = (mp.i == i) ? mp.j : mp.i;
+              if(trigger_[lab_[o]] && o < i)
+                continue; // processed from o
+              if(!add_pair_term(k))
+                break;
+            }
           }
         }
         if(non_submodular)
@@ -692,6 +758,8 @@ private:
   std::vector<double> cs_, ct_;
   std::vector<Move_pair> pairs_;
   std::size_t weighted_pairs_ = 0;
+  std::vector<std::uint32_t> zfirst_, zadj_, zfill_;
+  std::vector<char> trigger_;
   std::vector<std::uint32_t> changed_, saved_label_;
   std::vector<std::size_t> saved_;
   double hard_ = 1., quantum_ = 1., inv_quantum_ = 1.;

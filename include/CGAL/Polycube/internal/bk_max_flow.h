@@ -119,6 +119,18 @@ public:
     build_arcs();
     flow_ = 0.;
     pre_push();
+    // Choice of the method (both give the same flow value and the same cut). The search trees are fast when
+    // the sink capacities are few (then most nodes only join the source tree); when they are about as many
+    // as the source capacities, the flow typically spreads over many small sink capacities far from the
+    // sources, and push-relabel moves it in far fewer operations.
+    std::size_t sources = 0, sinks = 0;
+    for(const Node& v : nodes_)
+    {
+      sources += (v.tr > 0.);
+      sinks += (v.tr < 0.);
+    }
+    if(2 * sinks >= sources && sinks > 0)
+      flow_ += push_relabel();
     init_trees();
     if(!run(work_budget_factor_ * (std::size_t(n_) + arcs_.size())))
     {
@@ -130,6 +142,10 @@ public:
     }
     return flow_;
   }
+
+  // the search trees give up (and push-relabel takes over) after about `factor * (nodes + arcs)` arc visits
+  // in augmentations and adoptions; 0 forces push-relabel first (for tests; the result does not change)
+  void set_work_budget_factor(std::size_t factor) { work_budget_factor_ = factor; }
 
   // --- results (after max_flow()) ---------------------------------------------------------------------
   // true if u is on the source side of the minimum cut (u is in the source tree)
@@ -690,9 +706,7 @@ private:
   std::vector<double> ecap_;
   std::vector<Index> orphans_, order_, queue_;
   std::size_t work_ = 0;
-public:
-  std::size_t work_budget_factor_ = 4;
-private:
+  std::size_t work_budget_factor_ = 16;
   Index active_first_ = NONE, active_last_ = NONE;
   Index time_ = 0;
   double flow_ = 0.;

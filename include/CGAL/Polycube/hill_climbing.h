@@ -129,6 +129,7 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
   const std::size_t max_iterations =
     choose_parameter(get_parameter(np, internal_np::max_hill_climbing_iterations), std::size_t(500));
   const double time_limit = choose_parameter(get_parameter(np, internal_np::time_limit), 300.);
+  const bool remove_collapsing = choose_parameter(get_parameter(np, internal_np::remove_collapsing_triangles), true);
   const std::function<void(const Hill_climbing_progress&)> callback = choose_parameter(
     get_parameter(np, internal_np::hill_climbing_callback), std::function<void(const Hill_climbing_progress&)>());
   CGAL_precondition(delta > 0. && radius_fraction > 0.);
@@ -257,6 +258,22 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
           break;
         }
         best.labels = saved; // the merge ignores frozen charts: keep searching from the saved state
+        if(remove_collapsing)
+        {
+          // a last turning point is often a one-face notch, which is also a collapsing triangle
+          const internal::Collapse_cleanup_result c = internal::remove_collapsing_triangles(best.seg, best.labels, np);
+          if(c.relabeled_faces > 0)
+          {
+            best.analyse(shared, np);
+            if(best.is_done())
+            {
+              winner = &best;
+              finish(best, "valid and all-monotone after removing collapsing triangles");
+              break;
+            }
+            best.labels = saved;
+          }
+        }
         best.analyse(shared, np);
       }
     }
@@ -357,8 +374,9 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
  * freeze, the other branches take the frozen charts, are repaired greedily where they conflict with
  * them and relabeled by graph cut four rings around the repair (or take the labeling of the branch
  * that froze the charts when the repair fails); when the best branch has not improved for 15
- * iterations, its charts with fewer than four neighbours are merged into a neighbour, which ends the
- * search if that makes it valid and all-monotone; when a
+ * iterations, its charts with fewer than four neighbours are merged into a neighbour, or else its
+ * collapsing triangles (see below) are relabeled, which ends the search if that makes it valid and
+ * all-monotone (a last turning point is often a one-face notch, which is a collapsing triangle); when a
  * cap is hit the labeling of the branch with the fewest defects (then the lowest energy) is
  * returned, with `valid` / `all_monotone` saying what it is — never silently. At the end, charts
  * with fewer than four neighbours are merged into the neighbour they share the longest boundary

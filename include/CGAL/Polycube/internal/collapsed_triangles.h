@@ -112,9 +112,10 @@ struct Collapse_cleanup_result
   std::size_t rounds = 0;          // rounds run
 };
 
-// Relabels collapsing triangles away: each collapsing face (then, if that is refused, the face and
-// its edge-neighbours of its own label that touch the same group) takes the label of the plane group
-// its vertices lie on; a change is kept only if it lowers the number of collapsing triangles, adds no
+// Relabels collapsing triangles away: each collapsing face takes the label of the plane group its
+// vertices lie on, alone or, when that is refused, with its edge-neighbours of its own label, then
+// with the edge-adjacent faces that collapse onto the same group, then with its whole chart (at most
+// 32 faces); a change is kept only if it lowers the number of collapsing triangles, adds no
 // opposite labels around a vertex and does not make the labeling less valid or less monotone than it
 // was (validity and all-monotone verdicts kept, no more invalid-chart, corner or non-monotone-boundary
 // defects). Repeated until no collapsing triangle is left or a round changes nothing. `seg` is
@@ -139,6 +140,18 @@ Collapse_cleanup_result remove_collapsing_triangles(Seg& seg, std::vector<std::s
   for(std::size_t f = 0; f < nf; ++f)
     for(std::size_t v : tris[f])
       vertex_faces[v].push_back(f);
+
+  // faces sharing an edge
+  std::vector<std::array<std::size_t, 3> > edge_neighbors(nf);
+  for(std::size_t f = 0; f < nf; ++f)
+    for(std::size_t k = 0; k < 3; ++k)
+    {
+      const std::size_t u = tris[f][k], w = tris[f][(k + 1) % 3];
+      edge_neighbors[f][k] = f;
+      for(std::size_t g : vertex_faces[u])
+        if(g != f && std::find(tris[g].begin(), tris[g].end(), w) != tris[g].end())
+          edge_neighbors[f][k] = g;
+    }
 
   struct State
   {
@@ -197,6 +210,8 @@ Collapse_cleanup_result remove_collapsing_triangles(Seg& seg, std::vector<std::s
     return false;
   };
 
+  const std::size_t max_chart_faces = 32;
+  std::vector<std::size_t> is_collapsing;
   for(std::size_t round = 0; round < max_rounds && !list.empty(); ++round)
   {
     ++res.rounds;
@@ -214,15 +229,35 @@ Collapse_cleanup_result remove_collapsing_triangles(Seg& seg, std::vector<std::s
       }
       // the face with its edge-neighbours of its own label
       std::vector<std::size_t> group{f};
-      for(std::size_t k = 0; k < 3; ++k)
-      {
-        const std::size_t u = tris[f][k], w = tris[f][(k + 1) % 3];
-        for(std::size_t g : vertex_faces[u])
-          if(g != f && labels[g] == labels[f] &&
-             std::find(tris[g].begin(), tris[g].end(), w) != tris[g].end())
-            group.push_back(g);
-      }
+      for(std::size_t g : edge_neighbors[f])
+        if(g != f && labels[g] == labels[f])
+          group.push_back(g);
       if(group.size() > 1 && attempt(group, ct.group_label))
+      {
+        progress = true;
+        continue;
+      }
+      // the face with the edge-adjacent faces that collapse onto the same group (any label)
+      is_collapsing.assign(nf, std::size_t(-1));
+      for(const Collapsing_triangle& c : collapsing_triangles(tris, labels, nv))
+        is_collapsing[c.face] = c.group_label;
+      std::vector<std::size_t> cluster{f};
+      for(std::size_t i = 0; i < cluster.size() && cluster.size() < 16; ++i)
+        for(std::size_t g : edge_neighbors[cluster[i]])
+          if(is_collapsing[g] == ct.group_label && std::find(cluster.begin(), cluster.end(), g) == cluster.end())
+            cluster.push_back(g);
+      if(cluster.size() > 1 && attempt(cluster, ct.group_label))
+      {
+        progress = true;
+        continue;
+      }
+      // the whole chart of the face, when it is small
+      std::vector<std::size_t> chart{f};
+      for(std::size_t i = 0; i < chart.size() && chart.size() <= max_chart_faces; ++i)
+        for(std::size_t g : edge_neighbors[chart[i]])
+          if(labels[g] == labels[f] && std::find(chart.begin(), chart.end(), g) == chart.end())
+            chart.push_back(g);
+      if(chart.size() > group.size() && chart.size() <= max_chart_faces && attempt(chart, ct.group_label))
         progress = true;
     }
     list = collapsing_triangles(tris, labels, nv);

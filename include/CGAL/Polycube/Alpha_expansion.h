@@ -115,8 +115,9 @@ struct Alpha_expansion_move_info
 /*!
  * \ingroup PkgPolycubeRef
  * The class `Alpha_expansion` minimizes a `Multilabel_energy` by alpha-expansion (Boykov, Veksler and Zabih
- * 2001), each move being a binary graph cut built as in Kolmogorov and Zabih (2004) and solved by
- * `boost::boykov_kolmogorov_max_flow()`.
+ * 2001), each move being a binary graph cut built as in Kolmogorov and Zabih (2004) and solved by the package's
+ * own max flow: the search-tree algorithm of Boykov and Kolmogorov (2004), preceded by a push-relabel preflow
+ * (Goldberg and Tarjan 1988) in the moves where it is faster (many sink capacities, or slow progress of the trees).
  *
  * <b>Hard constraints.</b> Inside the flow graph, every `+infinity` cost (unary or pairwise) is replaced by the
  * finite hard cost `H = 2 S + 1`, where `S` is the sum, over the terms of the solved problem, of their largest
@@ -128,17 +129,19 @@ struct Alpha_expansion_move_info
  *
  * <b>Construction of a move.</b> The pairwise part `B + C - A - D` is split over the two directed edges of a
  * pair so that `H` never enters the constant or the terminal edges through a cancellation. Pairs whose two
- * mixed assignments are both forbidden tie their nodes; such nodes are contracted into one. Capacities are
- * rounded to multiples of a power of two `q` close to `H * 2^-45`, which makes every operation of the max flow exact;
+ * mixed assignments are both forbidden tie their nodes; such nodes are contracted into one. Pairs without
+ * capacity in the move are left out of the flow graph; pairs of weight `0` (which only forbid label pairs) are
+ * visited from the nodes whose label can make them matter. Capacities are rounded to multiples of a power of
+ * two `q` close to `H * 2^-45`, which makes every operation of the max flow exact;
  * `constant + flow` then differs from the direct evaluation of the move by at most `q / 2` times the number
- * of rounded capacities (in practice about `1e-12 H` or less). A greedy pre-push along the paths
- * source -> node -> neighbour -> sink removes many small terminal excesses before BK runs.
+ * of rounded capacities (in practice about `1e-12 H` or less). Exactness also makes the cut independent of
+ * the order of the augmentations: a node takes `alpha` unless it is on the smallest source side among the
+ * minimum cuts (it keeps its label when keeping and taking `alpha` are equally good).
  *
- * <b>Reuse.</b> The flow graph is a static compressed-sparse-row graph whose topology (the variable nodes, their
- * terminal edges, one edge pair per pairwise term) is built once per set of active nodes: by the constructor
- * for the full problem, by each call for a subset. Each move rewrites its capacities; moves that contract
- * nodes, or in which a third of the pair edges have no capacity, rebuild a smaller graph in buffers that are
- * kept between moves and solves (the max flow itself allocates a few arrays of the graph's size per call, inside Boost).
+ * <b>Reuse.</b> The pairs of the solved part (all nodes: built by the constructor; a subset: by each call) are
+ * listed once per call. Each move writes the capacities of its nonzero edges into a compressed-sparse-row graph
+ * whose arrays, like all work arrays of the max flow (search trees, queues, timestamps, distance labels), are
+ * kept between moves and solves: a warm solver allocates nothing.
  *
  * The solver is deterministic: labels are expanded in the order `0, ..., L-1`, cycle after cycle, with no
  * threads. The unary costs and the pair weights of the energy may change between solves; its pairs may not.

@@ -33,11 +33,17 @@ namespace internal {
 //   allocates nothing once warm;
 // * the orphan adoption uses timestamps and distances to the terminal (the heuristics of the paper's
 //   implementation notes): a node whose origin was checked at the current time is known to be rooted, and
-//   among the candidate parents the closest to the terminal is chosen; growth re-parents a node to a closer one.
+//   among the candidate parents the closest to the terminal is chosen; growth re-parents a node to a closer one;
+// * a greedy one-hop pre-push (source -> u -> v -> sink) runs first; then, when the sink capacities are about
+//   as many as the source capacities, or when the trees exceed a work budget, a push-relabel preflow (FIFO,
+//   global relabelling; Goldberg and Tarjan 1988) moves the excess before the trees (re)start. Its excess
+//   that cannot reach the sink stays as source capacity: the result is then a maximum preflow, with the
+//   same value and the same minimum cut as a maximum flow.
 //
 // The algorithm does not depend on exact arithmetic, but the caller gets a deterministic and exactly
 // balanced result when all capacities are multiples of a common power of two (no rounding then occurs).
-// At termination the source tree is the set of nodes reachable from the source in the residual graph: the
+// At termination the source tree is the set of nodes reachable in the residual graph from the source (and
+// from the nodes with excess, which belong to every minimum cut's source side): the
 // source side of the minimum cut with the smallest source set, which does not depend on the order of the
 // augmentations (so neither on the node order nor on the arc order).
 class Bk_max_flow

@@ -425,6 +425,27 @@ TEST(HillClimbing, DeterministicWhateverTheThreads)
   EXPECT_EQ(ra.frozen_charts, rb.frozen_charts);
 }
 
+TEST(HillClimbing, MissingLabelsAreGrownBack)
+{
+  // a start with two labels only (as the §3.1 graph cut gives on bunny at c = 17): -Y on a cap,
+  // -Z elsewhere; the four missing labels must come back for the labeling to become valid
+  const Mesh m = Polycube_test::make_sphere(10);
+  std::vector<std::size_t> labels(m.number_of_faces(), PC::NEGATIVE_Z);
+  for(Mesh::Face_index f : faces(m))
+    if(Polycube_test::face_centroid(m, f).y() < -0.5)
+      labels[std::size_t(f)] = PC::NEGATIVE_Y;
+  ASSERT_EQ(opposite_pairs_by_vertex(m, labels), 0u);
+  const PC::Hill_climbing_result r = climb(m, labels, PC::Hill_climbing_mode::FAST);
+  const std::set<std::size_t> used(labels.begin(), labels.end());
+  EXPECT_EQ(used.size(), 6u);
+  const Analysis a = analyse(m, labels);
+  EXPECT_TRUE(r.valid) << r.stop_reason;
+  EXPECT_TRUE(r.all_monotone) << r.stop_reason;
+  EXPECT_TRUE(a.valid);
+  EXPECT_TRUE(a.monotone);
+  EXPECT_EQ(opposite_pairs_by_vertex(m, labels), 0u);
+}
+
 // The acceptance check of the topological step on small real meshes (the benchmark runs all).
 TEST(HillClimbing, RealMeshesEndValidAndMonotone)
 {

@@ -363,7 +363,10 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
  * within `perturbation_radius` of it (X_less adds it to the ±X labels, X_more to the four others),
  * and relabel the faces that are not frozen, within twice the radius of a defect, by graph cut.
  * A chart with fewer than four neighbours and no turning point has its own label penalized on its
- * faces in every branch, so that it is absorbed. The search stops as soon as a branch is valid and
+ * faces in every branch, so that it is absorbed (unless it is the only chart of its label). A label
+ * that does not appear at all (a closed surface needs all six; the §3.1 graph cut can drop labels
+ * at a very high compactness) is favoured on the faces whose normal is closest to it, by a bias on
+ * the other labels that doubles at each iteration while the label is missing. The search stops as soon as a branch is valid and
  * all-monotone (the lowest unperturbed energy wins among branches that get there at the same
  * iteration, then the lowest branch index).
  *

@@ -33,10 +33,10 @@ namespace internal {
 // Something the search must remove, and where.
 struct Hill_climbing_defect
 {
-  enum Kind { TURNING_POINT, HIGH_VALENCE_CORNER, CORNER_FREE_LOOP, SMALL_CHART };
+  enum Kind { TURNING_POINT, HIGH_VALENCE_CORNER, CORNER_FREE_LOOP, SMALL_CHART, MISSING_LABEL };
   Kind kind;
-  std::array<double, 3> position; // unused for SMALL_CHART
-  std::size_t chart;              // SMALL_CHART: the chart whose label is penalized
+  std::array<double, 3> position; // unused for SMALL_CHART and MISSING_LABEL
+  std::size_t chart;              // SMALL_CHART: the chart whose label is penalized; MISSING_LABEL: the label
 };
 
 template <typename Seg>
@@ -46,7 +46,7 @@ struct Hill_climbing_shared
 {
   explicit Hill_climbing_shared(const Labeling_energy& e)
     : E(e), neighbors(face_neighbors(e)), frozen(e.number_of_faces(), 0),
-      forbidden(e.number_of_faces(), 0)
+      forbidden(e.number_of_faces(), 0), normal_labels(e.normal_labeling())
   {}
 
   template <typename Seg>
@@ -189,6 +189,7 @@ struct Hill_climbing_shared
   std::vector<char> frozen;
   std::vector<std::size_t> frozen_labels;
   std::vector<std::uint8_t> forbidden; // bit l: label l forbidden (next to a frozen chart)
+  std::vector<std::size_t> normal_labels; // the label closest to each face normal
   std::vector<std::size_t> newly_frozen;
   std::size_t number_of_frozen_faces = 0;
   std::size_t freeze_source = 0;
@@ -239,8 +240,13 @@ struct Hill_climbing_branch
                                                  seg.point(seg.halfedge_target(*(hs.begin() + k))),
                                                  seg.boundary_left_chart(b)});
       }
+    std::array<std::size_t, NUMBER_OF_LABELS> charts_of_label{};
+    for(std::size_t c = 0; c < nc; ++c)
+      ++charts_of_label[seg.chart_label(c)];
     for(std::size_t c = 0; c < nc; ++c)
     {
+      if(charts_of_label[seg.chart_label(c)] == 1)
+        continue; // absorbing it would make its label disappear
       const bool few = seg.chart_has_few_neighbors(c);
       bool has_loop = false;
       for(std::size_t b : seg.chart_boundaries(c))
@@ -266,6 +272,14 @@ struct Hill_climbing_branch
     std::array<bool, NUMBER_OF_LABELS> used{};
     for(std::size_t c = 0; c < nc; ++c)
       used[seg.chart_label(c)] = true;
+    // a missing label (a closed surface needs all six): grow it where the normals point its way
+    for(std::size_t l = 0; l < NUMBER_OF_LABELS; ++l)
+    {
+      if(used[l])
+        missing_steps[l] = 0;
+      else
+        defects.push_back(Hill_climbing_defect{Hill_climbing_defect::MISSING_LABEL, {{0., 0., 0.}}, l});
+    }
     score = defects.size();
     for(std::size_t c = 0; c < nc; ++c)
       score += good_chart[c] ? 0 : 1;
@@ -283,6 +297,23 @@ struct Hill_climbing_branch
     dirty.assign(nf, 0);
     for(const Hill_climbing_defect& d : defects)
     {
+      if(d.kind == Hill_climbing_defect::MISSING_LABEL)
+      {
+        // on the faces whose normal is closest to the label; the bias doubles at each iteration
+        // the label stays missing
+        const std::size_t L = d.chart;
+        const double inc = step * double(std::size_t(1) << (std::min)(missing_steps[L], std::size_t(12)));
+        ++missing_steps[L];
+        for(std::size_t f = 0; f < nf; ++f)
+          if(!shared.frozen[f] && shared.normal_labels[f] == L)
+          {
+            for(std::size_t l = 0; l < NUMBER_OF_LABELS; ++l)
+              if(l != L)
+                bias[f * NUMBER_OF_LABELS + l] += inc * shared.E.fidelity_weight(f);
+            dirty[f] = 1;
+          }
+        continue;
+      }
       if(d.kind == Hill_climbing_defect::SMALL_CHART)
       {
         const std::size_t L = seg.chart_label(d.chart);
@@ -339,7 +370,9 @@ struct Hill_climbing_branch
         continue;
       bool in = false;
       for(std::size_t k = 0; !in && k < defects.size(); ++k)
-        in = defects[k].kind == Hill_climbing_defect::SMALL_CHART ? dirty[f] != 0
+        in = defects[k].kind == Hill_climbing_defect::SMALL_CHART ||
+                 defects[k].kind == Hill_climbing_defect::MISSING_LABEL
+               ? dirty[f] != 0
                                                                    : shared.squared_distance(f, defects[k].position) <= w2;
       if(in)
         active.push_back(f);
@@ -414,6 +447,7 @@ struct Hill_climbing_branch
   {
     labels = src.labels;
     bias = src.bias;
+    missing_steps = src.missing_steps;
     step = shared.delta;
     stalled = false;
     needs_analysis = true;
@@ -494,6 +528,7 @@ struct Hill_climbing_branch
   double step;
   bool stalled = false, chart_split = false, needs_analysis = false;
   std::size_t previous_charts = 0, frozen_here = 0, score = 0;
+  std::array<std::size_t, NUMBER_OF_LABELS> missing_steps{}; // iterations each label has been missing
 };
 
 } // namespace internal

@@ -198,7 +198,22 @@ int run(const polycut::Options& opt)
     j["split_edges"] = pc.split_edges;
     j["split_tetrahedra"] = pc.split_tetrahedra;
     j["order_violations"] = pc.order_violations;
+    j["untangling_iterations"] = pc.untangling_moves;
+    j["fixed_flat_elements"] = pc.fixed_flat_elements;
+    j["relabeled_faces"] = pc.relabeled_faces;
     j["warnings"] = polycut::Json::array(pc.warnings);
+    if(pc.relabeled_faces > 0)
+    {
+      // faces relabeled at chart corners so that they can be untangled: the PolyCube's labeling is
+      // the final one
+      labels = pc.labels;
+      labeling["final"] = polycut::labeling_section(seg, energy, labels, np, &final_mono);
+      write_or_throw(PC::IO::write_labels((outdir / "labels.txt").string(), labels), outdir / "labels.txt");
+      write_or_throw(PC::IO::write_segmentation_PLY((outdir / "segmentation.ply").string(), mesh, labels),
+                     outdir / "segmentation.ply");
+      write_or_throw(PC::write_turning_points_xyz((outdir / "final_turning_points.xyz").string(), final_mono),
+                     outdir / "final_turning_points.xyz");
+    }
     timing["tet_mesh"] = pc.time_tet_mesh;
     timing["deformation"] = pc.time_deformation;
     std::vector<std::array<double, 3> > surface(pc.polycube_points.begin(),

@@ -479,18 +479,148 @@ TEST(ExactPolycube, InvertedTetrahedraAreCountedAndUntangled)
   std::vector<V3> pts;
   std::vector<PC::internal::Tri> tris;
   surface_arrays(m, pts, tris);
-  std::vector<std::array<bool, 3> > fixed(p.size(), std::array<bool, 3>{{false, false, false}});
-  for(std::size_t f = 0; f < tris.size(); ++f)
-    for(std::size_t u : tris[f])
-      fixed[u][PC::label_axis(labels[f])] = true;
+  const PC::internal::Chart_decomposition cd = PC::internal::compute_charts(tris, labels);
+  PC::internal::Reduced_coordinates rc;
+  for(int a = 0; a < 3; ++a)
+  {
+    const PC::internal::Axis_variables av = PC::internal::make_axis_variables(a, cd, tris, p.size());
+    rc.var[a] = av.var;
+    rc.offset[a] = rc.size;
+    rc.planes[a] = av.number_of_groups;
+    rc.size += av.number_of_variables;
+  }
+  std::vector<double> x(rc.size, 0.);
+  for(std::size_t u = 0; u < p.size(); ++u)
+    for(int a = 0; a < 3; ++a)
+      x[rc.index(u, a)] = p[u][a];
+  PC::internal::Foldover_free_untangler untangler(r.tets, tris, labels, rc, PC::internal::Foldover_free_untangler::Settings());
+  EXPECT_LT(untangler.min_det(x), 0.);
+  untangler.run(x);
+  EXPECT_GT(untangler.statistics().outer_iterations, 0u);
+  EXPECT_EQ(untangler.statistics().fixed_flat_tetrahedra + untangler.statistics().fixed_flat_triangles, 0u);
+  EXPECT_GT(untangler.min_det(x), 0.);
   const std::vector<V3> q = p;
-  EXPECT_GT(PC::internal::untangle(r.tets, tris, labels, fixed, p, 100), 0u);
+  for(std::size_t u = 0; u < p.size(); ++u)
+    for(int a = 0; a < 3; ++a)
+      p[u][a] = x[rc.index(u, a)];
   EXPECT_EQ(PC::internal::count_inverted_tetrahedra(r.tets, p), 0u);
   EXPECT_EQ(PC::internal::count_flipped_triangles(tris, labels, p), 0u);
-  for(std::size_t u = 0; u < p.size(); ++u)
-    for(int c = 0; c < 3; ++c)
-      if(fixed[u][c])
-        EXPECT_EQ(p[u][c], q[u][c]); // chart planes untouched
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    for(std::size_t u : tris[f])
+    {
+      const std::size_t a = PC::label_axis(labels[f]);
+      EXPECT_EQ(p[u][a], q[u][a]); // chart planes untouched
+    }
+}
+
+// elements that the chart planes force flat are recognized (and left out of the energy)
+TEST(ExactPolycube, UntanglerRecognizesElementsForcedFlat)
+{
+  PC::Tetrahedral_mesh tm;
+  tm.points = {{{0., 0., 0.}}, {{1., 0., 0.}}, {{0., 1., 0.}}, {{0., 0., 1.}}, {{1., 1., 1.}}};
+  tm.tetrahedra = {{{0, 1, 2, 3}}, {{1, 2, 3, 4}}};
+  tm.number_of_surface_points = 5;
+  const std::vector<PC::internal::Tri> tris = {{{0, 2, 1}}}; // normal -Z
+  const std::vector<std::size_t> labels = {5};
+  PC::internal::Reduced_coordinates rc;
+  for(int a = 0; a < 3; ++a)
+  {
+    rc.var[a] = {0, 1, 2, 3, 4};
+    rc.offset[a] = rc.size;
+    rc.size += 5;
+  }
+  {
+    PC::internal::Foldover_free_untangler u(tm, tris, labels, rc, PC::internal::Foldover_free_untangler::Settings());
+    EXPECT_EQ(u.statistics().fixed_flat_tetrahedra, 0u);
+    EXPECT_EQ(u.statistics().fixed_flat_triangles, 0u);
+  }
+  // points 1, 2, 3 share their x and y unknowns: they are collinear, both tetrahedra are flat;
+  // the triangle (0, 2, 1) has x and y of 1 and 2 shared: 1 and 2 coincide in its plane
+  rc.var[0] = {0, 1, 1, 1, 2};
+  rc.var[1] = {0, 1, 1, 1, 2};
+  PC::internal::Foldover_free_untangler u(tm, tris, labels, rc, PC::internal::Foldover_free_untangler::Settings());
+  EXPECT_EQ(u.statistics().fixed_flat_tetrahedra, 2u);
+  EXPECT_EQ(u.statistics().fixed_flat_triangles, 1u);
+}
+
+// the plane orders required by the boundaries hold on a polycube input (its own PolyCube)
+TEST(ExactPolycube, BoundaryOrderPairsHoldOnPolycubeInputs)
+{
+  for(const Mesh& m : {make_l_shape(3), make_stepped(3, 2), make_box_with_hole(2)})
+  {
+    const std::vector<std::size_t> labels = normal_labeling(m);
+    std::vector<V3> pts;
+    std::vector<PC::internal::Tri> tris;
+    surface_arrays(m, pts, tris);
+    const PC::internal::Chart_decomposition cd = PC::internal::compute_charts(tris, labels);
+    std::array<PC::internal::Axis_variables, 3> av;
+    for(int a = 0; a < 3; ++a)
+      av[std::size_t(a)] = PC::internal::make_axis_variables(a, cd, tris, pts.size());
+    const auto pairs = PC::internal::boundary_order_pairs(cd, tris, pts, av);
+    for(int a = 0; a < 3; ++a)
+    {
+      // every axis has two or more planes, whose extreme ones bound a common chart of another axis
+      EXPECT_FALSE(pairs[std::size_t(a)].empty());
+      std::vector<double> plane(av[std::size_t(a)].number_of_groups, 0.);
+      for(std::size_t g = 0; g < plane.size(); ++g)
+        plane[g] = pts[av[std::size_t(a)].group_vertices[g].front()][a];
+      for(const PC::internal::Order_pair& p : pairs[std::size_t(a)])
+      {
+        EXPECT_GT(p.gap, 0.);
+        EXPECT_GT(plane[p.hi], plane[p.lo]);
+      }
+    }
+  }
+}
+
+// a face alone in its chart around a corner is relabeled to a neighbouring label without changing
+// the chart graph; a face that is not alone there is kept
+TEST(ExactPolycube, CornerSectorRepair)
+{
+  const Mesh m = make_subdivided_cube(3);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  std::vector<V3> pts;
+  std::vector<PC::internal::Tri> tris;
+  surface_arrays(m, pts, tris);
+  const PC::internal::Chart_decomposition cd = PC::internal::compute_charts(tris, labels);
+  // faces at a cube corner (a vertex of 3 charts), alone or not in their chart there
+  std::vector<std::size_t> alone, shared;
+  for(std::size_t v = 0; v < pts.size(); ++v)
+  {
+    std::vector<std::size_t> around;
+    std::set<std::size_t> charts;
+    for(std::size_t f = 0; f < tris.size(); ++f)
+      if(std::find(tris[f].begin(), tris[f].end(), v) != tris[f].end())
+      {
+        around.push_back(f);
+        charts.insert(cd.face_chart[f]);
+      }
+    if(charts.size() < 3)
+      continue;
+    for(std::size_t f : around)
+    {
+      std::size_t same = 0;
+      for(std::size_t g : around)
+        same += labels[g] == labels[f] ? 1 : 0;
+      (same == 1 ? alone : shared).push_back(f);
+    }
+  }
+  ASSERT_FALSE(alone.empty());
+  ASSERT_FALSE(shared.empty());
+  std::vector<std::size_t> l = labels;
+  EXPECT_EQ(PC::internal::repair_corner_sectors(tris, l, {shared.front()}, pts.size()), 0u);
+  EXPECT_EQ(l, labels);
+  EXPECT_EQ(PC::internal::repair_corner_sectors(tris, l, {alone.front()}, pts.size()), 1u);
+  EXPECT_NE(l[alone.front()], labels[alone.front()]);
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    if(f != alone.front())
+      EXPECT_EQ(l[f], labels[f]);
+  EXPECT_EQ(PC::internal::chart_graph_size(tris, l), PC::internal::chart_graph_size(tris, labels));
+  // and the exact PolyCube of the repaired labeling has no inverted element
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, l);
+  EXPECT_EQ(r.flipped_tetrahedra, 0u);
+  EXPECT_EQ(r.flipped_triangles, 0u);
+  EXPECT_EQ(r.labels, l);
 }
 
 // Benchmark on the shared meshes (not a test: run with --gtest_also_run_disabled_tests
@@ -523,8 +653,9 @@ TEST(ExactPolycube, DISABLED_SharedMeshes)
     }
   }
   const char* label_dir = std::getenv("POLYCUBE_BENCH_LABELS");
-  std::cout << "| mesh | faces | labels | charts | tets | flipped tets before/after | flipped tris before/after | planarity | "
-               "tet mesh s | deformation s | angle | area | L2 | stretch eff. |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::cout << "| mesh | faces | labels | charts | tets | flipped tets before/after | flipped tris before/after | "
+               "relabeled at corners | untangling iterations | planarity | tet mesh s | deformation s | angle | area | L2 | "
+               "stretch eff. |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for(const std::string& stem : stems)
   {
     Mesh m;
@@ -550,11 +681,11 @@ TEST(ExactPolycube, DISABLED_SharedMeshes)
     try
     {
       const PC::Polycube_result r = PC::compute_exact_polycube(m, labels);
-      const PC::Surface_map_metrics mm = PC::compute_surface_map_metrics(m, r.polycube_points, labels);
+      const PC::Surface_map_metrics mm = PC::compute_surface_map_metrics(m, r.polycube_points, r.labels);
       std::cout << "| " << stem << " | " << m.number_of_faces() << " | " << source << " | " << r.charts << " | "
                 << r.tets.tetrahedra.size() << " | " << r.flipped_tetrahedra_before_untangling << " / " << r.flipped_tetrahedra
                 << " | " << r.flipped_triangles_before_untangling << " / " << r.flipped_triangles << " | "
-                << r.max_planarity_deviation << " | " << r.time_tet_mesh << " | " << r.time_deformation << " | "
+                << r.relabeled_faces << " | " << r.untangling_moves << " | " << r.max_planarity_deviation << " | " << r.time_tet_mesh << " | " << r.time_deformation << " | "
                 << mm.angle_distortion << " | " << mm.area_distortion << " | " << mm.l2_stretch << " | "
                 << mm.stretch_efficiency << " |" << std::endl;
     }

@@ -11,7 +11,8 @@
 #define CGAL_POLYCUBE_EXACT_POLYCUBE_H
 
 #include <CGAL/Polycube/polycube_deformation.h>
-#include <CGAL/Polycube/internal/deformation_untangle.h>
+#include <CGAL/Polycube/internal/collapsed_triangles.h>
+#include <CGAL/Polycube/internal/deformation_foldover_free.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
@@ -26,6 +27,8 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <tuple>
+#include <unordered_map>
 #include <string>
 #include <vector>
 
@@ -50,7 +53,10 @@ struct Polycube_result
   std::size_t split_edges = 0;                        ///< interior edges with both ends on the surface split
   std::size_t split_tetrahedra = 0;                   ///< tetrahedra with 2 or more surface facets split
   std::size_t order_violations = 0;                   ///< chart pairs whose order along their axis could not be kept
-  std::size_t untangling_moves = 0;                   ///< vertex moves accepted by the untangling
+  std::size_t untangling_moves = 0;                   ///< outer iterations (decreases of the barrier parameter) of the untangling
+  std::size_t fixed_flat_elements = 0;                ///< tetrahedra and triangles that the chart planes force flat (cannot be untangled)
+  std::size_t relabeled_faces = 0;                    ///< faces relabeled at chart corners so that they can be untangled
+  std::vector<std::size_t> labels;                    ///< the labeling of the PolyCube: the input labels, with the faces relabeled at corners
   double bbox_diagonal = 0;                           ///< of the input
   std::vector<std::string> warnings;                  ///< e.g. inverted elements left (each a sentence)
   double time_tet_mesh = 0;   ///< seconds spent in TetGen and the tet-mesh preparation
@@ -247,6 +253,293 @@ inline std::vector<Order_pair> order_pairs(int a, const Chart_decomposition& cd,
   return pairs;
 }
 
+// the order of the chart planes required by the labeling and the input geometry: a boundary
+// between charts A and B (axes a and b) runs along the third axis c from corner p to corner q; the
+// direction of that run in the input (the sum of its edge vectors along c, the edges oriented as
+// in the triangles of A) must be kept in the PolyCube, so the plane of axis c through q must lie
+// beyond the plane through p in that direction. Returns the pairs of plane groups of axis c for
+// each c, with the input run length as gap.
+inline std::array<std::vector<Order_pair>, 3> boundary_order_pairs(const Chart_decomposition& cd, const std::vector<Tri>& tris,
+                                                                   const std::vector<Vec3>& points,
+                                                                   const std::array<Axis_variables, 3>& av)
+{
+  std::array<std::vector<Order_pair>, 3> pairs;
+  const std::size_t n = points.size();
+  std::vector<std::size_t> charts_at(n, 0);
+  for(const auto& cv : cd.chart_vertices)
+    for(std::size_t v : cv)
+      ++charts_at[v];
+  // directed boundary edges u -> v of A = face_chart of the triangle holding u -> v, B the other side
+  std::unordered_map<std::uint64_t, std::size_t> edge_face;
+  edge_face.reserve(3 * tris.size());
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    for(int k = 0; k < 3; ++k)
+      edge_face.emplace((std::uint64_t(tris[f][k]) << 32) | std::uint64_t(tris[f][(k + 1) % 3]), f);
+  // per chart pair (A < B): outgoing boundary edge of each vertex
+  std::map<std::pair<std::size_t, std::size_t>, std::multimap<std::size_t, std::size_t> > next;
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    for(int k = 0; k < 3; ++k)
+    {
+      const std::size_t u = tris[f][k], v = tris[f][(k + 1) % 3];
+      const auto it = edge_face.find((std::uint64_t(v) << 32) | std::uint64_t(u));
+      if(it == edge_face.end())
+        continue;
+      const std::size_t A = cd.face_chart[f], B = cd.face_chart[it->second];
+      if(A < B)
+        next[std::make_pair(A, B)].emplace(u, v);
+    }
+  std::set<std::tuple<int, std::size_t, std::size_t> > seen;
+  for(const auto& e : next)
+  {
+    const int a = int(label_axis(cd.chart_label[e.first.first])), b = int(label_axis(cd.chart_label[e.first.second]));
+    if(a == b)
+      continue;
+    const int c = 3 - a - b;
+    for(const auto& start : e.second)
+    {
+      const std::size_t p = start.first;
+      if(charts_at[p] < 3)
+        continue;
+      double run = 0.;
+      std::size_t u = p, v = start.second, steps = 0;
+      for(;;)
+      {
+        run += points[v][c] - points[u][c];
+        if(charts_at[v] >= 3 || ++steps > n)
+          break;
+        const auto it = e.second.find(v);
+        if(it == e.second.end())
+          break;
+        u = v;
+        v = it->second;
+      }
+      const std::size_t q = v;
+      if(charts_at[q] < 3)
+        continue;
+      const std::size_t gp = av[c].var[p], gq = av[c].var[q];
+      if(gp == gq || gp >= av[c].number_of_groups || gq >= av[c].number_of_groups || run == 0.)
+        continue;
+      const std::size_t hi = run > 0. ? gq : gp, lo = run > 0. ? gp : gq;
+      if(seen.insert(std::make_tuple(c, hi, lo)).second)
+        pairs[c].push_back(Order_pair{hi, lo, std::abs(run)});
+    }
+  }
+  return pairs;
+}
+
+// the result of one hard-planarity solve followed by the untangling
+struct Planar_untangled
+{
+  std::vector<Vec3> points;
+  std::size_t order_violations = 0;
+  std::size_t flipped_tetrahedra_before_untangling = 0;
+  std::size_t flipped_triangles_before_untangling = 0;
+  std::vector<std::size_t> inverted_triangles; // after untangling (exact predicate)
+  bool merged_opposite_labels = false;
+  Foldover_free_statistics untangling;
+};
+
+// hard planarity by variable elimination from the soft solution u (the rest points and identity
+// rotations of `def` must be set to u), chart order kept, then the untangling of foldover_free.h
+template <class Deformation>
+Planar_untangled planar_untangled(const Tetrahedral_mesh& tets, Deformation& def, const Chart_decomposition& cd,
+                                  const std::vector<Tri>& tris, const std::vector<Vec3>& points,
+                                  const std::vector<std::size_t>& labels, const std::vector<Vec3>& u, double diag,
+                                  unsigned int max_untangling_iterations, bool verbose,
+                                  const std::vector<Vec3>* start = nullptr)
+{
+  Planar_untangled pu;
+  std::vector<Vec3>& h = pu.points;
+  h = u;
+  Reduced_coordinates rc;
+  std::array<Axis_variables, 3> avs;
+  for(int a = 0; a < 3; ++a)
+  {
+    avs[std::size_t(a)] = make_axis_variables(a, cd, tris, h.size());
+    pu.merged_opposite_labels = pu.merged_opposite_labels || avs[std::size_t(a)].merged_opposite_labels;
+  }
+  const std::array<std::vector<Order_pair>, 3> required = boundary_order_pairs(cd, tris, points, avs);
+  for(int a = 0; a < 3; ++a)
+  {
+    const Axis_variables& av = avs[std::size_t(a)];
+    rc.var[a] = av.var;
+    rc.offset[a] = rc.size;
+    rc.planes[a] = av.number_of_groups;
+    rc.size += av.number_of_variables;
+    // the orders required by the boundaries, then those of the soft solution that do not contradict them
+    if(start)
+    {
+      // from a previous planar configuration: each plane at the mean of its points there
+      std::vector<double> z(av.number_of_variables, 0.);
+      std::vector<std::size_t> count(av.number_of_variables, 0);
+      for(std::size_t v = 0; v < h.size(); ++v)
+      {
+        z[av.var[v]] += (*start)[v][a];
+        ++count[av.var[v]];
+      }
+      for(std::size_t v = 0; v < h.size(); ++v)
+        h[v][a] = z[av.var[v]] / double(count[av.var[v]]);
+      continue;
+    }
+    std::vector<Order_pair> pairs = required[std::size_t(a)];
+    std::set<std::pair<std::size_t, std::size_t> > known;
+    for(const Order_pair& p : pairs)
+      known.insert(std::make_pair(p.hi, p.lo));
+    for(const Order_pair& p : order_pairs(a, cd, av, u, 1e-9 * diag))
+      if(!known.count(std::make_pair(p.lo, p.hi)) && known.insert(std::make_pair(p.hi, p.lo)).second)
+        pairs.push_back(p);
+    std::vector<std::size_t> degree(av.number_of_variables, 0);
+    for(const auto& e : def.edges())
+      if(av.var[e.first] != av.var[e.second])
+      {
+        ++degree[av.var[e.first]];
+        ++degree[av.var[e.second]];
+      }
+    std::vector<typename Deformation::Order_penalty> penalties;
+    std::set<std::size_t> active;
+    Eigen::VectorXd z;
+    std::size_t violated = 0;
+    for(int round = 0; round < 8; ++round)
+    {
+      z = def.solve_reduced(a, av.var, av.number_of_variables, penalties);
+      violated = 0;
+      bool added = false;
+      for(std::size_t k = 0; k < pairs.size(); ++k)
+      {
+        const Order_pair& p = pairs[k];
+        if(z(Eigen::Index(p.hi)) - z(Eigen::Index(p.lo)) < 0.05 * p.gap)
+        {
+          ++violated;
+          if(active.insert(k).second)
+          {
+            const double w = 10. * double(std::max<std::size_t>(1, std::max(degree[p.hi], degree[p.lo])));
+            penalties.push_back(typename Deformation::Order_penalty{p.hi, p.lo, 0.5 * p.gap, w});
+            added = true;
+          }
+        }
+      }
+      if(violated == 0 || !added)
+        break;
+    }
+    pu.order_violations += violated;
+    for(std::size_t v = 0; v < h.size(); ++v)
+      h[v][a] = z(Eigen::Index(av.var[v]));
+  }
+  pu.flipped_tetrahedra_before_untangling = count_inverted_tetrahedra(tets, h);
+  pu.flipped_triangles_before_untangling = count_flipped_triangles(tris, labels, h);
+  if((pu.flipped_tetrahedra_before_untangling > 0 || pu.flipped_triangles_before_untangling > 0) &&
+     max_untangling_iterations > 0)
+  {
+    Foldover_free_untangler::Settings fs;
+    fs.max_outer_iterations = max_untangling_iterations;
+    if(verbose)
+      fs.log = &std::cerr;
+    Foldover_free_untangler untangler(tets, tris, labels, rc, fs);
+    std::vector<double> x(rc.size, 0.);
+    for(std::size_t v = 0; v < h.size(); ++v)
+      for(int a = 0; a < 3; ++a)
+        x[rc.index(v, a)] = h[v][a];
+    untangler.run(x);
+    for(std::size_t v = 0; v < h.size(); ++v)
+      for(int a = 0; a < 3; ++a)
+        h[v][a] = x[rc.index(v, a)];
+    pu.untangling = untangler.statistics();
+    if(verbose)
+      std::cerr << "polycube: untangling: " << pu.untangling.outer_iterations << " outer iterations, "
+                << pu.untangling.evaluations << " evaluations, " << pu.untangling.fixed_flat_tetrahedra
+                << " tetrahedra and " << pu.untangling.fixed_flat_triangles << " triangles flat by the chart planes"
+                << std::endl;
+  }
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    if(is_flipped_triangle(tris[f], labels[f], h))
+      pu.inverted_triangles.push_back(f);
+  return pu;
+}
+
+// the number of charts and of chart adjacencies (a summary of the chart graph)
+inline std::pair<std::size_t, std::size_t> chart_graph_size(const std::vector<Tri>& tris, const std::vector<std::size_t>& labels)
+{
+  const Chart_decomposition cd = compute_charts(tris, labels);
+  std::size_t adjacencies = 0;
+  for(const auto& n : cd.chart_neighbors)
+    adjacencies += n.size();
+  return std::make_pair(cd.chart_label.size(), adjacencies);
+}
+
+// relabels each face f of `faces` that is the only face of its chart around a corner p (the faces
+// across its two edges at p have other labels) to one of these two labels, when no face around
+// the vertices of f has the opposite label and the chart graph and the number of collapsing
+// triangles do not grow. Returns the number of faces relabeled.
+inline std::size_t repair_corner_sectors(const std::vector<Tri>& tris, std::vector<std::size_t>& labels,
+                                         const std::vector<std::size_t>& faces, std::size_t number_of_vertices)
+{
+  std::unordered_map<std::uint64_t, std::size_t> edge_face; // directed edge -> face
+  std::vector<std::vector<std::size_t> > vertex_faces(number_of_vertices);
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    for(int k = 0; k < 3; ++k)
+    {
+      edge_face.emplace((std::uint64_t(tris[f][k]) << 32) | std::uint64_t(tris[f][(k + 1) % 3]), f);
+      vertex_faces[tris[f][k]].push_back(f);
+    }
+  auto across = [&](std::size_t a, std::size_t b) { // the face holding b -> a
+    const auto it = edge_face.find((std::uint64_t(b) << 32) | std::uint64_t(a));
+    return it == edge_face.end() ? std::size_t(-1) : it->second;
+  };
+  const Chart_decomposition cd = compute_charts(tris, labels);
+  const std::pair<std::size_t, std::size_t> graph = chart_graph_size(tris, labels);
+  const std::size_t collapsing = collapsing_triangles(tris, labels, number_of_vertices).size();
+  // the faces alone in their chart around a corner of a given face
+  std::set<std::size_t> lonely;
+  for(std::size_t f : faces)
+    for(std::size_t p : tris[f])
+    {
+      std::set<std::size_t> charts;
+      for(std::size_t g : vertex_faces[p])
+        charts.insert(cd.face_chart[g]);
+      if(charts.size() < 3)
+        continue;
+      for(std::size_t g : vertex_faces[p])
+      {
+        int k = 0;
+        while(tris[g][std::size_t(k)] != p)
+          ++k;
+        const std::size_t q = tris[g][std::size_t((k + 1) % 3)], w = tris[g][std::size_t((k + 2) % 3)];
+        const std::size_t g1 = across(p, q), g2 = across(w, p);
+        if(g1 != std::size_t(-1) && g2 != std::size_t(-1) && labels[g1] != labels[g] && labels[g2] != labels[g])
+          lonely.insert(g);
+      }
+    }
+  std::size_t changed = 0;
+  for(std::size_t f : lonely)
+  {
+    const std::size_t A = labels[f];
+    std::set<std::size_t> candidates;
+    for(int k = 0; k < 3; ++k)
+    {
+      const std::size_t g = across(tris[f][std::size_t(k)], tris[f][std::size_t((k + 1) % 3)]);
+      if(g != std::size_t(-1) && labels[g] != A)
+        candidates.insert(labels[g]);
+    }
+    for(std::size_t candidate : candidates)
+    {
+      bool opposite = false;
+      for(std::size_t v : tris[f])
+        for(std::size_t g : vertex_faces[v])
+          opposite = opposite || (g != f && labels[g] == opposite_label(candidate));
+      if(opposite)
+        continue;
+      labels[f] = candidate;
+      if(chart_graph_size(tris, labels) == graph && collapsing_triangles(tris, labels, number_of_vertices).size() <= collapsing)
+      {
+        ++changed;
+        break;
+      }
+      labels[f] = A;
+    }
+  }
+  return changed;
+}
+
 } // namespace internal
 /// \endcond
 
@@ -291,9 +584,16 @@ inline std::vector<Order_pair> order_pairs(int a, const Chart_decomposition& cd,
  *     \cgalParamDefault{`1.0`}
  *   \cgalParamNEnd
  *   \cgalParamNBegin{number_of_untangling_iterations}
- *     \cgalParamDescription{maximal number of untangling sweeps (0 disables untangling)}
+ *     \cgalParamDescription{maximal number of outer iterations of the untangling (each minimizes the regularized
+ *                           barrier energy for one value of its parameter; 0 disables untangling)}
  *     \cgalParamType{unsigned int}
- *     \cgalParamDefault{`100`}
+ *     \cgalParamDefault{`200`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{number_of_corner_repairs}
+ *     \cgalParamDescription{maximal number of times the faces left inverted that are alone in their chart around a
+ *                           corner are relabeled and hard planarity and untangling run again (0: never relabel)}
+ *     \cgalParamType{unsigned int}
+ *     \cgalParamDefault{`3`}
  *   \cgalParamNEnd
  *   \cgalParamNBegin{verbose}
  *     \cgalParamDescription{print the stages and the warnings on `std::cerr`}
@@ -334,8 +634,9 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   const unsigned int n_def = choose_parameter(get_parameter(np, internal_np::number_of_deformation_iterations), 0u);
   const unsigned int n_soft = choose_parameter(get_parameter(np, internal_np::number_of_planarity_iterations), 5u);
   const double w_soft = choose_parameter(get_parameter(np, internal_np::soft_planarity_weight), 1.0);
-  const unsigned int n_untangle = choose_parameter(get_parameter(np, internal_np::number_of_untangling_iterations), 100u);
+  const unsigned int n_untangle = choose_parameter(get_parameter(np, internal_np::number_of_untangling_iterations), 200u);
   const bool verbose = choose_parameter(get_parameter(np, ::CGAL::internal_np::verbose), false);
+  const unsigned int n_repairs = choose_parameter(get_parameter(np, internal_np::number_of_corner_repairs), 3u);
 
   Polycube_result res;
   std::vector<internal::Vec3> points;
@@ -384,74 +685,50 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   }
 
   // hard planarity by variable elimination, chart order kept: the planar configuration closest (in
-  // the Eq. 4 sense, identity rotations) to the converged soft solution
+  // the Eq. 4 sense, identity rotations) to the converged soft solution; then untangling with the
+  // chart planes kept. A triangle that is the only one of its chart around a corner cannot span
+  // a 270 degree corner: when such triangles stay inverted they are relabeled and both steps are
+  // run again (at most `number_of_corner_repairs` times).
   def.set_rest_points(u);
   def.reset_rotations();
-  std::vector<internal::Vec3> h = u;
-  for(int a = 0; a < 3; ++a)
+  std::vector<std::size_t> work_labels = labels;
+  std::vector<internal::Vec3> h;
+  for(unsigned int round = 0;; ++round)
   {
-    const internal::Axis_variables av = internal::make_axis_variables(a, cd, tris, h.size());
-    if(av.merged_opposite_labels)
-      warn(std::string("charts of labels +") + "XYZ"[a] + " and -" + "XYZ"[a] +
-           " touch (invalid labeling): they were merged into one plane");
-    const std::vector<internal::Order_pair> pairs = internal::order_pairs(a, cd, av, u, 1e-9 * diag);
-    std::vector<std::size_t> degree(av.number_of_variables, 0);
-    for(const auto& e : def.edges())
-      if(av.var[e.first] != av.var[e.second])
-      {
-        ++degree[av.var[e.first]];
-        ++degree[av.var[e.second]];
-      }
-    std::vector<Polycube_deformation::Order_penalty> penalties;
-    std::set<std::size_t> active;
-    Eigen::VectorXd z;
-    std::size_t violated = 0;
-    for(int round = 0; round < 8; ++round)
+    const internal::Chart_decomposition wcd = internal::compute_charts(tris, work_labels);
+    // after a repair, from the previous untangled configuration (only the repaired corners move much)
+    internal::Planar_untangled pu = internal::planar_untangled(res.tets, def, wcd, tris, points, work_labels, u, diag,
+                                                               n_untangle, verbose, round == 0 ? nullptr : &h);
+    h.swap(pu.points);
+    res.order_violations = pu.order_violations;
+    res.untangling_moves += pu.untangling.outer_iterations;
+    res.fixed_flat_elements = pu.untangling.fixed_flat_tetrahedra + pu.untangling.fixed_flat_triangles;
+    if(round == 0)
     {
-      z = def.solve_reduced(a, av.var, av.number_of_variables, penalties);
-      violated = 0;
-      bool added = false;
-      for(std::size_t k = 0; k < pairs.size(); ++k)
-      {
-        const internal::Order_pair& p = pairs[k];
-        if(z(Eigen::Index(p.hi)) - z(Eigen::Index(p.lo)) < 0.05 * p.gap)
-        {
-          ++violated;
-          if(active.insert(k).second)
-          {
-            const double w = 10. * double(std::max<std::size_t>(1, std::max(degree[p.hi], degree[p.lo])));
-            penalties.push_back(Polycube_deformation::Order_penalty{p.hi, p.lo, 0.5 * p.gap, w});
-            added = true;
-          }
-        }
-      }
-      if(violated == 0 || !added)
-        break;
+      res.flipped_tetrahedra_before_untangling = pu.flipped_tetrahedra_before_untangling;
+      res.flipped_triangles_before_untangling = pu.flipped_triangles_before_untangling;
+      if(pu.merged_opposite_labels)
+        warn("charts of opposite labels touch (invalid labeling): they were merged into one plane");
     }
-    res.order_violations += violated;
-    for(std::size_t v = 0; v < h.size(); ++v)
-      h[v][a] = z(Eigen::Index(av.var[v]));
+    if(round >= n_repairs || pu.inverted_triangles.empty())
+      break;
+    const std::size_t changed = internal::repair_corner_sectors(tris, work_labels, pu.inverted_triangles, points.size());
+    if(verbose)
+      std::cerr << "polycube: " << pu.inverted_triangles.size() << " triangles left inverted, " << changed
+                << " relabeled at corners" << std::endl;
+    if(changed == 0)
+      break;
+    res.relabeled_faces += changed;
   }
   ++res.iterations;
+  res.labels = work_labels;
   if(res.order_violations > 0)
     warn(std::to_string(res.order_violations) + " pairs of charts could not keep their order along their axis");
-
-  if(verbose)
-    std::cerr << "polycube: hard planarity done, " << std::chrono::duration<double>(Clock::now() - t1).count() << " s"
-              << std::endl;
-  // inverted elements: count, untangle, count again
-  res.flipped_tetrahedra_before_untangling = internal::count_inverted_tetrahedra(res.tets, h);
-  res.flipped_triangles_before_untangling = internal::count_flipped_triangles(tris, labels, h);
-  if((res.flipped_tetrahedra_before_untangling > 0 || res.flipped_triangles_before_untangling > 0) && n_untangle > 0)
-  {
-    std::vector<std::array<bool, 3> > fixed(h.size(), std::array<bool, 3>{{false, false, false}});
-    for(std::size_t f = 0; f < tris.size(); ++f)
-      for(std::size_t v : tris[f])
-        fixed[v][label_axis(labels[f])] = true;
-    res.untangling_moves = internal::untangle(res.tets, tris, labels, fixed, h, n_untangle);
-  }
+  if(res.relabeled_faces > 0)
+    warn(std::to_string(res.relabeled_faces) + " faces relabeled at chart corners (see Polycube_result::labels)");
+  const internal::Chart_decomposition cd_final = internal::compute_charts(tris, work_labels);
   res.flipped_tetrahedra = internal::count_inverted_tetrahedra(res.tets, h);
-  res.flipped_triangles = internal::count_flipped_triangles(tris, labels, h);
+  res.flipped_triangles = internal::count_flipped_triangles(tris, work_labels, h);
   if(verbose)
     std::cerr << "polycube: " << std::chrono::duration<double>(Clock::now() - t1).count() << " s, inverted tetrahedra "
               << res.flipped_tetrahedra_before_untangling << " -> "
@@ -461,7 +738,7 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     warn(std::to_string(res.flipped_tetrahedra) + " inverted tetrahedra left in the PolyCube after untangling");
   if(res.flipped_triangles > 0)
     warn(std::to_string(res.flipped_triangles) + " surface triangles left inverted (normal against their label)");
-  res.max_planarity_deviation = diag > 0. ? internal::max_chart_spread(cd, h) / diag : 0.;
+  res.max_planarity_deviation = diag > 0. ? internal::max_chart_spread(cd_final, h) / diag : 0.;
   if(res.max_planarity_deviation > 1e-9)
     warn("a chart is not planar (deviation " + std::to_string(res.max_planarity_deviation) + " of the bbox diagonal)");
   res.polycube_points.swap(h);

@@ -21,6 +21,7 @@ enum number_of_deformation_iterations_t { number_of_deformation_iterations };
 enum number_of_planarity_iterations_t { number_of_planarity_iterations };
 enum soft_planarity_weight_t { soft_planarity_weight };
 enum number_of_untangling_iterations_t { number_of_untangling_iterations };
+enum number_of_corner_repairs_t { number_of_corner_repairs };
 } // namespace internal_np
 
 namespace parameters {
@@ -30,6 +31,7 @@ CGAL_POLYCUBE_ADD_NAMED_PARAMETER(number_of_deformation_iterations_t, number_of_
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(number_of_planarity_iterations_t, number_of_planarity_iterations)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(soft_planarity_weight_t, soft_planarity_weight)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(number_of_untangling_iterations_t, number_of_untangling_iterations)
+CGAL_POLYCUBE_ADD_NAMED_PARAMETER(number_of_corner_repairs_t, number_of_corner_repairs)
 
 } // namespace parameters
 /// \endcond

@@ -264,6 +264,11 @@ inline Vec3 cross3(const Vec3& a, const Vec3& b)
 }
 inline Vec3 sub3(const Vec3& a, const Vec3& b) { return {{a[0] - b[0], a[1] - b[1], a[2] - b[2]}}; }
 inline double norm3(const Vec3& a) { return std::sqrt(dot3(a, a)); }
+// six times the signed volume of the tetrahedron (a, b, c, d)
+inline double signed_volume6(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
+{
+  return dot3(sub3(b, a), cross3(sub3(c, a), sub3(d, a)));
+}
 
 inline Quat quat_identity() { return {{1., 0., 0., 0.}}; }
 

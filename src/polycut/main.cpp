@@ -147,6 +147,7 @@ int run(const polycut::Options& opt)
     h["frozen_charts"] = hc.frozen_charts;
     h["graph_cuts"] = hc.graph_cuts;
     h["merged_charts"] = hc.merged_charts;
+    h["start_compactness"] = hc.start_compactness; // 0: the search started from the initial labeling
     h["collapsing_triangles_before_cleanup"] = hc.collapsing_triangles_before_cleanup;
     h["collapsing_triangles"] = hc.collapsing_triangles;
     h["collapse_relabeled_faces"] = hc.collapse_relabeled_faces;

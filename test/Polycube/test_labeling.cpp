@@ -436,6 +436,9 @@ TEST(HillClimbing, MissingLabelsAreGrownBack)
       labels[std::size_t(f)] = PC::NEGATIVE_Y;
   ASSERT_EQ(opposite_pairs_by_vertex(m, labels), 0u);
   const PC::Hill_climbing_result r = climb(m, labels, PC::Hill_climbing_mode::FAST);
+  // the search restarted from the §3.1 labeling at a lower compactness
+  EXPECT_GT(r.start_compactness, 0.);
+  EXPECT_LT(r.start_compactness, 3.);
   const std::set<std::size_t> used(labels.begin(), labels.end());
   EXPECT_EQ(used.size(), 6u);
   const Analysis a = analyse(m, labels);

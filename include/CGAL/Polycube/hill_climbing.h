@@ -14,6 +14,7 @@
 #include <CGAL/Polycube/internal/hill_climbing_branch.h>
 #include <CGAL/Polycube/internal/labeling_feasibility.h>
 #include <CGAL/Polycube/label.h>
+#include <CGAL/Polycube/label_faces.h>
 #include <CGAL/Polycube/parameters.h>
 #include <CGAL/Polycube/turning_points.h>
 
@@ -21,6 +22,8 @@
 #include <tbb/parallel_for.h>
 #endif
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #ifdef CGAL_POLYCUBE_DEBUG
 #include <iostream>
@@ -80,6 +83,9 @@ struct Hill_climbing_result
   std::size_t frozen_charts = 0;    ///< charts frozen during the search
   std::size_t graph_cuts = 0;       ///< graph-cut solves run
   std::size_t merged_charts = 0;    ///< charts with fewer than four neighbours merged into a neighbour at the end
+  /// when the start labeling lacked some of the six labels: the lower compactness of the §3.1 labeling the
+  /// search started from instead (see `hill_climb()`); 0 otherwise
+  double start_compactness = 0.;
   bool valid = false;               ///< the returned labeling is valid (ARCHITECTURE.md §5)
   bool all_monotone = false;        ///< every boundary of the returned labeling is monotone
   bool cap_reached = false;         ///< the iteration or time cap stopped the search
@@ -174,6 +180,54 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
     finish(*branches[0], "hill climbing disabled");
     result.energy = energy.evaluate(labels);
     return result;
+  }
+
+  // a start labeling without all six labels (the §3.1 graph cut drops labels at a very high
+  // compactness) is far from any valid labeling: restart from the §3.1 labeling at a lower
+  // compactness (c / 1.5, c / 1.5^2, ...), the first one with all six labels, and search from there
+  // with the energy at the requested compactness
+  {
+    const auto has_all_labels = [](const std::vector<std::size_t>& l) {
+      std::array<bool, NUMBER_OF_LABELS> used{};
+      for(std::size_t x : l)
+        used[x] = true;
+      return std::find(used.begin(), used.end(), false) == used.end();
+    };
+    if(!has_all_labels(labels))
+    {
+      const std::vector<std::vector<std::size_t> > rings =
+        internal::face_one_rings(tm, CGAL::get_initialized_face_index_map(tm, np));
+      double c = energy.compactness();
+      for(int k = 0; k < 6 && result.start_compactness == 0.; ++k)
+      {
+        c /= 1.5;
+        const Labeling_energy reduced(
+          tm, parameters::compactness(
+                c, parameters::fidelity_sigma(
+                     energy.fidelity_sigma(),
+                     parameters::compactness_sigma(energy.compactness_sigma(),
+                                                   parameters::energy_weighting(energy.weighting(), np)))));
+        std::vector<std::size_t> l;
+        const Initial_labeling_result r = internal::label_faces_impl(reduced, rings, 3, l);
+        if(r.success && has_all_labels(l) && energy.evaluate(l) < std::numeric_limits<double>::infinity())
+        {
+          result.start_compactness = c;
+          labels = l;
+          for(auto& br : branches)
+          {
+            br->labels = l;
+            br->analyse(shared, np);
+          }
+        }
+      }
+      if(branches[0]->is_done())
+      {
+        finish(*branches[0], "the labeling at compactness " + std::to_string(result.start_compactness) +
+                               " is valid and all-monotone (labels were missing at the requested compactness)");
+        result.energy = energy.evaluate(labels);
+        return result;
+      }
+    }
   }
 
   result.frozen_charts += shared.freeze_good_charts(branches);
@@ -363,10 +417,15 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
  * within `perturbation_radius` of it (X_less adds it to the ±X labels, X_more to the four others),
  * and relabel the faces that are not frozen, within twice the radius of a defect, by graph cut.
  * A chart with fewer than four neighbours and no turning point has its own label penalized on its
- * faces in every branch, so that it is absorbed (unless it is the only chart of its label). A label
- * that does not appear at all (a closed surface needs all six; the §3.1 graph cut can drop labels
- * at a very high compactness) is favoured on the faces whose normal is closest to it, by a bias on
- * the other labels that doubles at each iteration while the label is missing. The search stops as soon as a branch is valid and
+ * faces in every branch, so that it is absorbed (unless it is the only chart of its label).
+ *
+ * A closed surface needs all six labels, but at a very high compactness the alpha-expansion of
+ * §3.1 can end in a local minimum that lacks some (bunny at \f$c = 17\f$: two labels). When the start
+ * labeling lacks labels, the search starts instead from the §3.1 labeling (graph cut and corner
+ * splitting) at the compactness \f$c / 1.5^k\f$, for the smallest \f$k \le 6\f$ that gives all six labels
+ * (`Hill_climbing_result::start_compactness`), and goes on with `energy`. A label still missing
+ * during the search is favoured on the faces whose normal is closest to it, by a bias on the
+ * other labels that doubles at each iteration while the label is missing. The search stops as soon as a branch is valid and
  * all-monotone (the lowest unperturbed energy wins among branches that get there at the same
  * iteration, then the lowest branch index).
  *

@@ -243,6 +243,8 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
 #endif
   };
 
+  const std::vector<std::array<std::size_t, 3> > triangles = internal::segmentation_triangles(branches[0]->seg);
+  std::vector<std::size_t> failed_cleanup;
   Branch* winner = nullptr;
   std::size_t best_score_seen = (std::numeric_limits<std::size_t>::max)(), iterations_without_progress = 0;
   for(std::size_t it = 0; it < max_iterations; ++it)
@@ -312,9 +314,12 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
           break;
         }
         best.labels = saved; // the merge ignores frozen charts: keep searching from the saved state
-        if(remove_collapsing)
+        // (a clean-up that failed is not retried on the same labeling)
+        if(remove_collapsing && best.labels != failed_cleanup &&
+           !internal::collapsing_triangles(triangles, best.labels, best.seg.number_of_vertices()).empty())
         {
           // a last turning point is often a one-face notch, which is also a collapsing triangle
+          failed_cleanup = best.labels;
           const internal::Collapse_cleanup_result c = internal::remove_collapsing_triangles(best.seg, best.labels, np);
           if(c.relabeled_faces > 0)
           {

@@ -202,6 +202,7 @@ int run(const polycut::Options& opt)
     j["untangling_iterations"] = pc.untangling_moves;
     j["fixed_flat_elements"] = pc.fixed_flat_elements;
     j["relabeled_faces"] = pc.relabeled_faces;
+    j["untangling_time_limit_reached"] = pc.untangling_time_limit_reached;
     j["warnings"] = polycut::Json::array(pc.warnings);
     if(pc.relabeled_faces > 0)
     {

@@ -493,6 +493,29 @@ TEST(ExactPolycube, InvertedTetrahedraAreCountedAndUntangled)
   for(std::size_t u = 0; u < p.size(); ++u)
     for(int a = 0; a < 3; ++a)
       x[rc.index(u, a)] = p[u][a];
+  {
+    // with free planes (the lowest and highest of each axis fixed), over the whole mesh
+    PC::internal::Foldover_free_untangler::Settings free_planes;
+    free_planes.fixed_planes = false;
+    PC::internal::Foldover_free_untangler untangler(r.tets, tris, labels, rc, free_planes);
+    std::vector<double> y = x;
+    untangler.run(y);
+    EXPECT_GT(untangler.min_det(y), 0.);
+    std::vector<V3> py = p;
+    for(std::size_t u = 0; u < p.size(); ++u)
+      for(int a = 0; a < 3; ++a)
+        py[u][a] = y[rc.index(u, a)];
+    EXPECT_EQ(PC::internal::count_inverted_tetrahedra(r.tets, py), 0u);
+    EXPECT_EQ(PC::internal::count_flipped_triangles(tris, labels, py), 0u);
+    for(int a = 0; a < 3; ++a)
+    {
+      // the extreme planes stay
+      const auto lo = std::min_element(x.begin() + std::ptrdiff_t(rc.offset[a]), x.begin() + std::ptrdiff_t(rc.offset[a] + rc.planes[a]));
+      const auto hi = std::max_element(x.begin() + std::ptrdiff_t(rc.offset[a]), x.begin() + std::ptrdiff_t(rc.offset[a] + rc.planes[a]));
+      EXPECT_EQ(y[std::size_t(lo - x.begin())], *lo);
+      EXPECT_EQ(y[std::size_t(hi - x.begin())], *hi);
+    }
+  }
   PC::internal::Foldover_free_untangler untangler(r.tets, tris, labels, rc, PC::internal::Foldover_free_untangler::Settings());
   EXPECT_LT(untangler.min_det(x), 0.);
   untangler.run(x);

@@ -284,6 +284,20 @@ private:
     if(s_.fixed_planes)
       for(int a = 0; a < 3; ++a)
         std::fill(movable_.begin() + std::ptrdiff_t(rc_.offset[a]), movable_.begin() + std::ptrdiff_t(rc_.offset[a] + rc_.planes[a]), 0);
+    else
+      for(int a = 0; a < 3; ++a)
+      {
+        // the lowest and the highest plane of each axis stay, which fixes the scale
+        if(rc_.planes[a] == 0)
+          continue;
+        std::size_t lo = rc_.offset[a], hi = rc_.offset[a];
+        for(std::size_t i = rc_.offset[a]; i < rc_.offset[a] + rc_.planes[a]; ++i)
+        {
+          lo = x[i] < x[lo] ? i : lo;
+          hi = x[i] > x[hi] ? i : hi;
+        }
+        movable_[lo] = movable_[hi] = 0;
+      }
     active_tets_.clear();
     active_tris_.clear();
     if(!s_.fixed_planes || s_.rings == 0)

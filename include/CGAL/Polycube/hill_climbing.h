@@ -208,7 +208,8 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
                      parameters::compactness_sigma(energy.compactness_sigma(),
                                                    parameters::energy_weighting(energy.weighting(), np)))));
         std::vector<std::size_t> l;
-        const Initial_labeling_result r = internal::label_faces_impl(reduced, rings, 3, l);
+        const Initial_labeling_result r = internal::label_faces_impl(
+          reduced, rings, choose_parameter(get_parameter(np, internal_np::max_corner_split_rounds), std::size_t(3)), l);
         if(r.success && has_all_labels(l) && energy.evaluate(l) < std::numeric_limits<double>::infinity())
         {
           result.start_compactness = c;
@@ -497,6 +498,11 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
  *   \cgalParamNEnd
  *   \cgalParamNBegin{turning_point_unary_sigma, turning_point_pairwise_sigma}
  *     \cgalParamDescription{passed to `compute_turning_points()`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{max_corner_split_rounds}
+ *     \cgalParamDescription{passed to the §3.1 labeling when the start labeling lacks labels (see above)}
+ *     \cgalParamType{std::size_t}
+ *     \cgalParamDefault{`3`}
  *   \cgalParamNEnd
  *   \cgalParamNBegin{remove_collapsing_triangles}
  *     \cgalParamDescription{whether collapsing triangles are relabeled after the search (they are counted in any case)}

@@ -203,6 +203,7 @@ int run(const polycut::Options& opt)
     j["fixed_flat_elements"] = pc.fixed_flat_elements;
     j["relabeled_faces"] = pc.relabeled_faces;
     j["untangling_time_limit_reached"] = pc.untangling_time_limit_reached;
+    j["untangling_work_limit_reached"] = pc.untangling_work_limit_reached;
     j["warnings"] = polycut::Json::array(pc.warnings);
     if(pc.relabeled_faces > 0)
     {

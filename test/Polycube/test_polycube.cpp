@@ -249,6 +249,28 @@ TEST(ExactPolycube, SphereWithNormalLabeling)
   EXPECT_LE(mm.stretch_efficiency, 1.);
 }
 
+// the untangling stops at its (deterministic) work limit, says so, and gives the same result twice
+TEST(ExactPolycube, UntanglingWorkLimitIsDeterministic)
+{
+  const Mesh m = make_sphere(8);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  const auto np = PC::parameters::untangling_work_limit(2000.);
+  const PC::Polycube_result a = PC::compute_exact_polycube(m, labels, np);
+  const PC::Polycube_result b = PC::compute_exact_polycube(m, labels, np);
+  ASSERT_GT(a.flipped_tetrahedra_before_untangling + a.flipped_triangles_before_untangling, 0u);
+  EXPECT_TRUE(a.untangling_work_limit_reached);
+  EXPECT_FALSE(a.untangling_time_limit_reached);
+  EXPECT_NE(std::find_if(a.warnings.begin(), a.warnings.end(),
+                         [](const std::string& w) { return w.find("work limit") != std::string::npos; }),
+            a.warnings.end());
+  EXPECT_EQ(a.polycube_points, b.polycube_points);
+  EXPECT_EQ(a.labels, b.labels);
+  // without the limit the same input is fully untangled (SphereWithNormalLabeling)
+  const PC::Polycube_result c = PC::compute_exact_polycube(m, labels);
+  EXPECT_FALSE(c.untangling_work_limit_reached);
+  EXPECT_EQ(c.flipped_tetrahedra, 0u);
+}
+
 TEST(ExactPolycube, RotatedBoxWithNormalLabeling)
 {
   const Mesh m = make_rotated_box(20., 3);

@@ -56,7 +56,8 @@ struct Polycube_result
   std::size_t untangling_moves = 0;                   ///< outer iterations (decreases of the barrier parameter) of the untangling
   std::size_t fixed_flat_elements = 0;                ///< tetrahedra and triangles that the chart planes force flat (cannot be untangled)
   std::size_t relabeled_faces = 0;                    ///< faces relabeled at chart corners so that they can be untangled
-  bool untangling_time_limit_reached = false;         ///< the untangling stopped at `untangling_time_limit`
+  bool untangling_time_limit_reached = false;         ///< the untangling stopped at `untangling_time_limit` (wall clock)
+  bool untangling_work_limit_reached = false;         ///< the untangling stopped at `untangling_work_limit`
   std::vector<std::size_t> labels;                    ///< the labeling of the PolyCube: the input labels, with the faces relabeled at corners
   double bbox_diagonal = 0;                           ///< of the input
   std::vector<std::string> warnings;                  ///< e.g. inverted elements left (each a sentence)
@@ -120,10 +121,18 @@ struct Polycube_result
  *     \cgalParamType{unsigned int}
  *     \cgalParamDefault{`200`}
  *   \cgalParamNEnd
- *   \cgalParamNBegin{untangling_time_limit}
- *     \cgalParamDescription{seconds (wall clock) after which the untangling stops, over all its runs}
+ *   \cgalParamNBegin{untangling_work_limit}
+ *     \cgalParamDescription{number of element evaluations (elements in the energy times evaluations of the energy)
+ *                           after which the untangling stops, over all its runs; a deterministic limit
+ *                           (the default takes about 15 s on a 2-core machine of 2026)}
  *     \cgalParamType{double}
- *     \cgalParamDefault{`15`}
+ *     \cgalParamDefault{`1.5e8`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{untangling_time_limit}
+ *     \cgalParamDescription{seconds (wall clock) after which the untangling stops, over all its runs: a safety
+ *                           limit, which makes the result depend on the machine when it is reached}
+ *     \cgalParamType{double}
+ *     \cgalParamDefault{`60`}
  *   \cgalParamNEnd
  *   \cgalParamNBegin{number_of_corner_repairs}
  *     \cgalParamDescription{maximal number of times the faces left inverted that are alone in their chart around a
@@ -173,7 +182,8 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   const unsigned int n_untangle = choose_parameter(get_parameter(np, internal_np::number_of_untangling_iterations), 200u);
   const bool verbose = choose_parameter(get_parameter(np, ::CGAL::internal_np::verbose), false);
   const unsigned int n_repairs = choose_parameter(get_parameter(np, internal_np::number_of_corner_repairs), 3u);
-  const double untangle_seconds = choose_parameter(get_parameter(np, internal_np::untangling_time_limit), 15.);
+  const double untangle_seconds = choose_parameter(get_parameter(np, internal_np::untangling_time_limit), 60.);
+  const double untangle_work = choose_parameter(get_parameter(np, internal_np::untangling_work_limit), 1.5e8);
 
   Polycube_result res;
   std::vector<internal::Vec3> points;
@@ -231,14 +241,18 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   std::vector<std::size_t> work_labels = labels;
   std::vector<internal::Vec3> h;
   const auto t_untangle = Clock::now();
+  double work_done = 0.;
   for(unsigned int round = 0;; ++round)
   {
     const internal::Chart_decomposition wcd = internal::compute_charts(tris, work_labels);
     // after a repair, from the previous untangled configuration (only the repaired corners move much)
     const double left = untangle_seconds - std::chrono::duration<double>(Clock::now() - t_untangle).count();
     internal::Planar_untangled pu = internal::planar_untangled(res.tets, def, wcd, tris, points, work_labels, u, diag,
-                                                               n_untangle, left, verbose, round == 0 ? nullptr : &h);
+                                                               n_untangle, untangle_work - work_done, left, verbose,
+                                                               round == 0 ? nullptr : &h);
+    work_done += pu.untangling.work;
     res.untangling_time_limit_reached = res.untangling_time_limit_reached || pu.untangling.time_cap_reached;
+    res.untangling_work_limit_reached = res.untangling_work_limit_reached || pu.untangling.work_cap_reached;
     h.swap(pu.points);
     res.order_violations = pu.order_violations;
     res.untangling_moves += pu.untangling.outer_iterations;
@@ -250,7 +264,8 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
       if(pu.merged_opposite_labels)
         warn("charts of opposite labels touch (invalid labeling): they were merged into one plane");
     }
-    if(round >= n_repairs || pu.inverted_triangles.empty() || res.untangling_time_limit_reached)
+    if(round >= n_repairs || pu.inverted_triangles.empty() || res.untangling_time_limit_reached ||
+       res.untangling_work_limit_reached)
       break;
     const std::size_t changed = internal::repair_corner_sectors(tris, work_labels, pu.inverted_triangles, points.size());
     if(verbose)
@@ -266,6 +281,8 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     warn(std::to_string(res.order_violations) + " pairs of charts could not keep their order along their axis");
   if(res.untangling_time_limit_reached)
     warn("the untangling stopped at its time limit (untangling_time_limit)");
+  if(res.untangling_work_limit_reached)
+    warn("the untangling stopped at its work limit (untangling_work_limit)");
   if(res.relabeled_faces > 0)
     warn(std::to_string(res.relabeled_faces) + " faces relabeled at chart corners (see Polycube_result::labels)");
   const internal::Chart_decomposition cd_final = internal::compute_charts(tris, work_labels);

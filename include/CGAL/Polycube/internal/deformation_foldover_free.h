@@ -64,7 +64,9 @@ struct Foldover_free_statistics
   std::size_t inverted_left = 0;      // elements of the energy with det J <= 0 at the end (floating point)
   double final_eps = 0.;
   double min_det = 0.;
-  bool time_cap_reached = false;
+  bool time_cap_reached = false;      // stopped by max_seconds (wall clock)
+  double work = 0.;                    // element evaluations done (elements times evaluations)
+  bool work_cap_reached = false;       // stopped by max_work
 };
 
 class Foldover_free_untangler
@@ -76,7 +78,8 @@ public:
     double triangle_weight = 1.;      // weight of the surface triangles against the tetrahedra
     unsigned int max_outer_iterations = 200;
     unsigned int max_inner_iterations = 50;
-    double max_seconds = 60.;
+    double max_seconds = 60.;         // wall-clock safety limit (results then depend on the machine)
+    double max_work = 1.5e8;          // element evaluations (a deterministic limit)
     bool fixed_planes = true;         // keep the chart planes where they are (with free planes the
                                       // energy at large eps favours shrinking the whole PolyCube)
     double initial_eps = 0.;          // 0: from the smallest det J
@@ -218,6 +221,11 @@ public:
       if(std::chrono::duration<double>(Clock::now() - start).count() > s_.max_seconds)
       {
         stats_.time_cap_reached = true;
+        break;
+      }
+      if(stats_.work > s_.max_work)
+      {
+        stats_.work_cap_reached = true;
         break;
       }
       if(dmin > 0. && decrease < 1e-4)
@@ -474,6 +482,7 @@ private:
   double energy(const std::vector<double>& x, double eps, std::vector<double>* g)
   {
     ++stats_.evaluations;
+    stats_.work += double(active_tets_.size() + active_tris_.size());
     if(g)
       std::fill(g->begin(), g->end(), 0.);
     const double theta = s_.theta;
@@ -667,6 +676,8 @@ private:
         }
       }
       if(decrease <= 1e-10 * std::abs(e))
+        return;
+      if(stats_.work > s_.max_work)
         return;
       if((it & 15) == 15 && std::chrono::duration<double>(Clock::now() - start).count() > s_.max_seconds)
         return;

@@ -318,7 +318,8 @@ template <class Deformation>
 Planar_untangled planar_untangled(const Tetrahedral_mesh& tets, Deformation& def, const Chart_decomposition& cd,
                                   const std::vector<Tri>& tris, const std::vector<Vec3>& points,
                                   const std::vector<std::size_t>& labels, const std::vector<Vec3>& u, double diag,
-                                  unsigned int max_untangling_iterations, double max_untangling_seconds, bool verbose,
+                                  unsigned int max_untangling_iterations, double max_untangling_work,
+                                  double max_untangling_seconds, bool verbose,
                                   const std::vector<Vec3>* start = nullptr)
 {
   Planar_untangled pu;
@@ -401,11 +402,12 @@ Planar_untangled planar_untangled(const Tetrahedral_mesh& tets, Deformation& def
   pu.flipped_tetrahedra_before_untangling = count_inverted_tetrahedra(tets, h);
   pu.flipped_triangles_before_untangling = count_flipped_triangles(tris, labels, h);
   if((pu.flipped_tetrahedra_before_untangling > 0 || pu.flipped_triangles_before_untangling > 0) &&
-     max_untangling_iterations > 0 && max_untangling_seconds > 0.)
+     max_untangling_iterations > 0 && max_untangling_seconds > 0. && max_untangling_work > 0.)
   {
     Foldover_free_untangler::Settings fs;
     fs.max_outer_iterations = max_untangling_iterations;
     fs.max_seconds = max_untangling_seconds;
+    fs.max_work = max_untangling_work;
     // from the hard solve, the planes move too (the lowest and highest of each axis fixed); from a
     // previous untangled configuration, they stay and only the region around the inverted elements moves
     fs.fixed_planes = start != nullptr;

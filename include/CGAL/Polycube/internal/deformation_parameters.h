@@ -23,6 +23,7 @@ enum soft_planarity_weight_t { soft_planarity_weight };
 enum number_of_untangling_iterations_t { number_of_untangling_iterations };
 enum number_of_corner_repairs_t { number_of_corner_repairs };
 enum untangling_time_limit_t { untangling_time_limit };
+enum untangling_work_limit_t { untangling_work_limit };
 } // namespace internal_np
 
 namespace parameters {
@@ -34,6 +35,7 @@ CGAL_POLYCUBE_ADD_NAMED_PARAMETER(soft_planarity_weight_t, soft_planarity_weight
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(number_of_untangling_iterations_t, number_of_untangling_iterations)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(number_of_corner_repairs_t, number_of_corner_repairs)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(untangling_time_limit_t, untangling_time_limit)
+CGAL_POLYCUBE_ADD_NAMED_PARAMETER(untangling_work_limit_t, untangling_work_limit)
 
 } // namespace parameters
 /// \endcond

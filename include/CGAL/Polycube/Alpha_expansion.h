@@ -470,11 +470,15 @@ private:
       for(std::size_t i = 0; i < m; ++i)
         zfirst_[i + 1] += zfirst_[i];
       zadj_.resize(2 * n_zero);
+      zother_.resize(2 * n_zero);
       zfill_.assign(zfirst_.begin(), zfirst_.end() - 1);
       for(std::size_t k = weighted_pairs_; k < pairs_.size(); ++k)
       {
-        zadj_[zfill_[pairs_[k].i]++] = static_cast<std::uint32_t>(k);
-        zadj_[zfill_[pairs_[k].j]++] = static_cast<std::uint32_t>(k);
+        const std::uint32_t zi = zfill_[pairs_[k].i]++, zj = zfill_[pairs_[k].j]++;
+        zadj_[zi] = static_cast<std::uint32_t>(k);
+        zother_[zi] = pairs_[k].j;
+        zadj_[zj] = static_cast<std::uint32_t>(k);
+        zother_[zj] = pairs_[k].i;
       }
       trigger_.resize(l_);
     }
@@ -572,18 +576,20 @@ private:
           constant += A;
           if(a >= 0.) cs_[mp.i] += a; else { constant += a; ct_[mp.i] -= a; }
           if(b >= 0.) cs_[mp.j] += b; else { constant += b; ct_[mp.j] -= b; }
-          if(S > 0.)
+          if(tb == inf && tc == inf)        // p and q must end on the same side of the cut
+          {
+            // contracted into one node below: the edge would be dropped by the contraction (which keeps the
+            // order of the other edges), so it is not added
+            if(unions == 0)
+              std::iota(parent_.begin(), parent_.begin() + m, std::uint32_t(0));
+            unions += unite(mp.i, mp.j);
+          }
+          else if(S > 0.)
           {
             // p->q is cut when p keeps its label and q takes alpha, q->p when p takes alpha and q keeps its label
             const double q1 = quantize(c1), q2 = quantize(c2);
             if(q1 > 0. || q2 > 0.)
               flow_.add_edge(mp.i, mp.j, q1, q2);
-          }
-          if(tb == inf && tc == inf)        // p and q must end on the same side of the cut
-          {
-            if(unions == 0)
-              std::iota(parent_.begin(), parent_.begin() + m, std::uint32_t(0));
-            unions += unite(mp.i, mp.j);
           }
           return true;
         };
@@ -619,12 +625,10 @@ private:
               continue;
             for(std::uint32_t z = zfirst_[i]; z < zfirst_[i + 1]; ++z)
             {
-              const std::uint32_t k = zadj_[z];
-              const Move_pair& mp = pairs_[k];
-              const std::uint32_t o = (mp.i == i) ? mp.j : mp.i;
-              if(trigger_[lab_[o]] && o < i)
+              const std::uint32_t o = zother_[z];
+              if(o < i && trigger_[lab_[o]])
                 continue; // processed from o
-              if(!add_pair_term(k))
+              if(!add_pair_term(zadj_[z]))
                 break;
             }
           }
@@ -761,7 +765,7 @@ private:
   std::vector<double> cs_, ct_;
   std::vector<Move_pair> pairs_;
   std::size_t weighted_pairs_ = 0;
-  std::vector<std::uint32_t> zfirst_, zadj_, zfill_;
+  std::vector<std::uint32_t> zfirst_, zadj_, zother_, zfill_;
   std::vector<char> trigger_;
   std::vector<std::uint32_t> changed_, saved_label_;
   std::vector<std::size_t> saved_;

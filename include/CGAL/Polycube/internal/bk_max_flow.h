@@ -182,7 +182,6 @@ private:
   struct Node
   {
     double tr;        // residual terminal capacity (> 0: from the source, < 0: to the sink)
-    Index first;      // first out-arc
     Index parent;     // arc from this node to its parent in its tree, or NONE / TERMINAL / ORPHAN
     Index next;       // next active node (NONE: not active; the last active node points to itself)
     Index ts;         // time at which dist was known to be valid
@@ -198,23 +197,23 @@ private:
 
   void build_arcs()
   {
+    // counts in first_[v + 2], prefix sums: first_[v + 1] = start of v; the scatter increments first_[v + 1],
+    // which ends as the start of v + 1 (first_[0] = 0)
     const std::size_t m = eu_.size();
-    first_.assign(std::size_t(n_) + 1, 0);
+    first_.assign(std::size_t(n_) + 2, 0);
     for(std::size_t k = 0; k < m; ++k)
     {
-      ++first_[eu_[k] + 1];
-      ++first_[ev_[k] + 1];
+      ++first_[eu_[k] + 2];
+      ++first_[ev_[k] + 2];
     }
     for(Index v = 0; v < n_; ++v)
-      first_[v + 1] += first_[v];
+      first_[v + 2] += first_[v + 1];
     arcs_.resize(2 * m);
     edge_arc_.resize(m);
-    for(Index v = 0; v < n_; ++v)
-      nodes_[v].first = first_[v];
     for(std::size_t k = 0; k < m; ++k)
     {
       const Index u = eu_[k], v = ev_[k];
-      const Index au = first_[u]++, av = first_[v]++;
+      const Index au = first_[u + 1]++, av = first_[v + 1]++;
       arcs_[au].rcap = ecap_[2 * k];
       arcs_[au].head = v;
       arcs_[au].sister = av;
@@ -223,11 +222,9 @@ private:
       arcs_[av].sister = au;
       edge_arc_[k] = au;
     }
-    // first_[v] now is the end of v's arcs = the start of v + 1's arcs
-    last_.swap(first_);
   }
-  Index arc_begin(Index v) const { return nodes_[v].first; }
-  Index arc_end(Index v) const { return last_[v]; }
+  Index arc_begin(Index v) const { return first_[v]; }
+  Index arc_end(Index v) const { return first_[v + 1]; }
 
   // Greedy saturation of the paths source -> u -> v -> sink (u with source excess, v with sink excess):
   // one pass over the arcs; it removes most short paths before the trees are grown.
@@ -304,7 +301,7 @@ private:
     for(Index v = 0; v < n_; ++v)
     {
       Node& nv = nodes_[v];
-      nv.next = nv.first; // current arc
+      nv.next = arc_begin(v); // current arc
       if(nv.tr > 0. && nv.dist < unreachable)
         queue_.push_back(v);
     }
@@ -321,7 +318,7 @@ private:
         for(std::size_t k = h; k < queue_.size(); ++k)
         {
           const Index v = queue_[k];
-          nodes_[v].next = nodes_[v].first;
+          nodes_[v].next = arc_begin(v);
           if(nodes_[v].dist < unreachable)
             queue_[out++] = v;
         }
@@ -363,8 +360,8 @@ private:
           break;
         // relabel
         Index dmin = unreachable;
-        Index amin = nu.first;
-        for(Index b = nu.first; b < e; ++b)
+        Index amin = arc_begin(u);
+        for(Index b = arc_begin(u); b < e; ++b)
         {
           const Arc& arc = arcs_[b];
           if(arc.rcap > 0. && nodes_[arc.head].dist < dmin)
@@ -373,7 +370,7 @@ private:
             amin = b;
           }
         }
-        work += 12 + (e - nu.first);
+        work += 12 + (e - arc_begin(u));
         nu.dist = (dmin + 1 < unreachable) ? dmin + 1 : unreachable;
         nu.next = amin;
       }
@@ -707,7 +704,7 @@ private:
   Index n_ = 0;
   std::vector<Node> nodes_;
   std::vector<Arc> arcs_;
-  std::vector<Index> first_, last_, edge_arc_;
+  std::vector<Index> first_, edge_arc_; // first_: arcs of v are [first_[v], first_[v + 1])
   std::vector<Index> eu_, ev_;
   std::vector<double> ecap_;
   std::vector<Index> orphans_, order_, queue_;

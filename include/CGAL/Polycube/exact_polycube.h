@@ -124,9 +124,9 @@ struct Polycube_result
  *   \cgalParamNBegin{untangling_work_limit}
  *     \cgalParamDescription{number of element evaluations (elements in the energy times evaluations of the energy)
  *                           after which the untangling stops, over all its runs; a deterministic limit
- *                           (the default takes about 15 s on a 2-core machine of 2026)}
+ *                           (the default takes 10-15 s on a 2-core machine of 2026)}
  *     \cgalParamType{double}
- *     \cgalParamDefault{`1.5e8`}
+ *     \cgalParamDefault{`1.2e8`}
  *   \cgalParamNEnd
  *   \cgalParamNBegin{untangling_time_limit}
  *     \cgalParamDescription{seconds (wall clock) after which the untangling stops, over all its runs: a safety
@@ -183,7 +183,7 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   const bool verbose = choose_parameter(get_parameter(np, ::CGAL::internal_np::verbose), false);
   const unsigned int n_repairs = choose_parameter(get_parameter(np, internal_np::number_of_corner_repairs), 3u);
   const double untangle_seconds = choose_parameter(get_parameter(np, internal_np::untangling_time_limit), 60.);
-  const double untangle_work = choose_parameter(get_parameter(np, internal_np::untangling_work_limit), 1.5e8);
+  const double untangle_work = choose_parameter(get_parameter(np, internal_np::untangling_work_limit), 1.2e8);
 
   Polycube_result res;
   std::vector<internal::Vec3> points;

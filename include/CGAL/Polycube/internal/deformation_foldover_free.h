@@ -79,7 +79,7 @@ public:
     unsigned int max_outer_iterations = 200;
     unsigned int max_inner_iterations = 50;
     double max_seconds = 60.;         // wall-clock safety limit (results then depend on the machine)
-    double max_work = 1.5e8;          // element evaluations (a deterministic limit)
+    double max_work = 1.2e8;          // element evaluations (a deterministic limit)
     bool fixed_planes = true;         // keep the chart planes where they are (with free planes the
                                       // energy at large eps favours shrinking the whole PolyCube)
     double initial_eps = 0.;          // 0: from the smallest det J

@@ -242,6 +242,9 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   std::vector<internal::Vec3> h;
   const auto t_untangle = Clock::now();
   double work_done = 0.;
+  std::size_t best_inverted = std::size_t(-1), best_relabeled = 0;
+  std::vector<internal::Vec3> best_points;
+  std::vector<std::size_t> best_labels;
   for(unsigned int round = 0;; ++round)
   {
     const internal::Chart_decomposition wcd = internal::compute_charts(tris, work_labels);
@@ -264,6 +267,15 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
       if(pu.merged_opposite_labels)
         warn("charts of opposite labels touch (invalid labeling): they were merged into one plane");
     }
+    // keep the best round: a repair round cut short by a limit can end worse than the one before
+    const std::size_t inverted = internal::count_inverted_tetrahedra(res.tets, h) + pu.inverted_triangles.size();
+    if(inverted < best_inverted)
+    {
+      best_inverted = inverted;
+      best_points = h;
+      best_labels = work_labels;
+      best_relabeled = res.relabeled_faces;
+    }
     if(round >= n_repairs || pu.inverted_triangles.empty() || res.untangling_time_limit_reached ||
        res.untangling_work_limit_reached)
       break;
@@ -275,6 +287,12 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
       break;
     res.relabeled_faces += changed;
   }
+  if(verbose && best_labels != work_labels)
+    std::cerr << "polycube: the last repair round ended worse (" << best_inverted << " inverted elements before it): undone"
+              << std::endl;
+  h.swap(best_points);
+  work_labels.swap(best_labels);
+  res.relabeled_faces = best_relabeled;
   ++res.iterations;
   res.labels = work_labels;
   if(res.order_violations > 0)

@@ -900,3 +900,182 @@ TEST(Alpha_expansion, ZeroWeightForbiddingPairs)
       EXPECT_GE(best_expansion_move(e, labels, alpha), en - 1e-9 * std::max(1., std::abs(en))) << "alpha " << alpha;
   }
 }
+
+// Zero-weight pairs with asymmetric forbidden entries and a forbidden diagonal entry: exercises the solver's
+// fast path for such pairs in both orientations (forbidden B only, C only, B and C = nodes tied, D). Every
+// move is exact and the result feasible and expansion-local-optimal (or the move is reported non-submodular).
+TEST(Alpha_expansion, ZeroWeightAsymmetricForbiddingPairs)
+{
+  std::mt19937 rng(1234);
+  int solved = 0;
+  for(int it = 0; it < 60; ++it)
+  {
+    const std::size_t n = 9 + it % 4, L = 6;
+    std::vector<std::array<std::size_t, 2> > pairs;
+    Multilabel_energy e = random_energy(n, L, n, true, it % 2 == 1, 0.1, rng, &pairs);
+    std::vector<double> forbid(L * L, 0.);
+    for(std::size_t a = 0; a < L; ++a)
+      forbid[a * L + (a ^ 1)] = INF;
+    forbid[2 * L + 4] = INF;  // p = 2 next to q = 4, not the other way
+    forbid[0 * L + 5] = INF;
+    if(it % 3 == 0)
+      forbid[5 * L + 5] = INF; // D forbidden when expanding 5
+    const std::size_t tv = e.add_pair_table(forbid);
+    std::set<std::pair<std::size_t, std::size_t> > seen;
+    for(const auto& pq : pairs)
+      seen.insert({std::min(pq[0], pq[1]), std::max(pq[0], pq[1])});
+    for(std::size_t p = 0; p < n; ++p)
+      for(std::size_t q = p + 1; q < n; ++q)
+        if(!seen.count({p, q}) && rng() % 4 != 0)
+        {
+          if(rng() % 2)
+            e.add_pair(p, q, 0., tv);
+          else
+            e.add_pair(q, p, 0., tv);
+        }
+    Alpha_expansion ae(e);
+    bool exact = true;
+    ae.set_move_callback([&](const Alpha_expansion_move_info& info) {
+      exact = exact && near_rel(info.energy_after, e.energy(*info.labels), 1e-9);
+    });
+    std::vector<std::size_t> labels(n, 0);
+    Alpha_expansion_result r = ae.solve(labels);
+    if(r.status == Alpha_expansion_status::NON_SUBMODULAR_MOVE)
+      continue;
+    ASSERT_TRUE(r.is_success()) << r.message;
+    ++solved;
+    EXPECT_TRUE(exact);
+    ASSERT_FALSE(has_forbidden(e, labels));
+    const double en = e.energy(labels);
+    for(std::size_t alpha = 0; alpha < L; ++alpha)
+      EXPECT_GE(best_expansion_move(e, labels, alpha), en - 1e-9 * std::max(1., std::abs(en))) << "alpha " << alpha;
+  }
+  EXPECT_GE(solved, 20);
+}
+
+// Initial flows (flow recycling): whatever initial flow is given, clipped or not, and with or without a
+// contraction, the max flow value and the cut are those of a cold start (integral capacities: exact).
+TEST(Bk_max_flow, InitialFlowGivesSameFlowAndCut)
+{
+  typedef CGAL::Polycube::internal::Bk_max_flow::Index Index;
+  std::mt19937 rng(31);
+  CGAL::Polycube::internal::Bk_max_flow cold, warm;
+  int with_flow = 0;
+  for(int it = 0; it < 3000; ++it)
+  {
+    Flow_problem fp = random_flow_problem(rng, true, (it % 3 == 0) ? 0.2 : 0.9);
+    const std::size_t budget = (it % 5 == 0) ? 0 : 16;
+    cold.set_work_budget_factor(budget);
+    warm.set_work_budget_factor(budget);
+    // optional contraction: nodes merged at random (node 0..k-1 images)
+    const bool contract = fp.n > 2 && it % 4 == 1;
+    std::vector<Index> comp(fp.n);
+    Index k = static_cast<Index>(fp.n);
+    if(contract)
+    {
+      k = static_cast<Index>(1 + rng() % (fp.n - 1));
+      for(std::size_t v = 0; v < fp.n; ++v)
+        comp[v] = static_cast<Index>(v < k ? v : rng() % k);
+    }
+    std::vector<double> f0(fp.edges.size());
+    for(double& f : f0)
+      f = double(int(rng() % 31) - 15); // often beyond the capacities: clipped
+    for(int w = 0; w < 2; ++w)
+    {
+      CGAL::Polycube::internal::Bk_max_flow& mf = w ? warm : cold;
+      mf.reset(static_cast<Index>(fp.n));
+      for(std::size_t e = 0; e < fp.edges.size(); ++e)
+        mf.add_edge(static_cast<Index>(fp.edges[e][0]), static_cast<Index>(fp.edges[e][1]), fp.caps[e][0],
+                    fp.caps[e][1], w ? f0[e] : 0., static_cast<Index>(e));
+      std::vector<double> cs(k, 0.), ct(k, 0.);
+      for(std::size_t v = 0; v < fp.n; ++v)
+      {
+        cs[contract ? comp[v] : v] += fp.cs[v];
+        ct[contract ? comp[v] : v] += fp.ct[v];
+      }
+      if(contract)
+        mf.contract(comp.data(), k);
+      for(Index v = 0; v < k; ++v)
+        mf.add_terminal(v, cs[v], ct[v]);
+    }
+    for(std::size_t e = 0; e < warm.number_of_edges(); ++e)
+    {
+      ASSERT_EQ(warm.edge_tag(e), cold.edge_tag(e));
+      with_flow += (f0[warm.edge_tag(e)] != 0.);
+    }
+    const double fc = cold.max_flow(), fw = warm.max_flow();
+    ASSERT_EQ(fc, fw) << "iteration " << it;
+    for(Index v = 0; v < k; ++v)
+      ASSERT_EQ(cold.is_source_side(v), warm.is_source_side(v)) << "iteration " << it << " node " << v;
+    // the warm result is a valid flow on the edges
+    for(std::size_t e = 0; e < warm.number_of_edges(); ++e)
+    {
+      const std::size_t oe = warm.edge_tag(e);
+      EXPECT_LE(warm.edge_flow(e), fp.caps[oe][0]);
+      EXPECT_GE(warm.edge_flow(e), -fp.caps[oe][1]);
+    }
+  }
+  EXPECT_GT(with_flow, 1000);
+}
+
+// The solver reuses the flows of the previous move with the same label (Alpha_expansion_options::reuse_flows):
+// labels, energies and move counts are the same as without, on random problems, on a re-solve after a cost
+// change and on the PolyCut energy of a real mesh.
+TEST(Alpha_expansion, FlowReuseGivesSameResult)
+{
+  Alpha_expansion_options cold_options;
+  cold_options.reuse_flows = false;
+  std::mt19937 rng(77);
+  for(int it = 0; it < 30; ++it)
+  {
+    const std::size_t n = 50 + rng() % 400;
+    Multilabel_energy e = random_energy(n, 3 + it % 4, 2 * n, it % 2 == 0, it % 3 == 0, 0.05, rng);
+    Alpha_expansion warm(e), cold(e);
+    for(int round = 0; round < 2; ++round)
+    {
+      if(round == 1) // a cost change between solves
+        for(std::size_t p = 0; p < n; p += 3)
+          e.set_unary(p, 1, 0.5 * e.unary(p, 1));
+      std::vector<std::size_t> a(n, 0), b(n, 0);
+      const Alpha_expansion_result ra = warm.solve(a), rb = cold.solve(b, cold_options);
+      ASSERT_EQ(a, b) << "iteration " << it;
+      EXPECT_EQ(ra.energy, rb.energy);
+      EXPECT_EQ(ra.moves, rb.moves);
+      EXPECT_EQ(ra.accepted_moves, rb.accepted_moves);
+    }
+  }
+  const std::string file = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/bunny.off";
+  Dual_mesh dm;
+  if(!std::ifstream(file) || !read_dual_mesh(file, dm))
+    GTEST_SKIP() << "mesh not found: " << file;
+  const std::size_t n = dm.normals.size(), L = 6;
+  Multilabel_energy e(n, L);
+  for(std::size_t f = 0; f < n; ++f)
+    for(std::size_t l = 0; l < L; ++l)
+      e.set_unary(f, l, fidelity(dm.normals[f], l));
+  const std::size_t te = e.add_pair_table(potts_table(L, true));
+  std::vector<double> only_forbidden(L * L, 0.);
+  for(std::size_t a = 0; a < L; ++a)
+    only_forbidden[a * L + (a ^ 1)] = INF;
+  const std::size_t tv = e.add_pair_table(only_forbidden);
+  for(std::size_t i = 0; i < dm.edge_pairs.size(); ++i)
+  {
+    const double x = (dm.edge_dot[i] - 1.) / 0.25;
+    e.add_pair(dm.edge_pairs[i][0], dm.edge_pairs[i][1], 3. * std::exp(-0.5 * x * x), te);
+  }
+  for(const auto& pq : dm.vertex_pairs)
+    e.add_pair(pq[0], pq[1], 0., tv);
+  Alpha_expansion ae(e);
+  std::vector<std::pair<double, std::size_t> > warm_moves, cold_moves;
+  std::vector<std::pair<double, std::size_t> >* record = &warm_moves;
+  ae.set_move_callback([&](const Alpha_expansion_move_info& info) {
+    record->push_back({info.energy_after, info.changed_nodes});
+  });
+  std::vector<std::size_t> a(n, 0), b(n, 0);
+  const Alpha_expansion_result ra = ae.solve(a);
+  record = &cold_moves;
+  const Alpha_expansion_result rb = ae.solve(b, cold_options);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(ra.energy, rb.energy);
+  EXPECT_EQ(warm_moves, cold_moves); // every move: same predicted energy (bit for bit), same changes
+}

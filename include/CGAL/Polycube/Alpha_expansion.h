@@ -43,6 +43,11 @@ struct Alpha_expansion_options
   /// energy instead (ties: the smallest label); if `false`, or if no constant labeling is feasible, the solve
   /// returns `Alpha_expansion_status::INFEASIBLE_START` and leaves the labels unchanged.
   bool find_feasible_start = true;
+  /// if `true`, the max flow of each move starts from the flow of the previous move with the same label in the
+  /// same solve, clipped to the new capacities (flow recycling, Kohli and Torr 2007). The labels, the energies and
+  /// the number of moves are the same either way (the minimum cuts do not depend on the initial flow); only the
+  /// run time differs.
+  bool reuse_flows = true;
 };
 
 /*!
@@ -431,8 +436,7 @@ private:
       return result;
     }
 
-    cs_.resize(m);
-    ct_.resize(m);
+    tc_.resize(m);
     side_.resize(m);
     lab_.resize(m);
     for(std::size_t i = 0; i < m; ++i)
@@ -470,15 +474,13 @@ private:
       for(std::size_t i = 0; i < m; ++i)
         zfirst_[i + 1] += zfirst_[i];
       zadj_.resize(2 * n_zero);
-      zother_.resize(2 * n_zero);
       zfill_.assign(zfirst_.begin(), zfirst_.end() - 1);
       for(std::size_t k = weighted_pairs_; k < pairs_.size(); ++k)
       {
-        const std::uint32_t zi = zfill_[pairs_[k].i]++, zj = zfill_[pairs_[k].j]++;
-        zadj_[zi] = static_cast<std::uint32_t>(k);
-        zother_[zi] = pairs_[k].j;
-        zadj_[zj] = static_cast<std::uint32_t>(k);
-        zother_[zj] = pairs_[k].i;
+        const Move_pair& mp = pairs_[k];
+        const std::uint32_t kk = static_cast<std::uint32_t>(k);
+        zadj_[zfill_[mp.i]++] = Zero_entry{mp.j, kk, mp.tab, 1u};
+        zadj_[zfill_[mp.j]++] = Zero_entry{mp.i, kk, mp.tab, 0u};
       }
       trigger_.resize(l_);
     }
@@ -489,6 +491,17 @@ private:
     const double round_off = 64. * std::numeric_limits<double>::epsilon() * H;
     const std::uint32_t M = static_cast<std::uint32_t>(m);
     const std::size_t n_weighted = weighted_pairs_;
+
+    // flow recycling: the nonzero edge flows of the last move of each label, as (index in pairs_, flow)
+    const bool reuse = options.reuse_flows;
+    if(reuse)
+    {
+      warm_flows_.resize(L);
+      for(auto& wf : warm_flows_)
+        wf.clear();
+      if(warm_.size() < pairs_.size())
+        warm_.resize(pairs_.size(), 0.); // all zero between moves
+    }
 
     std::size_t failures = 0;
     bool converged = false;
@@ -505,8 +518,8 @@ private:
         {
           const double* d = energy_.unary_costs(v.nodes[i]);
           const double da = d[alpha];
-          cs_[i] = (da == inf) ? H : da;
-          ct_[i] = d[lab_[i]]; // finite: the current labeling is feasible
+          tc_[i].s = (da == inf) ? H : da;
+          tc_[i].t = d[lab_[i]]; // finite: the current labeling is feasible
         }
         for(const Boundary_pair& bp : v.boundary)
         {
@@ -516,11 +529,14 @@ private:
           double keep, take;
           if(bp.active_is_first) { keep = tab[la * L + lf]; take = tab[alpha * L + lf]; }
           else                   { keep = tab[lf * L + la]; take = tab[lf * L + alpha]; }
-          ct_[bp.i] += (keep == inf) ? H : w * keep;
-          cs_[bp.i] += (take == inf) ? H : w * take;
+          tc_[bp.i].t += (keep == inf) ? H : w * keep;
+          tc_[bp.i].s += (take == inf) ? H : w * take;
         }
         // --- pairwise terms
         flow_.reset(M);
+        if(reuse)
+          for(const Warm_flow& wf : warm_flows_[alpha])
+            warm_[wf.pair] = wf.flow;
         std::size_t unions = 0;
         const double* talpha = tables + alpha * L;       // row alpha of table 0; add mp.tab
         // processes pair k of pairs_; returns false if the move is not submodular
@@ -574,8 +590,8 @@ private:
           else if(C - A >= S) { c2 = S; c1 = 0.; a = D - B; b = B - A; }
           else                { c2 = C - A; c1 = B - D; a = 0.; b = D - A; }
           constant += A;
-          if(a >= 0.) cs_[mp.i] += a; else { constant += a; ct_[mp.i] -= a; }
-          if(b >= 0.) cs_[mp.j] += b; else { constant += b; ct_[mp.j] -= b; }
+          if(a >= 0.) tc_[mp.i].s += a; else { constant += a; tc_[mp.i].t -= a; }
+          if(b >= 0.) tc_[mp.j].s += b; else { constant += b; tc_[mp.j].t -= b; }
           if(tb == inf && tc == inf)        // p and q must end on the same side of the cut
           {
             // contracted into one node below: the edge would be dropped by the contraction (which keeps the
@@ -589,7 +605,7 @@ private:
             // p->q is cut when p keeps its label and q takes alpha, q->p when p takes alpha and q keeps its label
             const double q1 = quantize(c1), q2 = quantize(c2);
             if(q1 > 0. || q2 > 0.)
-              flow_.add_edge(mp.i, mp.j, q1, q2);
+              flow_.add_edge(mp.i, mp.j, q1, q2, reuse ? warm_[k] : 0., static_cast<std::uint32_t>(k));
           }
           return true;
         };
@@ -623,18 +639,40 @@ private:
           {
             if(!trigger_[lab_[i]])
               continue;
+            const std::size_t li = lab_[i];
             for(std::uint32_t z = zfirst_[i]; z < zfirst_[i + 1]; ++z)
             {
-              const std::uint32_t o = zother_[z];
-              if(o < i && trigger_[lab_[o]])
-                continue; // processed from o
-              if(!add_pair_term(zadj_[z]))
+              const Zero_entry& ze = zadj_[z];
+              const std::size_t lo = lab_[ze.other];
+              if(ze.other < i && trigger_[lo])
+                continue; // processed from the other node
+              // the entries B, C, D of the move read from the table (A is finite): all finite -> no term;
+              // B and C forbidden, D allowed -> the nodes are tied and nothing else (see add_pair_term)
+              const std::size_t fp = ze.first ? li : lo, fq = ze.first ? lo : li;
+              const double* tab = tables + ze.tab;
+              const bool hb = tab[fp * L + alpha] == inf, hc = tab[alpha * L + fq] == inf;
+              const bool hd = tab[alpha * L + alpha] == inf;
+              if(!hb && !hc && !hd)
+                continue;
+              if(hb && hc && !hd)
+              {
+                if(unions == 0)
+                  std::iota(parent_.begin(), parent_.begin() + m, std::uint32_t(0));
+                unions += unite(i, ze.other);
+                continue;
+              }
+              if(!add_pair_term(ze.pair))
                 break;
             }
           }
         }
         if(non_submodular)
+        {
+          if(reuse)
+            for(const Warm_flow& wf : warm_flows_[alpha])
+              warm_[wf.pair] = 0.;
           break;
+        }
         // --- cut. Pairs whose two mixed assignments are both forbidden (e.g. two neighbours labelled opposite
         // to alpha) force their nodes onto the same side; their components are contracted into single nodes
         // (on the full graph such moves need very long augmenting paths through hard edges).
@@ -643,9 +681,9 @@ private:
         {
           for(std::uint32_t i = 0; i < M; ++i)
           {
-            const double mn = (std::min)(cs_[i], ct_[i]);
+            const double mn = (std::min)(tc_[i].s, tc_[i].t);
             constant += mn;
-            flow_.set_terminal(i, quantize(cs_[i] - mn) - quantize(ct_[i] - mn));
+            flow_.set_terminal(i, quantize(tc_[i].s - mn) - quantize(tc_[i].t - mn));
           }
         }
         else
@@ -665,8 +703,8 @@ private:
           sct_.assign(K, 0.);
           for(std::size_t i = 0; i < m; ++i)
           {
-            scs_[comp_[i]] += cs_[i];
-            sct_[comp_[i]] += ct_[i];
+            scs_[comp_[i]] += tc_[i].s;
+            sct_[comp_[i]] += tc_[i].t;
           }
           flow_.contract(comp_.data(), K);
           for(std::uint32_t c = 0; c < K; ++c)
@@ -678,6 +716,19 @@ private:
           comp = comp_.data();
         }
         const double flow = flow_.max_flow();
+        if(reuse)
+        {
+          std::vector<Warm_flow>& wfs = warm_flows_[alpha];
+          for(const Warm_flow& wf : wfs)
+            warm_[wf.pair] = 0.;
+          wfs.clear();
+          for(std::size_t e = 0, ne = flow_.number_of_edges(); e < ne; ++e)
+          {
+            const double f = flow_.edge_flow(e);
+            if(f != 0.)
+              wfs.push_back(Warm_flow{flow_.edge_tag(e), f});
+          }
+        }
         for(std::uint32_t i = 0; i < M; ++i)
           side_[i] = flow_.is_source_side(comp ? comp[i] : i);
         ++result.moves;
@@ -762,12 +813,20 @@ private:
   std::vector<double> scs_, sct_;
   std::vector<char> side_;
   std::vector<std::uint32_t> subset_nodes_, lab_;
-  std::vector<double> cs_, ct_;
+  struct Terminal_costs { double s, t; }; // cost of taking alpha, of keeping the label
+  std::vector<Terminal_costs> tc_;
   std::vector<Move_pair> pairs_;
   std::size_t weighted_pairs_ = 0;
-  std::vector<std::uint32_t> zfirst_, zadj_, zother_, zfill_;
+  // a zero-weight pair seen from one of its nodes: the other node, the index in pairs_, the table offset, and
+  // whether the node is the pair's first node
+  struct Zero_entry { std::uint32_t other, pair, tab, first; };
+  std::vector<std::uint32_t> zfirst_, zfill_;
+  std::vector<Zero_entry> zadj_;
   std::vector<char> trigger_;
   std::vector<std::uint32_t> changed_, saved_label_;
+  struct Warm_flow { std::uint32_t pair; double flow; };
+  std::vector<std::vector<Warm_flow> > warm_flows_;
+  std::vector<double> warm_;
   std::vector<std::size_t> saved_;
   double hard_ = 1., quantum_ = 1., inv_quantum_ = 1.;
   Move_callback callback_;

@@ -63,6 +63,9 @@ public:
     eu_.clear();
     ev_.clear();
     ecap_.clear();
+    eflow0_.clear();
+    etag_.clear();
+    has_initial_flow_ = false;
   }
   Index number_of_nodes() const { return n_; }
   std::size_t number_of_edges() const { return eu_.size(); }
@@ -96,25 +99,46 @@ public:
       ev_[out] = v;
       ecap_[2 * out] = ecap_[2 * e];
       ecap_[2 * out + 1] = ecap_[2 * e + 1];
+      eflow0_[out] = eflow0_[e];
+      etag_[out] = etag_[e];
       ++out;
     }
     eu_.resize(out);
     ev_.resize(out);
     ecap_.resize(2 * out);
+    eflow0_.resize(out);
+    etag_.resize(out);
     n_ = k;
     nodes_.resize(k);
     for(Node& v : nodes_)
       v.tr = 0.;
   }
-  // adds the arcs u -> v (capacity cap_uv) and v -> u (capacity cap_vu); returns the edge's index
-  std::size_t add_edge(Index u, Index v, double cap_uv, double cap_vu)
+  // adds the arcs u -> v (capacity cap_uv) and v -> u (capacity cap_vu); returns the edge's index.
+  // `initial_flow` (from u to v; negative: from v to u), clipped to [-cap_vu, cap_uv], is a flow that max_flow()
+  // starts from: it is routed on the edge and taken from / given to the terminal capacities of u and v
+  // (a reparametrization, as in the dynamic graph cuts of Kohli and Torr, PAMI 2007: every cut changes by the
+  // same constant, so the minimum cuts are those of the graph without it, and max_flow() returns the same value).
+  // A good initial flow (e.g. the flow of a similar problem) saves most augmentations. `tag` is a number
+  // kept with the edge through contract() (see edge_tag()).
+  std::size_t add_edge(Index u, Index v, double cap_uv, double cap_vu, double initial_flow = 0., Index tag = 0)
   {
     CGAL_precondition(u < n_ && v < n_ && u != v && cap_uv >= 0. && cap_vu >= 0.);
     eu_.push_back(u);
     ev_.push_back(v);
     ecap_.push_back(cap_uv);
     ecap_.push_back(cap_vu);
+    const double f = (std::min)((std::max)(initial_flow, -cap_vu), cap_uv);
+    eflow0_.push_back(f);
+    etag_.push_back(tag);
+    if(f != 0.)
+      has_initial_flow_ = true;
     return eu_.size() - 1;
+  }
+  // the tag given to edge k by add_edge()
+  Index edge_tag(std::size_t k) const
+  {
+    CGAL_precondition(k < etag_.size());
+    return etag_[k];
   }
 
   // --- solving ----------------------------------------------------------------------------------------
@@ -124,6 +148,9 @@ public:
     CGAL_precondition_msg(2 * eu_.size() < std::size_t(NONE - 3), "too many edges");
     build_arcs();
     flow_ = 0.;
+    const bool warm = has_initial_flow_;
+    if(warm)
+      route_initial_flow();
     pre_push();
     // Choice of the method (both give the same flow value and the same cut). The search trees are fast when
     // the sink capacities are few (then most nodes only join the source tree); when they are about as many
@@ -146,6 +173,8 @@ public:
       init_trees();
       run((std::numeric_limits<std::size_t>::max)());
     }
+    if(warm)
+      flow_ = cut_value();
     return flow_;
   }
 
@@ -214,14 +243,51 @@ private:
     {
       const Index u = eu_[k], v = ev_[k];
       const Index au = first_[u + 1]++, av = first_[v + 1]++;
-      arcs_[au].rcap = ecap_[2 * k];
+      arcs_[au].rcap = ecap_[2 * k] - eflow0_[k];
       arcs_[au].head = v;
       arcs_[au].sister = av;
-      arcs_[av].rcap = ecap_[2 * k + 1];
+      arcs_[av].rcap = ecap_[2 * k + 1] + eflow0_[k];
       arcs_[av].head = u;
       arcs_[av].sister = au;
       edge_arc_[k] = au;
     }
+  }
+  // the initial flows are on the arcs (build_arcs()); takes them from the terminal capacities, keeping a copy of
+  // these for cut_value()
+  void route_initial_flow()
+  {
+    tr0_.resize(n_);
+    for(Index v = 0; v < n_; ++v)
+      tr0_[v] = nodes_[v].tr;
+    for(std::size_t k = 0; k < eu_.size(); ++k)
+    {
+      const double f = eflow0_[k];
+      if(f == 0.)
+        continue;
+      nodes_[eu_[k]].tr -= f;
+      nodes_[ev_[k]].tr += f;
+    }
+  }
+  // the capacity of the final cut in the graph without the initial flow (= the maximum flow value of that graph);
+  // every term is a capacity, so the sum is exact when they are all multiples of a common power of two
+  double cut_value() const
+  {
+    double c = 0.;
+    for(Index v = 0; v < n_; ++v)
+    {
+      const double t = tr0_[v];
+      if(is_source_side(v) ? t < 0. : t > 0.)
+        c += (t < 0.) ? -t : t;
+    }
+    for(std::size_t k = 0; k < eu_.size(); ++k)
+    {
+      const bool su = is_source_side(eu_[k]), sv = is_source_side(ev_[k]);
+      if(su && !sv)
+        c += ecap_[2 * k];
+      else if(sv && !su)
+        c += ecap_[2 * k + 1];
+    }
+    return c;
   }
   Index arc_begin(Index v) const { return first_[v]; }
   Index arc_end(Index v) const { return first_[v + 1]; }
@@ -706,7 +772,9 @@ private:
   std::vector<Arc> arcs_;
   std::vector<Index> first_, edge_arc_; // first_: arcs of v are [first_[v], first_[v + 1])
   std::vector<Index> eu_, ev_;
-  std::vector<double> ecap_;
+  std::vector<double> ecap_, eflow0_, tr0_;
+  std::vector<Index> etag_;
+  bool has_initial_flow_ = false;
   std::vector<Index> orphans_, order_, queue_;
   std::size_t work_ = 0;
   std::size_t work_budget_factor_ = 16;

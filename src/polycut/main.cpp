@@ -10,9 +10,11 @@
 
 #include <CGAL/Polycube/IO/labels.h>
 #include <CGAL/Polycube/Segmentation.h>
+#include <CGAL/Polycube/boundary_optimization.h>
 #include <CGAL/Polycube/exact_polycube.h>
 #include <CGAL/Polycube/hill_climbing.h>
 #include <CGAL/Polycube/label_faces.h>
+#include <CGAL/Polycube/polycube_deformation.h>
 #include <CGAL/Polycube/turning_points.h>
 #include <CGAL/Polycube/read_input_mesh.h>
 #include <CGAL/Polycube/surface_metrics.h>
@@ -95,6 +97,7 @@ int run(const polycut::Options& opt)
   parameters["hill_climbing"] = opt.hill_climbing;
   parameters["stage"] = polycut::stage_name(opt.stage);
   parameters["threads"] = opt.threads;
+  parameters["boundary_optimization"] = opt.boundary_optimization ? "on" : "off";
 
   // --- graph cut (§3.1) ----------------------------------------------------------------
   progress.begin("graphcut");
@@ -157,6 +160,39 @@ int run(const polycut::Options& opt)
                                                               hc.stop_reason + "; collapsing triangles " +
                                                               std::to_string(hc.collapsing_triangles_before_cleanup) +
                                                               " -> " + std::to_string(hc.collapsing_triangles));
+  }
+
+  // --- boundary optimization (§3.2.2) on an approximate PolyCube ----------------------------
+  if(opt.stage == polycut::Stage::POLYCUBE && opt.boundary_optimization)
+  {
+    progress.begin("boundary optimization");
+    const double sigma = 0.25;
+    parameters["boundary_alignment_sigma"] = sigma;
+    polycut::Json& b = report["boundary_optimization"];
+    try
+    {
+      const PC::Polycube_deformation_result d = PC::compute_polycube_deformation(mesh, labels);
+      timing["approximate_deformation"] = d.time_tet_mesh + d.time_deformation;
+      const std::vector<std::array<double, 3> > deformed(
+        d.points.begin(), d.points.begin() + std::ptrdiff_t(mesh.number_of_vertices()));
+      const PC::Boundary_optimization_result bo = PC::optimize_chart_boundaries(
+        mesh, labels, deformed, PC::parameters::boundary_alignment_sigma(sigma, np));
+      b = polycut::boundary_optimization_section(bo);
+      b["deformation_misalignment"] = d.misalignment;
+      timing["boundary_optimization"] = bo.time;
+      progress.end("boundary optimization",
+                   std::to_string(bo.faces_changed) + " faces changed, alignment " + std::to_string(bo.alignment_before) +
+                     " -> " + std::to_string(bo.alignment_after));
+    }
+    catch(const std::exception& e)
+    {
+      // the exact PolyCube below meets the same problem and reports it
+      b = polycut::Json::object();
+      b["ran"] = false;
+      b["reason"] = std::string(e.what());
+      progress.end("boundary optimization", "skipped");
+      progress.warning(std::string("boundary optimization skipped: ") + e.what());
+    }
   }
 
   // --- outputs ---------------------------------------------------------------------------

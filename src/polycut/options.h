@@ -30,6 +30,7 @@ struct Options
   Stage stage = Stage::LABEL;
   std::string hill_climbing = "fast";
   std::string energy_weighting = "area_length";
+  bool boundary_optimization = true; // §3.2.2, stage polycube only
   unsigned threads = 0; // 0: all cores
   bool quiet = false;
 };
@@ -41,7 +42,7 @@ inline const char* usage()
   return
 "usage: polycut INPUT [-o OUTDIR] [--compactness C] [--stage graphcut|label|polycube]\n"
 "               [--hill-climbing fast|restartable|none] [--energy-weighting none|area_length|scale_free]\n"
-"               [--threads N] [--quiet] [--help] [--version]\n"
+"               [--boundary-optimization on|off] [--threads N] [--quiet] [--help] [--version]\n"
 "\n"
 "Computes a PolyCube labeling of the closed triangle mesh INPUT (OFF, OBJ, PLY or STL) with the\n"
 "PolyCut method (Livesu et al., SIGGRAPH Asia 2013): every triangle gets one of the six axis\n"
@@ -66,6 +67,11 @@ inline const char* usage()
 "                          scale_free: the area_length weights of a uniform mesh of 50,000 faces of the\n"
 "                          same area, so that results do not depend on the mesh resolution (closer to\n"
 "                          the paper's tables on meshes of 20k-60k faces, noisier on coarse meshes)\n"
+"  --boundary-optimization on|off\n"
+"                          stage polycube: before the exact PolyCube, deform the labeling into an\n"
+"                          approximate PolyCube and relabel pairs of charts and corner triplets to\n"
+"                          align the boundaries with their axes (section 3.2.2, Eq. 5), keeping the\n"
+"                          charts, their adjacency and corners, validity and monotonicity (default on)\n"
 "  --threads N             worker threads (default: all cores); results do not depend on it\n"
 "  -q, --quiet             no progress on stderr (errors are still printed)\n"
 "  -h, --help              print this help and exit\n"
@@ -74,7 +80,7 @@ inline const char* usage()
 "outputs in OUTDIR (stage polycube adds polycube.off, tets.mesh and polycube_tets.mesh): initial_labels.txt (graph-cut labeling), labels.txt (final labeling, one label\n"
 "per input face), segmentation.ply (mesh coloured by label: X blue, Y red, Z grey, - darker),\n"
 "turning_points.xyz (turning points of initial_labels.txt), final_turning_points.xyz, report.json\n"
-"(input, parameters, labeling statistics, hill climbing, timings).\n"
+"(input, parameters, labeling statistics, hill climbing, boundary optimization, timings).\n"
 "exit status: 0 on success, 1 on bad input or failure, 2 on a usage error.\n";
 }
 
@@ -168,6 +174,13 @@ inline Parse_outcome parse_options(const std::vector<std::string>& args, Options
       if(v != "none" && v != "area_length" && v != "scale_free")
       { error = "--energy-weighting expects none, area_length or scale_free, got '" + v + "'"; return Parse_outcome::ERROR; }
       opt.energy_weighting = v;
+    }
+    else if(a == "--boundary-optimization")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      if(v != "on" && v != "off")
+      { error = "--boundary-optimization expects on or off, got '" + v + "'"; return Parse_outcome::ERROR; }
+      opt.boundary_optimization = v == "on";
     }
     else if(a == "--threads")
     {

@@ -10,6 +10,7 @@
 
 #include <CGAL/Polycube/Labeling_energy.h>
 #include <CGAL/Polycube/Segmentation.h>
+#include <CGAL/Polycube/boundary_optimization.h>
 #include <CGAL/Polycube/chart_validity.h>
 #include <CGAL/Polycube/internal/collapsed_triangles.h>
 #include <CGAL/Polycube/read_input_mesh.h>
@@ -90,6 +91,28 @@ Json labeling_section(CGAL::Polycube::Segmentation<Mesh>& seg, const CGAL::Polyc
                                                                  seg.number_of_vertices()).size();
   if(mono_out)
     *mono_out = mono;
+  return j;
+}
+
+/// the `boundary_optimization` section (§3.2.2)
+inline Json boundary_optimization_section(const CGAL::Polycube::Boundary_optimization_result& r)
+{
+  Json j = Json::object();
+  j["ran"] = true;
+  j["rounds"] = r.rounds;
+  j["pairs_tried"] = r.pairs_tried;
+  j["pairs_accepted"] = r.pairs_accepted;
+  j["pairs_rolled_back"] = r.pairs_rolled_back;
+  j["triplets_tried"] = r.triplets_tried;
+  j["triplets_accepted"] = r.triplets_accepted;
+  j["triplets_rolled_back"] = r.triplets_rolled_back;
+  j["faces_changed"] = r.faces_changed;
+  j["energy_before"] = r.energy_before;
+  j["energy_after"] = r.energy_after;
+  j["alignment_before"] = r.alignment_before;
+  j["alignment_after"] = r.alignment_after;
+  j["valid"] = r.valid;
+  j["all_monotone"] = r.all_monotone;
   return j;
 }
 

@@ -207,6 +207,7 @@ TEST(PolycutOptions, DefaultsAndValues)
   EXPECT_EQ(o.compactness, 3.);
   EXPECT_EQ(o.stage, polycut::Stage::LABEL);
   EXPECT_EQ(o.hill_climbing, "fast");
+  EXPECT_TRUE(o.boundary_optimization);
   EXPECT_FALSE(o.quiet);
 
   polycut::Options p;
@@ -223,6 +224,15 @@ TEST(PolycutOptions, DefaultsAndValues)
   EXPECT_TRUE(p.quiet);
   EXPECT_EQ(p.input, "m.obj");
   EXPECT_EQ(p.energy_weighting, "scale_free");
+  EXPECT_TRUE(p.boundary_optimization);
+
+  polycut::Options q;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--boundary-optimization", "off"}, q, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_FALSE(q.boundary_optimization);
+  polycut::Options r;
+  r.boundary_optimization = false;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--boundary-optimization=on"}, r, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_TRUE(r.boundary_optimization);
 }
 
 TEST(PolycutOptions, HelpVersionAndErrors)
@@ -249,6 +259,8 @@ TEST(PolycutOptions, HelpVersionAndErrors)
     {"a.off", "--frobnicate"},            // unknown option
     {"a.off", "--energy-weighting", "x"}, // unknown weighting
     {"a.off", "-o", ""},                  // empty folder
+    {"a.off", "--boundary-optimization", "maybe"}, // not on/off
+    {"a.off", "--boundary-optimization"},          // missing value
   };
   for(const auto& args : bad)
   {
@@ -264,7 +276,8 @@ TEST(PolycutOptions, HelpExplainsEveryOption)
 {
   const std::string u = polycut::usage();
   for(const char* opt : {"-o", "--compactness", "--stage", "graphcut", "label", "--hill-climbing", "--threads",
-                         "--quiet", "--help", "--version", "--energy-weighting", "labels.txt", "report.json"})
+                         "--quiet", "--help", "--version", "--energy-weighting", "labels.txt", "report.json",
+                         "--boundary-optimization"})
     EXPECT_NE(u.find(opt), std::string::npos) << opt;
 }
 
@@ -383,6 +396,24 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   EXPECT_GE(rep["metrics"]["area_distortion"].number, 1.);
   EXPECT_TRUE(rep["timing_s"].has("tet_mesh"));
   EXPECT_TRUE(rep["timing_s"].has("deformation"));
+  // boundary optimization (§3.2.2) ran before the exact PolyCube (default on)
+  EXPECT_EQ(rep["parameters"]["boundary_optimization"].string, "on");
+  ASSERT_TRUE(rep.has("boundary_optimization"));
+  const Value& bo = rep["boundary_optimization"];
+  EXPECT_TRUE(bo["ran"].b);
+  for(const char* k : {"rounds", "pairs_tried", "pairs_accepted", "pairs_rolled_back", "triplets_tried",
+                       "triplets_accepted", "triplets_rolled_back", "faces_changed", "energy_before", "energy_after",
+                       "alignment_before", "alignment_after", "valid", "all_monotone"})
+    EXPECT_TRUE(bo.has(k)) << k;
+  EXPECT_GT(bo["pairs_tried"].number, 0.);
+  EXPECT_LE(bo["pairs_accepted"].number + bo["pairs_rolled_back"].number, bo["pairs_tried"].number);
+  EXPECT_LE(bo["energy_after"].number, bo["energy_before"].number);
+  EXPECT_LE(bo["faces_changed"].number, rep["input"]["faces"].number);
+  EXPECT_TRUE(rep["timing_s"].has("approximate_deformation"));
+  EXPECT_TRUE(rep["timing_s"].has("boundary_optimization"));
+  // the labeling it starts from is valid and all-monotone on this mesh, and it keeps it so
+  EXPECT_TRUE(bo["valid"].b);
+  EXPECT_TRUE(bo["all_monotone"].b);
   // polycube.off: same vertex count and faces as the input
   std::ifstream off(out / "polycube.off");
   std::string head;
@@ -394,6 +425,45 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   // an inverted element is never written silently
   if(rep["polycube"]["flipped_tetrahedra"].number > 0 || rep["polycube"]["flipped_triangles"].number > 0)
     EXPECT_FALSE(rep["polycube"]["warnings"].array.empty());
+}
+
+TEST(PolycutCommand, BoundaryOptimizationOption)
+{
+  // stage label: no boundary optimization (it needs the approximate PolyCube of stage polycube)
+  const fs::path label = temp_dir("bo_label");
+  check_run(default_mesh, label, "--quiet");
+  EXPECT_FALSE(read_json(label / "report.json").has("boundary_optimization"));
+
+  const std::string mesh = shared_dir + "/data/meshes/torus.off";
+  if(!fs::exists(mesh))
+    GTEST_SKIP() << mesh << " is absent (the shared data folder is not next to the project)";
+  const fs::path off = temp_dir("bo_off"), on = temp_dir("bo_on");
+  check_run(mesh, off, "--stage polycube --boundary-optimization off --quiet");
+  const Value roff = read_json(off / "report.json");
+  EXPECT_EQ(roff["parameters"]["boundary_optimization"].string, "off");
+  EXPECT_FALSE(roff.has("boundary_optimization"));
+  EXPECT_FALSE(roff["timing_s"].has("boundary_optimization"));
+  check_run(mesh, on, "--stage polycube --boundary-optimization on --quiet");
+  const Value ron = read_json(on / "report.json");
+  ASSERT_TRUE(ron.has("boundary_optimization"));
+  EXPECT_TRUE(ron["boundary_optimization"]["ran"].b);
+  EXPECT_TRUE(ron["timing_s"].has("boundary_optimization"));
+  // the chart graph is kept: same charts and corners as without it, still valid and all-monotone
+  for(const char* k : {"charts", "corners", "boundaries"})
+    EXPECT_EQ(ron["labeling"]["final"][k].number, roff["labeling"]["final"][k].number) << k;
+  EXPECT_TRUE(ron["labeling"]["final"]["valid"].b);
+  EXPECT_TRUE(ron["labeling"]["final"]["all_monotone"].b);
+  // labels.txt holds the optimized labeling: faces_changed faces differ from the labeling without it
+  // (unless the exact PolyCube relabeled corner faces in one of the two runs)
+  if(ron["polycube"]["relabeled_faces"].number == 0 && roff["polycube"]["relabeled_faces"].number == 0)
+  {
+    const std::vector<int> a = read_int_lines(on / "labels.txt"), b = read_int_lines(off / "labels.txt");
+    ASSERT_EQ(a.size(), b.size());
+    std::size_t diff = 0;
+    for(std::size_t i = 0; i < a.size(); ++i)
+      diff += a[i] != b[i] ? 1 : 0;
+    EXPECT_EQ(double(diff), ron["boundary_optimization"]["faces_changed"].number);
+  }
 }
 
 TEST(PolycutCommand, CompactnessIsRecordedAndChangesTheResult)

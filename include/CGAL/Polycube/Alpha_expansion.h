@@ -146,7 +146,12 @@ struct Alpha_expansion_move_info
  * <b>Reuse.</b> The pairs of the solved part (all nodes: built by the constructor; a subset: by each call) are
  * listed once per call. Each move writes the capacities of its nonzero edges into a compressed-sparse-row graph
  * whose arrays, like all work arrays of the max flow (search trees, queues, timestamps, distance labels), are
- * kept between moves and solves: a warm solver allocates nothing.
+ * kept between moves and solves: a warm solver allocates nothing. The edge set itself is that of the move (it
+ * depends on the labels: pairs without capacity are left out, forbidden pairs add edges or contract nodes only
+ * next to the nodes labelled with a label forbidden next to `alpha`), so the arcs are re-sorted per move, which
+ * costs about 3 % of a solve. The max flow of a move starts from the flow of the previous move with the same
+ * label (flow recycling, Kohli and Torr 2007; `Alpha_expansion_options::reuse_flows`): in the late cycles, where
+ * few labels change, it leaves few augmentations to do. The cut and the flow value do not depend on it.
  *
  * The solver is deterministic: labels are expanded in the order `0, ..., L-1`, cycle after cycle, with no
  * threads. The unary costs and the pair weights of the energy may change between solves; its pairs may not.
@@ -474,13 +479,16 @@ private:
       for(std::size_t i = 0; i < m; ++i)
         zfirst_[i + 1] += zfirst_[i];
       zadj_.resize(2 * n_zero);
+      zpair_.resize(2 * n_zero);
       zfill_.assign(zfirst_.begin(), zfirst_.end() - 1);
       for(std::size_t k = weighted_pairs_; k < pairs_.size(); ++k)
       {
         const Move_pair& mp = pairs_[k];
-        const std::uint32_t kk = static_cast<std::uint32_t>(k);
-        zadj_[zfill_[mp.i]++] = Zero_entry{mp.j, kk, mp.tab, 1u};
-        zadj_[zfill_[mp.j]++] = Zero_entry{mp.i, kk, mp.tab, 0u};
+        CGAL_assertion(mp.tab < (std::uint32_t(1) << 31));
+        const std::uint32_t zi = zfill_[mp.i]++, zj = zfill_[mp.j]++;
+        zadj_[zi] = Zero_entry{mp.j, (mp.tab << 1) | 1u};
+        zadj_[zj] = Zero_entry{mp.i, mp.tab << 1};
+        zpair_[zi] = zpair_[zj] = static_cast<std::uint32_t>(k);
       }
       trigger_.resize(l_);
     }
@@ -635,6 +643,11 @@ private:
         }
         else
         {
+          // most tied zero-weight pairs join nodes already tied by the weighted pairs: with every node pointing
+          // to its root, equal parents prove it without a find
+          if(unions > 0)
+            for(std::uint32_t i = 0; i < M; ++i)
+              parent_[i] = parent_[parent_[i]]; // roots are the smallest index of their set: one pass suffices
           for(std::uint32_t i = 0; i < M && !non_submodular; ++i)
           {
             if(!trigger_[lab_[i]])
@@ -648,8 +661,9 @@ private:
                 continue; // processed from the other node
               // the entries B, C, D of the move read from the table (A is finite): all finite -> no term;
               // B and C forbidden, D allowed -> the nodes are tied and nothing else (see add_pair_term)
-              const std::size_t fp = ze.first ? li : lo, fq = ze.first ? lo : li;
-              const double* tab = tables + ze.tab;
+              const bool first = (ze.tab_first & 1u) != 0;
+              const std::size_t fp = first ? li : lo, fq = first ? lo : li;
+              const double* tab = tables + (ze.tab_first >> 1);
               const bool hb = tab[fp * L + alpha] == inf, hc = tab[alpha * L + fq] == inf;
               const bool hd = tab[alpha * L + alpha] == inf;
               if(!hb && !hc && !hd)
@@ -658,10 +672,11 @@ private:
               {
                 if(unions == 0)
                   std::iota(parent_.begin(), parent_.begin() + m, std::uint32_t(0));
-                unions += unite(i, ze.other);
+                if(parent_[i] != parent_[ze.other])
+                  unions += unite(i, ze.other);
                 continue;
               }
-              if(!add_pair_term(ze.pair))
+              if(!add_pair_term(zpair_[z]))
                 break;
             }
           }
@@ -817,10 +832,10 @@ private:
   std::vector<Terminal_costs> tc_;
   std::vector<Move_pair> pairs_;
   std::size_t weighted_pairs_ = 0;
-  // a zero-weight pair seen from one of its nodes: the other node, the index in pairs_, the table offset, and
-  // whether the node is the pair's first node
-  struct Zero_entry { std::uint32_t other, pair, tab, first; };
-  std::vector<std::uint32_t> zfirst_, zfill_;
+  // a zero-weight pair seen from one of its nodes: the other node, and the table offset times 2 plus 1 if the
+  // node is the pair's first node (8 bytes: the scan is memory-bound); zpair_: the index in pairs_, read rarely
+  struct Zero_entry { std::uint32_t other, tab_first; };
+  std::vector<std::uint32_t> zfirst_, zfill_, zpair_;
   std::vector<Zero_entry> zadj_;
   std::vector<char> trigger_;
   std::vector<std::uint32_t> changed_, saved_label_;

@@ -60,15 +60,11 @@ public:
     nodes_.resize(n);
     for(Node& v : nodes_)
       v.tr = 0.;
-    eu_.clear();
-    ev_.clear();
-    ecap_.clear();
-    eflow0_.clear();
-    etag_.clear();
+    edges_.clear();
     has_initial_flow_ = false;
   }
   Index number_of_nodes() const { return n_; }
-  std::size_t number_of_edges() const { return eu_.size(); }
+  std::size_t number_of_edges() const { return edges_.size(); }
 
   // adds `cap_source` to the capacity of source -> u and `cap_sink` to that of u -> sink (the cut
   // constant min(cap_source, cap_sink) is not returned by max_flow(); the caller accounts for it)
@@ -89,25 +85,18 @@ public:
   void contract(const Index* comp, Index k)
   {
     std::size_t out = 0;
-    for(std::size_t e = 0; e < eu_.size(); ++e)
+    for(std::size_t e = 0; e < edges_.size(); ++e)
     {
-      const Index u = comp[eu_[e]], v = comp[ev_[e]];
+      const Index u = comp[edges_[e].u], v = comp[edges_[e].v];
       CGAL_assertion(u < k && v < k);
       if(u == v)
         continue;
-      eu_[out] = u;
-      ev_[out] = v;
-      ecap_[2 * out] = ecap_[2 * e];
-      ecap_[2 * out + 1] = ecap_[2 * e + 1];
-      eflow0_[out] = eflow0_[e];
-      etag_[out] = etag_[e];
+      edges_[out] = edges_[e];
+      edges_[out].u = u;
+      edges_[out].v = v;
       ++out;
     }
-    eu_.resize(out);
-    ev_.resize(out);
-    ecap_.resize(2 * out);
-    eflow0_.resize(out);
-    etag_.resize(out);
+    edges_.resize(out);
     n_ = k;
     nodes_.resize(k);
     for(Node& v : nodes_)
@@ -123,29 +112,25 @@ public:
   std::size_t add_edge(Index u, Index v, double cap_uv, double cap_vu, double initial_flow = 0., Index tag = 0)
   {
     CGAL_precondition(u < n_ && v < n_ && u != v && cap_uv >= 0. && cap_vu >= 0.);
-    eu_.push_back(u);
-    ev_.push_back(v);
-    ecap_.push_back(cap_uv);
-    ecap_.push_back(cap_vu);
+
     const double f = (std::min)((std::max)(initial_flow, -cap_vu), cap_uv);
-    eflow0_.push_back(f);
-    etag_.push_back(tag);
+    edges_.push_back(Edge{u, v, tag, cap_uv, cap_vu, f});
     if(f != 0.)
       has_initial_flow_ = true;
-    return eu_.size() - 1;
+    return edges_.size() - 1;
   }
   // the tag given to edge k by add_edge()
   Index edge_tag(std::size_t k) const
   {
-    CGAL_precondition(k < etag_.size());
-    return etag_[k];
+    CGAL_precondition(k < edges_.size());
+    return edges_[k].tag;
   }
 
   // --- solving ----------------------------------------------------------------------------------------
   // computes a maximum flow and returns its value (not counting the constants min(cs, ct) of add_terminal())
   double max_flow()
   {
-    CGAL_precondition_msg(2 * eu_.size() < std::size_t(NONE - 3), "too many edges");
+    CGAL_precondition_msg(2 * edges_.size() < std::size_t(NONE - 3), "too many edges");
     build_arcs();
     flow_ = 0.;
     const bool warm = has_initial_flow_;
@@ -192,8 +177,8 @@ public:
   // the flow on edge k, from its u to its v (negative: from v to u)
   double edge_flow(std::size_t k) const
   {
-    CGAL_precondition(k < eu_.size());
-    return ecap_[2 * k] - arcs_[edge_arc_[k]].rcap;
+    CGAL_precondition(k < edges_.size());
+    return edges_[k].cap_uv - arcs_[edge_arc_[k]].rcap;
   }
   // the residual terminal capacity of u (same sign convention as set_terminal())
   double residual_terminal(Index u) const
@@ -228,12 +213,12 @@ private:
   {
     // counts in first_[v + 2], prefix sums: first_[v + 1] = start of v; the scatter increments first_[v + 1],
     // which ends as the start of v + 1 (first_[0] = 0)
-    const std::size_t m = eu_.size();
+    const std::size_t m = edges_.size();
     first_.assign(std::size_t(n_) + 2, 0);
     for(std::size_t k = 0; k < m; ++k)
     {
-      ++first_[eu_[k] + 2];
-      ++first_[ev_[k] + 2];
+      ++first_[edges_[k].u + 2];
+      ++first_[edges_[k].v + 2];
     }
     for(Index v = 0; v < n_; ++v)
       first_[v + 2] += first_[v + 1];
@@ -241,12 +226,13 @@ private:
     edge_arc_.resize(m);
     for(std::size_t k = 0; k < m; ++k)
     {
-      const Index u = eu_[k], v = ev_[k];
+      const Edge& ed = edges_[k];
+      const Index u = ed.u, v = ed.v;
       const Index au = first_[u + 1]++, av = first_[v + 1]++;
-      arcs_[au].rcap = ecap_[2 * k] - eflow0_[k];
+      arcs_[au].rcap = ed.cap_uv - ed.flow0;
       arcs_[au].head = v;
       arcs_[au].sister = av;
-      arcs_[av].rcap = ecap_[2 * k + 1] + eflow0_[k];
+      arcs_[av].rcap = ed.cap_vu + ed.flow0;
       arcs_[av].head = u;
       arcs_[av].sister = au;
       edge_arc_[k] = au;
@@ -259,13 +245,13 @@ private:
     tr0_.resize(n_);
     for(Index v = 0; v < n_; ++v)
       tr0_[v] = nodes_[v].tr;
-    for(std::size_t k = 0; k < eu_.size(); ++k)
+    for(const Edge& ed : edges_)
     {
-      const double f = eflow0_[k];
+      const double f = ed.flow0;
       if(f == 0.)
         continue;
-      nodes_[eu_[k]].tr -= f;
-      nodes_[ev_[k]].tr += f;
+      nodes_[ed.u].tr -= f;
+      nodes_[ed.v].tr += f;
     }
   }
   // the capacity of the final cut in the graph without the initial flow (= the maximum flow value of that graph);
@@ -279,13 +265,13 @@ private:
       if(is_source_side(v) ? t < 0. : t > 0.)
         c += (t < 0.) ? -t : t;
     }
-    for(std::size_t k = 0; k < eu_.size(); ++k)
+    for(const Edge& ed : edges_)
     {
-      const bool su = is_source_side(eu_[k]), sv = is_source_side(ev_[k]);
+      const bool su = is_source_side(ed.u), sv = is_source_side(ed.v);
       if(su && !sv)
-        c += ecap_[2 * k];
+        c += ed.cap_uv;
       else if(sv && !su)
-        c += ecap_[2 * k + 1];
+        c += ed.cap_vu;
     }
     return c;
   }
@@ -771,9 +757,13 @@ private:
   std::vector<Node> nodes_;
   std::vector<Arc> arcs_;
   std::vector<Index> first_, edge_arc_; // first_: arcs of v are [first_[v], first_[v + 1])
-  std::vector<Index> eu_, ev_;
-  std::vector<double> ecap_, eflow0_, tr0_;
-  std::vector<Index> etag_;
+  struct Edge
+  {
+    Index u, v, tag;
+    double cap_uv, cap_vu, flow0; // capacities; initial flow (u -> v)
+  };
+  std::vector<Edge> edges_;
+  std::vector<double> tr0_;
   bool has_initial_flow_ = false;
   std::vector<Index> orphans_, order_, queue_;
   std::size_t work_ = 0;

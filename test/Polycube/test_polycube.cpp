@@ -668,6 +668,223 @@ TEST(ExactPolycube, CornerSectorRepair)
   EXPECT_EQ(r.labels, l);
 }
 
+// --- chart polygons, straight boundaries, small-chart merge (§4) ------------------------------
+
+namespace {
+
+// a loop over points 0..n-1 of `p`, every point a corner
+PC::internal::Chart_loop corner_loop(std::size_t n)
+{
+  PC::internal::Chart_loop loop;
+  for(std::size_t i = 0; i < n; ++i)
+  {
+    loop.vertices.push_back(i);
+    loop.corners.push_back(i);
+  }
+  return loop;
+}
+
+// points in the plane z = 1 (label +Z: in-plane axes x, y, counterclockwise seen from +z)
+std::vector<V3> plane_points(const std::vector<std::pair<double, double> >& xy)
+{
+  std::vector<V3> p;
+  for(const auto& q : xy)
+    p.push_back(V3{{q.first, q.second, 1.}});
+  return p;
+}
+
+} // namespace
+
+TEST(ChartPolygons, OrientationAndSimplicity)
+{
+  using PC::internal::corner_polygon_area2;
+  using PC::internal::corner_polygons_are_simple;
+  const std::size_t plus_z = 4; // +Z
+  ASSERT_EQ(PC::label_axis(plus_z), 2u);
+  ASSERT_GT(PC::label_sign(plus_z), 0);
+  // a counterclockwise square, and the same square clockwise
+  const std::vector<V3> square = plane_points({{0, 0}, {1, 0}, {1, 1}, {0, 1}});
+  const std::vector<V3> reversed = plane_points({{0, 0}, {0, 1}, {1, 1}, {1, 0}});
+  EXPECT_DOUBLE_EQ(corner_polygon_area2(corner_loop(4), plus_z, square), 2.);
+  EXPECT_DOUBLE_EQ(corner_polygon_area2(corner_loop(4), plus_z, reversed), -2.);
+  EXPECT_DOUBLE_EQ(corner_polygon_area2(corner_loop(4), plus_z + 1, square), -2.); // seen from -z
+  EXPECT_TRUE(corner_polygons_are_simple({corner_loop(4)}, plus_z, square, 1e-12));
+  // an L (six corners) is simple
+  const std::vector<V3> ell = plane_points({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}});
+  EXPECT_TRUE(corner_polygons_are_simple({corner_loop(6)}, plus_z, ell, 1e-12));
+  EXPECT_GT(corner_polygon_area2(corner_loop(6), plus_z, ell), 0.);
+  // a rectilinear polygon with the right turns whose notch crosses the opposite side
+  const std::vector<V3> crossing =
+    plane_points({{0, 0}, {3, 0}, {3, 2}, {2, 2}, {2, -1}, {1, -1}, {1, 2}, {0, 2}});
+  EXPECT_FALSE(corner_polygons_are_simple({corner_loop(8)}, plus_z, crossing, 1e-12));
+  // a notch whose bottom touches the opposite side (collinear overlap)
+  const std::vector<V3> touching =
+    plane_points({{0, 0}, {3, 0}, {3, 2}, {2, 2}, {2, 0}, {1, 0}, {1, 2}, {0, 2}});
+  EXPECT_FALSE(corner_polygons_are_simple({corner_loop(8)}, plus_z, touching, 1e-12));
+  // a zero-length side
+  const std::vector<V3> degenerate = plane_points({{0, 0}, {1, 0}, {1, 0}, {1, 1}, {0, 1}});
+  EXPECT_FALSE(corner_polygons_are_simple({corner_loop(5)}, plus_z, degenerate, 1e-12));
+}
+
+TEST(ChartPolygons, LoopsOfAnExactPolycubeAndArcLengthPlacement)
+{
+  const Mesh m = make_l_shape(3);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, labels);
+  std::vector<V3> pts;
+  std::vector<PC::internal::Tri> tris;
+  surface_arrays(m, pts, tris);
+  const PC::internal::Chart_decomposition cd = PC::internal::compute_charts(tris, labels);
+  const PC::internal::Chart_loops cl = PC::internal::chart_loops(cd, tris, pts.size());
+  ASSERT_EQ(cl.loops.size(), 8u);
+  std::map<std::size_t, std::size_t> corners_per_chart; // corner count -> charts
+  for(std::size_t c = 0; c < cd.chart_label.size(); ++c)
+  {
+    ASSERT_EQ(cl.loops[c].size(), 1u); // every chart of the L is a disk
+    ++corners_per_chart[cl.loops[c][0].corners.size()];
+    EXPECT_TRUE(PC::internal::chart_polygon_is_valid(cl, cd, c, r.polycube_points, 1e-9 * r.bbox_diagonal)) << "chart " << c;
+    // the same polygon mirrored in its plane is clockwise
+    std::vector<V3> mirrored = r.polycube_points;
+    const int i = PC::internal::in_plane_axes(cd.chart_label[c]).first;
+    for(V3& q : mirrored)
+      q[std::size_t(i)] = -q[std::size_t(i)];
+    EXPECT_FALSE(PC::internal::chart_polygon_is_valid(cl, cd, c, mirrored, 1e-9 * r.bbox_diagonal)) << "chart " << c;
+  }
+  // the two L-shaped faces have 6 corners, the six rectangles 4
+  EXPECT_EQ(corners_per_chart[6], 2u);
+  EXPECT_EQ(corners_per_chart[4], 6u);
+  EXPECT_EQ(PC::internal::invalid_chart_polygons(cd, tris, r.polycube_points, pts.size(), 1e-9 * r.bbox_diagonal).size(), 0u);
+
+  // arc-length placement: corners stay, every other loop vertex lands on its side, in order, at
+  // its arc-length parameter; checked here with distances along the side
+  std::vector<V3> q = r.polycube_points;
+  // scramble the boundary positions along their lines first
+  for(std::size_t v = 0; v < pts.size(); ++v)
+    if(cl.charts_at[v] == 2)
+      for(int a = 0; a < 3; ++a)
+        q[v][a] += 0.01 * double((v * 7) % 5);
+  for(std::size_t c = 0; c < cd.chart_label.size(); ++c)
+    PC::internal::place_loop_by_arc_length(cl.loops[c][0], pts, q);
+  for(std::size_t c = 0; c < cd.chart_label.size(); ++c)
+  {
+    const PC::internal::Chart_loop& loop = cl.loops[c][0];
+    const std::size_t k = loop.corners.size(), n = loop.vertices.size();
+    for(std::size_t s = 0; s < k; ++s)
+    {
+      const std::size_t b = loop.corners[s], e = s + 1 < k ? loop.corners[s + 1] : loop.corners[0] + n;
+      const V3 A = r.polycube_points[loop.vertices[b]], B = r.polycube_points[loop.vertices[e % n]];
+      EXPECT_EQ(q[loop.vertices[b]], A);
+      double input_total = 0.;
+      for(std::size_t i = b; i < e; ++i)
+        input_total += PC::internal::norm3(PC::internal::sub3(pts[loop.vertices[(i + 1) % n]], pts[loop.vertices[i % n]]));
+      const double side = PC::internal::norm3(PC::internal::sub3(B, A));
+      double input_run = 0., previous = 0.;
+      for(std::size_t i = b + 1; i < e; ++i)
+      {
+        input_run += PC::internal::norm3(PC::internal::sub3(pts[loop.vertices[i % n]], pts[loop.vertices[(i - 1) % n]]));
+        const V3& x = q[loop.vertices[i % n]];
+        const double from_a = PC::internal::norm3(PC::internal::sub3(x, A)), to_b = PC::internal::norm3(PC::internal::sub3(B, x));
+        EXPECT_NEAR(from_a + to_b, side, 1e-12 * r.bbox_diagonal); // on the segment
+        EXPECT_NEAR(from_a / side, input_run / input_total, 1e-12);   // at its arc-length parameter
+        EXPECT_GT(from_a, previous);                                   // in order
+        previous = from_a;
+      }
+    }
+  }
+}
+
+TEST(ChartPolygons, StraightBoundariesOnTheSphere)
+{
+  // the sphere's normal labeling has curved chart boundaries: after the exact PolyCube, the
+  // straight-boundary step puts them on the PolyCube edges and keeps every element positive
+  const Mesh m = make_sphere(8);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, labels);
+  std::vector<V3> pts;
+  std::vector<PC::internal::Tri> tris;
+  surface_arrays(m, pts, tris);
+  const PC::internal::Chart_decomposition cd = PC::internal::compute_charts(tris, r.labels);
+  PC::internal::Foldover_free_untangler::Settings fs;
+  const PC::internal::Straight_boundaries sb =
+    PC::internal::straighten_boundaries_and_untangle(r.tets, cd, tris, pts, r.labels, r.polycube_points, r.bbox_diagonal, fs);
+  EXPECT_EQ(sb.valid_charts, 6u);
+  EXPECT_EQ(sb.invalid_charts, 0u);
+  EXPECT_EQ(sb.inverted_tetrahedra, 0u);
+  EXPECT_EQ(sb.inverted_triangles, 0u);
+  // every vertex between two charts is on the line where their planes meet, strictly between the
+  // two corners of its side: it shares two coordinates with its corners (checked per chart pair)
+  const PC::internal::Chart_loops cl = PC::internal::chart_loops(cd, tris, pts.size());
+  std::size_t on_edges = 0;
+  for(std::size_t c = 0; c < cd.chart_label.size(); ++c)
+    for(const PC::internal::Chart_loop& loop : cl.loops[c])
+      for(std::size_t s = 0; s < loop.corners.size(); ++s)
+      {
+        const std::size_t n = loop.vertices.size(), k = loop.corners.size();
+        const std::size_t b = loop.corners[s], e = s + 1 < k ? loop.corners[s + 1] : loop.corners[0] + n;
+        const V3 &A = sb.points[loop.vertices[b]], &B = sb.points[loop.vertices[e % n]];
+        for(std::size_t i = b + 1; i < e; ++i)
+        {
+          const V3& x = sb.points[loop.vertices[i % n]];
+          int equal = 0;
+          for(int a = 0; a < 3; ++a)
+            if(A[a] == B[a])
+            {
+              EXPECT_EQ(x[a], A[a]);
+              ++equal;
+            }
+            else
+            {
+              EXPECT_GT(x[a], std::min(A[a], B[a]));
+              EXPECT_LT(x[a], std::max(A[a], B[a]));
+            }
+          EXPECT_EQ(equal, 2);
+          ++on_edges;
+        }
+      }
+  EXPECT_GT(on_edges, 0u);
+  EXPECT_EQ(sb.placed_vertices, std::size_t(std::count_if(cl.charts_at.begin(), cl.charts_at.end(), [](std::size_t n) { return n >= 2; })));
+}
+
+TEST(ChartPolygons, SmallChartMerge)
+{
+  const Mesh m = make_subdivided_cube(6);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  std::vector<V3> pts;
+  std::vector<PC::internal::Tri> tris;
+  surface_arrays(m, pts, tris);
+  EXPECT_TRUE(PC::internal::is_valid_polycube_segmentation(tris, labels, pts.size()));
+  // an island of two faces inside the +Z face, labeled +X: one neighbour only, invalid
+  std::vector<std::size_t> island = labels;
+  std::vector<std::size_t> top;
+  for(std::size_t f = 0; f < tris.size(); ++f)
+  {
+    bool inner = labels[f] == 4;
+    for(std::size_t v : tris[f])
+      inner = inner && pts[v][0] > 0.3 && pts[v][0] < 0.7 && pts[v][1] > 0.3 && pts[v][1] < 0.7;
+    if(inner)
+      top.push_back(f);
+  }
+  ASSERT_GE(top.size(), 2u);
+  for(std::size_t f : top)
+    island[f] = 0;
+  EXPECT_FALSE(PC::internal::is_valid_polycube_segmentation(tris, island, pts.size()));
+  PC::internal::Chart_decomposition cd = PC::internal::compute_charts(tris, island);
+  ASSERT_EQ(cd.chart_label.size(), 7u);
+  const std::size_t island_chart = cd.face_chart[top.front()];
+  // too large for the face limit: nothing happens
+  std::vector<std::size_t> l = island;
+  EXPECT_EQ(PC::internal::merge_small_charts(tris, l, {island_chart}, top.size() - 1, pts.size()), 0u);
+  EXPECT_EQ(l, island);
+  // merged back into the +Z chart, the only merge that leaves a valid segmentation
+  EXPECT_EQ(PC::internal::merge_small_charts(tris, l, {island_chart}, top.size(), pts.size()), 1u);
+  EXPECT_EQ(l, labels);
+  // a face of the cube cannot be merged: every neighbour label would touch its opposite
+  cd = PC::internal::compute_charts(tris, labels);
+  l = labels;
+  EXPECT_EQ(PC::internal::merge_small_charts(tris, l, {cd.face_chart[top.front()]}, tris.size(), pts.size()), 0u);
+  EXPECT_EQ(l, labels);
+}
+
 // Benchmark on the shared meshes (not a test: run with --gtest_also_run_disabled_tests
 // --gtest_filter='*SharedMeshes*'). POLYCUBE_BENCH_MESHES: space-separated stems (default: all
 // of data/meshes); POLYCUBE_BENCH_LABELS: a folder with <stem>/labels.txt (e.g. polycut outputs),

@@ -13,6 +13,7 @@
 #include <CGAL/Polycube/polycube_deformation.h>
 #include <CGAL/Polycube/internal/deformation_corner_repair.h>
 #include <CGAL/Polycube/internal/deformation_hard_planarity.h>
+#include <CGAL/Polycube/internal/deformation_straight_boundaries.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
@@ -56,6 +57,9 @@ struct Polycube_result
   std::size_t untangling_moves = 0;                   ///< outer iterations (decreases of the barrier parameter) of the untangling
   std::size_t fixed_flat_elements = 0;                ///< tetrahedra and triangles that the chart planes force flat (cannot be untangled)
   std::size_t relabeled_faces = 0;                    ///< faces relabeled at chart corners so that they can be untangled
+  std::size_t merged_charts = 0;                      ///< small charts whose PolyCube face could not be embedded, merged into a neighbour (their faces count in `relabeled_faces`)
+  std::size_t invalid_chart_polygons = 0;             ///< charts whose PolyCube face (the polygon through its corners) is not simple and counterclockwise after hard planarity and untangling
+  std::size_t straightened_boundary_vertices = 0;     ///< chart-boundary vertices placed on their PolyCube edge by arc length (0 when that step did not help)
   bool untangling_time_limit_reached = false;         ///< the untangling stopped at `untangling_time_limit` (wall clock)
   bool untangling_work_limit_reached = false;         ///< the untangling stopped at `untangling_work_limit`
   std::vector<std::size_t> labels;                    ///< the labeling of the PolyCube: the input labels, with the faces relabeled at corners
@@ -80,13 +84,24 @@ struct Polycube_result
  * contradict these).
  *
  * Inverted tetrahedra and triangles are counted with exact orientation predicates and, when there
- * are any, untangled with the chart planes kept: the regularized barrier energy of Garanzha et al.
- * ("Foldover-free maps in 50 lines of code", 2021) of the map from the input elements to the
- * PolyCube elements (tetrahedra, and surface triangles projected on their chart plane) is minimized
- * over the unknowns within three rings of the inverted elements, with a decreasing regularization.
- * A face alone in its chart around a corner cannot span a 270 degree corner; when such faces stay
- * inverted they are relabeled to a neighbouring chart (the chart graph kept) and the hard solve and
- * the untangling run again (`number_of_corner_repairs`); the labeling used is `Polycube_result::labels`.
+ * are any, untangled: the regularized barrier energy of Garanzha et al. ("Foldover-free maps in 50
+ * lines of code", 2021) of the map from the input elements to the PolyCube elements (tetrahedra, and
+ * surface triangles projected on their chart plane) is minimized with a decreasing regularization,
+ * first with the chart planes free (the lowest and highest of each axis fixed). Then, as in §4 of
+ * the paper, each chart whose PolyCube face (the polygon through its corners, which are the
+ * intersections of the chart planes) is simple and counterclockwise gets its boundary vertices
+ * placed on the PolyCube edges by arc length on the input, and fixed; the untangling runs again
+ * with the planes and these boundaries kept, moving the unknowns within three rings of the
+ * inverted elements (the chart interiors in their planes and the volume). This is kept when it
+ * leaves fewer inverted elements.
+ *
+ * When inverted triangles remain, the labeling is repaired and the hard solve and the untangling
+ * run again (`number_of_corner_repairs` times at most): small charts (at most 50 faces, or 0.2 % of
+ * the faces) whose PolyCube face is not a valid polygon are merged into a neighbour when the
+ * segmentation stays valid (every chart with four or more neighbours, corners of valence 3, no
+ * opposite labels at a vertex), and a face alone in its chart around a corner, which cannot span a
+ * 270 degree corner, is relabeled to a neighbouring chart (the chart graph kept). The round with the
+ * fewest inverted elements is kept; its labeling is `Polycube_result::labels`.
  *
  * \tparam TriangleMesh a model of `FaceListGraph`
  * \tparam NamedParameters a sequence of \ref Polycube_namedparameters "Named Parameters"
@@ -242,7 +257,8 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   std::vector<internal::Vec3> h;
   const auto t_untangle = Clock::now();
   double work_done = 0.;
-  std::size_t best_inverted = std::size_t(-1), best_relabeled = 0;
+  std::size_t best_inverted = std::size_t(-1), best_relabeled = 0, best_merged = 0, best_straightened = 0;
+  const std::size_t small_chart_faces = std::max<std::size_t>(50, tris.size() / 500);
   std::vector<internal::Vec3> best_points;
   std::vector<std::size_t> best_labels;
   for(unsigned int round = 0;; ++round)
@@ -251,8 +267,8 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     // after a repair, from the previous untangled configuration (only the repaired corners move much)
     const double left = untangle_seconds - std::chrono::duration<double>(Clock::now() - t_untangle).count();
     internal::Planar_untangled pu = internal::planar_untangled(res.tets, def, wcd, tris, points, work_labels, u, diag,
-                                                               n_untangle, untangle_work - work_done, left, verbose,
-                                                               round == 0 ? nullptr : &h);
+                                                               round == 0 ? n_untangle : 0u, 0.5 * untangle_work,
+                                                               left, verbose, round == 0 ? nullptr : &h, true);
     work_done += pu.untangling.work;
     res.untangling_time_limit_reached = res.untangling_time_limit_reached || pu.untangling.time_cap_reached;
     res.untangling_work_limit_reached = res.untangling_work_limit_reached || pu.untangling.work_cap_reached;
@@ -267,6 +283,43 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
       if(pu.merged_opposite_labels)
         warn("charts of opposite labels touch (invalid labeling): they were merged into one plane");
     }
+    // §4: the boundaries of the charts whose PolyCube face is a valid polygon are placed on their
+    // PolyCube edges by arc length and fixed; the chart interiors and the volume are untangled
+    // around them. Kept when it leaves fewer inverted elements.
+    std::size_t straightened = 0;
+    {
+      const std::size_t inv = internal::count_inverted_tetrahedra(res.tets, h) + pu.inverted_triangles.size();
+      const double budget = untangle_work - work_done;
+      if(inv > 0 && n_untangle > 0 && budget > 0.)
+      {
+        internal::Foldover_free_untangler::Settings fs;
+        fs.max_outer_iterations = n_untangle;
+        fs.max_seconds = std::max(0., untangle_seconds - std::chrono::duration<double>(Clock::now() - t_untangle).count());
+        fs.max_work = budget;
+        if(verbose)
+          fs.log = &std::cerr;
+        internal::Straight_boundaries sb =
+          internal::straighten_boundaries_and_untangle(res.tets, wcd, tris, points, work_labels, h, diag, fs);
+        work_done += sb.untangling.work;
+        res.untangling_time_limit_reached = res.untangling_time_limit_reached || sb.untangling.time_cap_reached;
+        res.untangling_work_limit_reached = res.untangling_work_limit_reached || sb.untangling.work_cap_reached;
+        res.untangling_moves += sb.untangling.outer_iterations;
+        if(verbose)
+          std::cerr << "polycube: straight boundaries on " << sb.valid_charts << " charts (" << sb.invalid_charts
+                    << " chart polygons invalid), " << sb.placed_vertices << " boundary vertices placed ("
+                    << sb.released_vertices << " released): inverted "
+                    << inv << " -> " << sb.inverted_tetrahedra + sb.inverted_triangles << std::endl;
+        if(sb.inverted_tetrahedra + sb.inverted_triangles < inv)
+        {
+          h.swap(sb.points);
+          straightened = sb.placed_vertices;
+          pu.inverted_triangles.clear();
+          for(std::size_t f = 0; f < tris.size(); ++f)
+            if(internal::is_flipped_triangle(tris[f], work_labels[f], h))
+              pu.inverted_triangles.push_back(f);
+        }
+      }
+    }
     // keep the best round: a repair round cut short by a limit can end worse than the one before
     const std::size_t inverted = internal::count_inverted_tetrahedra(res.tets, h) + pu.inverted_triangles.size();
     if(inverted < best_inverted)
@@ -275,14 +328,26 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
       best_points = h;
       best_labels = work_labels;
       best_relabeled = res.relabeled_faces;
+      best_merged = res.merged_charts;
+      best_straightened = straightened;
     }
     if(round >= n_repairs || pu.inverted_triangles.empty() || res.untangling_time_limit_reached ||
        res.untangling_work_limit_reached)
       break;
-    const std::size_t changed = internal::repair_corner_sectors(tris, work_labels, pu.inverted_triangles, points.size());
+    // small charts whose PolyCube face is not a valid polygon are merged into a neighbour, then
+    // faces alone in their chart at a corner are relabeled
+    const std::vector<std::size_t> invalid = internal::invalid_chart_polygons(wcd, tris, h, points.size(), 1e-9 * diag);
+    const std::vector<std::size_t> before_merge = work_labels;
+    const std::size_t merged = internal::merge_small_charts(tris, work_labels, invalid, small_chart_faces, points.size());
+    std::size_t changed = 0;
+    for(std::size_t f = 0; f < tris.size(); ++f)
+      changed += work_labels[f] != before_merge[f] ? 1 : 0;
+    res.merged_charts += merged;
+    changed += internal::repair_corner_sectors(tris, work_labels, pu.inverted_triangles, points.size());
     if(verbose)
-      std::cerr << "polycube: " << pu.inverted_triangles.size() << " triangles left inverted, " << changed
-                << " relabeled at corners" << std::endl;
+      std::cerr << "polycube: " << pu.inverted_triangles.size() << " triangles left inverted, " << invalid.size()
+                << " chart polygons invalid, " << merged << " small charts merged, " << changed << " faces relabeled"
+                << std::endl;
     if(changed == 0)
       break;
     res.relabeled_faces += changed;
@@ -293,6 +358,10 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   h.swap(best_points);
   work_labels.swap(best_labels);
   res.relabeled_faces = best_relabeled;
+  res.merged_charts = best_merged;
+  res.straightened_boundary_vertices = best_straightened;
+  res.invalid_chart_polygons =
+    internal::invalid_chart_polygons(internal::compute_charts(tris, work_labels), tris, h, points.size(), 1e-9 * diag).size();
   ++res.iterations;
   res.labels = work_labels;
   if(res.order_violations > 0)

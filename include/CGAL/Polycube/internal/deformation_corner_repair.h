@@ -13,9 +13,12 @@
 #include <CGAL/Polycube/label.h>
 #include <CGAL/Polycube/internal/collapsed_triangles.h>
 #include <CGAL/Polycube/internal/deformation_tet_mesh.h>
+#include <CGAL/Polycube/internal/polycube_chart_polygons.h>
 
 #include <cstddef>
+#include <algorithm>
 #include <cstdint>
+#include <map>
 #include <set>
 #include <unordered_map>
 #include <utility>
@@ -107,6 +110,91 @@ inline std::size_t repair_corner_sectors(const std::vector<Tri>& tris, std::vect
     }
   }
   return changed;
+}
+
+// whether the charts of `labels` satisfy the validity rules of a PolyCube segmentation that the
+// exact PolyCube needs: every chart has at least four neighbours, every vertex where three or more
+// charts meet has exactly three, no two charts of opposite labels share a vertex, and every
+// boundary loop of a chart has a corner
+inline bool is_valid_polycube_segmentation(const std::vector<Tri>& tris, const std::vector<std::size_t>& labels,
+                                           std::size_t number_of_vertices)
+{
+  const Chart_decomposition cd = compute_charts(tris, labels);
+  for(const auto& n : cd.chart_neighbors)
+    if(n.size() < 4)
+      return false;
+  std::vector<std::vector<std::size_t> > vertex_charts(number_of_vertices);
+  for(std::size_t c = 0; c < cd.chart_vertices.size(); ++c)
+    for(std::size_t v : cd.chart_vertices[c])
+      vertex_charts[v].push_back(c);
+  for(const auto& vc : vertex_charts)
+  {
+    if(vc.size() > 3)
+      return false;
+    for(std::size_t i = 0; i < vc.size(); ++i)
+      for(std::size_t j = i + 1; j < vc.size(); ++j)
+        if(are_opposite_labels(cd.chart_label[vc[i]], cd.chart_label[vc[j]]))
+          return false;
+  }
+  const Chart_loops cl = chart_loops(cd, tris, number_of_vertices);
+  for(const auto& loops : cl.loops)
+    for(const Chart_loop& loop : loops)
+      if(loop.corners.empty())
+        return false;
+  return true;
+}
+
+// merges each chart of `charts` (indices in compute_charts(tris, labels)) that has at most
+// `max_faces` faces into the neighbour it shares the longest boundary with (or the next ones),
+// when the segmentation stays valid (is_valid_polycube_segmentation). Such charts come out of
+// hill climbing as valid, but their PolyCube face cannot be embedded (its polygon is inverted or
+// self-intersecting). Returns the number of charts merged.
+inline std::size_t merge_small_charts(const std::vector<Tri>& tris, std::vector<std::size_t>& labels,
+                                      const std::vector<std::size_t>& charts, std::size_t max_faces,
+                                      std::size_t number_of_vertices)
+{
+  const Chart_decomposition cd = compute_charts(tris, labels);
+  std::unordered_map<std::uint64_t, std::size_t> edge_face; // directed edge -> face
+  edge_face.reserve(3 * tris.size());
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    for(int k = 0; k < 3; ++k)
+      edge_face.emplace((std::uint64_t(tris[f][k]) << 32) | std::uint64_t(tris[f][(k + 1) % 3]), f);
+  std::vector<std::vector<std::size_t> > chart_faces(cd.chart_label.size());
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    chart_faces[cd.face_chart[f]].push_back(f);
+  std::size_t merged = 0;
+  for(std::size_t c : charts)
+  {
+    if(c >= chart_faces.size() || chart_faces[c].size() > max_faces)
+      continue;
+    // the labels around, by shared boundary length (edge count), larger first, then by label
+    std::map<std::size_t, std::size_t> shared;
+    for(std::size_t f : chart_faces[c])
+      for(int k = 0; k < 3; ++k)
+      {
+        const auto it = edge_face.find((std::uint64_t(tris[f][(k + 1) % 3]) << 32) | std::uint64_t(tris[f][k]));
+        if(it != edge_face.end() && labels[it->second] != labels[f])
+          ++shared[labels[it->second]];
+      }
+    std::vector<std::pair<std::size_t, std::size_t> > order; // (-count, label)
+    for(const auto& e : shared)
+      order.emplace_back(std::size_t(0) - e.second, e.first);
+    std::sort(order.begin(), order.end());
+    const std::size_t own = labels[chart_faces[c].front()];
+    for(const auto& o : order)
+    {
+      for(std::size_t f : chart_faces[c])
+        labels[f] = o.second;
+      if(is_valid_polycube_segmentation(tris, labels, number_of_vertices))
+      {
+        ++merged;
+        break;
+      }
+      for(std::size_t f : chart_faces[c])
+        labels[f] = own;
+    }
+  }
+  return merged;
 }
 
 } // namespace internal

@@ -40,6 +40,11 @@
 #include <ostream>
 #include <vector>
 
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#endif
+
 namespace CGAL {
 namespace Polycube {
 namespace internal {
@@ -88,6 +93,8 @@ public:
     double local_threshold = 0.05;
     double min_sigma = 0.7;           // smallest relative decrease used in the eps update (the paper
                                       // uses 0.1; 0.7 reaches the same result on bunny about 10x sooner)
+    const std::vector<char>* fixed_unknowns = nullptr; // per unknown, nonzero: it never moves (e.g. the
+                                      // coordinates of the chart boundaries placed by arc length)
     std::ostream* log = nullptr;      // progress per outer iteration, when set
   };
 
@@ -306,6 +313,10 @@ private:
         }
         movable_[lo] = movable_[hi] = 0;
       }
+    if(s_.fixed_unknowns)
+      for(std::size_t i = 0; i < rc_.size && i < s_.fixed_unknowns->size(); ++i)
+        if((*s_.fixed_unknowns)[i])
+          movable_[i] = 0;
     active_tets_.clear();
     active_tris_.clear();
     if(!s_.fixed_planes || s_.rings == 0)
@@ -478,42 +489,33 @@ private:
     return J[0][0] * J[1][1] - J[0][1] * J[1][0];
   }
 
-  // E_eps(x), and its gradient in g when g is not null
-  double energy(const std::vector<double>& x, double eps, std::vector<double>* g)
+  // w * f_eps(J) of a tetrahedron; with `grad`, also its gradient with respect to the 4 x 3
+  // coordinates of its corners (grad[3 k + a]: corner k, axis a)
+  static double tet_term(const Element& el, const std::vector<double>& x, double eps, double theta, double* grad)
   {
-    ++stats_.evaluations;
-    stats_.work += double(active_tets_.size() + active_tris_.size());
-    if(g)
-      std::fill(g->begin(), g->end(), 0.);
-    const double theta = s_.theta;
-    double e = 0.;
-    for(std::size_t ti : active_tets_)
+    double J[3][3];
+    jacobian3(el, x, J);
+    // cofactor matrix (d det / d J)
+    double C[3][3];
+    C[0][0] = J[1][1] * J[2][2] - J[1][2] * J[2][1];
+    C[0][1] = J[1][2] * J[2][0] - J[1][0] * J[2][2];
+    C[0][2] = J[1][0] * J[2][1] - J[1][1] * J[2][0];
+    C[1][0] = J[0][2] * J[2][1] - J[0][1] * J[2][2];
+    C[1][1] = J[0][0] * J[2][2] - J[0][2] * J[2][0];
+    C[1][2] = J[0][1] * J[2][0] - J[0][0] * J[2][1];
+    C[2][0] = J[0][1] * J[1][2] - J[0][2] * J[1][1];
+    C[2][1] = J[0][2] * J[1][0] - J[0][0] * J[1][2];
+    C[2][2] = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+    const double D = J[0][0] * C[0][0] + J[0][1] * C[0][1] + J[0][2] * C[0][2];
+    double tr = 0.;
+    for(int a = 0; a < 3; ++a)
+      for(int c = 0; c < 3; ++c)
+        tr += J[a][c] * J[a][c];
+    const double c = chi(D, eps), cd = chi_derivative(D, eps);
+    const double c23 = std::cbrt(c * c);
+    const double f = (1. - theta) * tr / c23 + theta * (D * D + 1.) / c;
+    if(grad)
     {
-      const Element& el = tets_[ti];
-      double J[3][3];
-      jacobian3(el, x, J);
-      // cofactor matrix (d det / d J)
-      double C[3][3];
-      C[0][0] = J[1][1] * J[2][2] - J[1][2] * J[2][1];
-      C[0][1] = J[1][2] * J[2][0] - J[1][0] * J[2][2];
-      C[0][2] = J[1][0] * J[2][1] - J[1][1] * J[2][0];
-      C[1][0] = J[0][2] * J[2][1] - J[0][1] * J[2][2];
-      C[1][1] = J[0][0] * J[2][2] - J[0][2] * J[2][0];
-      C[1][2] = J[0][1] * J[2][0] - J[0][0] * J[2][1];
-      C[2][0] = J[0][1] * J[1][2] - J[0][2] * J[1][1];
-      C[2][1] = J[0][2] * J[1][0] - J[0][0] * J[1][2];
-      C[2][2] = J[0][0] * J[1][1] - J[0][1] * J[1][0];
-      const double D = J[0][0] * C[0][0] + J[0][1] * C[0][1] + J[0][2] * C[0][2];
-      double tr = 0.;
-      for(int a = 0; a < 3; ++a)
-        for(int c = 0; c < 3; ++c)
-          tr += J[a][c] * J[a][c];
-      const double c = chi(D, eps), cd = chi_derivative(D, eps);
-      const double c23 = std::cbrt(c * c);
-      const double f = (1. - theta) * tr / c23 + theta * (D * D + 1.) / c;
-      e += el.weight * f;
-      if(!g)
-        continue;
       // dF/dJ = (1-theta) (2 J / c^(2/3) - 2/3 tr c' / c^(5/3) C) + theta (2 D / c - (D^2+1) c' / c^2) C
       const double a1 = (1. - theta) * 2. / c23;
       const double a2 = -(1. - theta) * (2. / 3.) * tr * cd / (c23 * c) + theta * (2. * D / c - (D * D + 1.) * cd / (c * c));
@@ -528,25 +530,27 @@ private:
         for(int k = 0; k < 3; ++k)
         {
           const double gk = G[a][0] * el.minv[k * 3 + 0] + G[a][1] * el.minv[k * 3 + 1] + G[a][2] * el.minv[k * 3 + 2];
-          (*g)[el.x[std::size_t(k + 1)][a]] += gk;
+          grad[3 * (k + 1) + a] = gk;
           s += gk;
         }
-        (*g)[el.x[0][a]] -= s;
+        grad[a] = -s;
       }
     }
-    for(std::size_t fi : active_tris_)
+    return el.weight * f;
+  }
+
+  // the same for a surface triangle in its chart plane (grad[2 k + a]: corner k, in-plane axis a)
+  static double tri_term(const Element& el, const std::vector<double>& x, double eps, double theta, double* grad)
+  {
+    double J[2][2];
+    jacobian2(el, x, J);
+    const double C[2][2] = {{J[1][1], -J[1][0]}, {-J[0][1], J[0][0]}};
+    const double D = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+    const double tr = J[0][0] * J[0][0] + J[0][1] * J[0][1] + J[1][0] * J[1][0] + J[1][1] * J[1][1];
+    const double c = chi(D, eps), cd = chi_derivative(D, eps);
+    const double f = (1. - theta) * tr / c + theta * (D * D + 1.) / c;
+    if(grad)
     {
-      const Element& el = tris_[fi];
-      double J[2][2];
-      jacobian2(el, x, J);
-      const double C[2][2] = {{J[1][1], -J[1][0]}, {-J[0][1], J[0][0]}};
-      const double D = J[0][0] * J[1][1] - J[0][1] * J[1][0];
-      const double tr = J[0][0] * J[0][0] + J[0][1] * J[0][1] + J[1][0] * J[1][0] + J[1][1] * J[1][1];
-      const double c = chi(D, eps), cd = chi_derivative(D, eps);
-      const double f = (1. - theta) * tr / c + theta * (D * D + 1.) / c;
-      e += el.weight * f;
-      if(!g)
-        continue;
       const double a1 = (1. - theta) * 2. / c;
       const double a2 = -(1. - theta) * tr * cd / (c * c) + theta * (2. * D / c - (D * D + 1.) * cd / (c * c));
       double G[2][2];
@@ -559,16 +563,68 @@ private:
         for(int k = 0; k < 2; ++k)
         {
           const double gk = G[a][0] * el.minv[k * 2 + 0] + G[a][1] * el.minv[k * 2 + 1];
-          (*g)[el.x[std::size_t(k + 1)][a]] += gk;
+          grad[2 * (k + 1) + a] = gk;
           s += gk;
         }
-        (*g)[el.x[0][a]] -= s;
+        grad[a] = -s;
       }
     }
+    return el.weight * f;
+  }
+
+  // E_eps(x), and its gradient in g when g is not null. The element terms are computed in parallel
+  // (TBB, when linked) into per-element buffers, then summed and scattered in element order, so the
+  // result does not depend on the number of threads.
+  double energy(const std::vector<double>& x, double eps, std::vector<double>* g)
+  {
+    ++stats_.evaluations;
+    const std::size_t nt = active_tets_.size(), nf = active_tris_.size(), n = nt + nf;
+    stats_.work += double(n);
+    const double theta = s_.theta;
+    term_.resize(n);
     if(g)
-      for(std::size_t i = 0; i < g->size(); ++i)
-        if(!movable_[i])
-          (*g)[i] = 0.;
+      grad_.resize(12 * nt + 6 * nf);
+    auto compute = [&](std::size_t begin, std::size_t end) {
+      for(std::size_t i = begin; i < end; ++i)
+      {
+        if(i < nt)
+          term_[i] = tet_term(tets_[active_tets_[i]], x, eps, theta, g ? grad_.data() + 12 * i : nullptr);
+        else
+          term_[i] = tri_term(tris_[active_tris_[i - nt]], x, eps, theta, g ? grad_.data() + 12 * nt + 6 * (i - nt) : nullptr);
+      }
+    };
+#ifdef CGAL_LINKED_WITH_TBB
+    if(n > 4096)
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024),
+                        [&](const tbb::blocked_range<std::size_t>& r) { compute(r.begin(), r.end()); });
+    else
+#endif
+      compute(0, n);
+    double e = 0.;
+    for(std::size_t i = 0; i < n; ++i)
+      e += term_[i];
+    if(!g)
+      return e;
+    std::fill(g->begin(), g->end(), 0.);
+    for(std::size_t i = 0; i < nt; ++i)
+    {
+      const Element& el = tets_[active_tets_[i]];
+      const double* gr = grad_.data() + 12 * i;
+      for(int k = 0; k < 4; ++k)
+        for(int a = 0; a < 3; ++a)
+          (*g)[el.x[std::size_t(k)][std::size_t(a)]] += gr[3 * k + a];
+    }
+    for(std::size_t i = 0; i < nf; ++i)
+    {
+      const Element& el = tris_[active_tris_[i]];
+      const double* gr = grad_.data() + 12 * nt + 6 * i;
+      for(int k = 0; k < 3; ++k)
+        for(int a = 0; a < 2; ++a)
+          (*g)[el.x[std::size_t(k)][std::size_t(a)]] += gr[2 * k + a];
+    }
+    for(std::size_t i = 0; i < g->size(); ++i)
+      if(!movable_[i])
+        (*g)[i] = 0.;
     return e;
   }
 
@@ -689,6 +745,7 @@ private:
   std::vector<Element> tets_, tris_;
   std::vector<std::size_t> active_tets_, active_tris_;
   std::vector<char> movable_;
+  std::vector<double> term_, grad_; // per active element: its energy term and its corner gradients
   std::vector<std::vector<std::size_t> > vertex_elements_;
   Foldover_free_statistics stats_;
 };

@@ -13,6 +13,7 @@
 #include <CGAL/Polycube/label.h>
 #include <CGAL/Polycube/tetrahedralize.h>
 #include <CGAL/Polycube/internal/deformation_foldover_free.h>
+#include <CGAL/Polycube/internal/polycube_chart_polygons.h>
 #include <CGAL/Polycube/internal/deformation_tet_mesh.h>
 #include <CGAL/Polycube/internal/union_find.h>
 
@@ -300,6 +301,31 @@ inline std::array<std::vector<Order_pair>, 3> boundary_order_pairs(const Chart_d
   return pairs;
 }
 
+// the unknowns of the untangling: per axis, the plane groups first, then the free coordinates
+inline Reduced_coordinates reduced_coordinates(const std::array<Axis_variables, 3>& avs)
+{
+  Reduced_coordinates rc;
+  for(int a = 0; a < 3; ++a)
+  {
+    const Axis_variables& av = avs[std::size_t(a)];
+    rc.var[a] = av.var;
+    rc.offset[a] = rc.size;
+    rc.planes[a] = av.number_of_groups;
+    rc.size += av.number_of_variables;
+  }
+  return rc;
+}
+
+// the plane groups of the three axes
+inline std::array<Axis_variables, 3> all_axis_variables(const Chart_decomposition& cd, const std::vector<Tri>& tris,
+                                                        std::size_t number_of_points)
+{
+  std::array<Axis_variables, 3> avs;
+  for(int a = 0; a < 3; ++a)
+    avs[std::size_t(a)] = make_axis_variables(a, cd, tris, number_of_points);
+  return avs;
+}
+
 // the result of one hard-planarity solve followed by the untangling
 struct Planar_untangled
 {
@@ -309,6 +335,7 @@ struct Planar_untangled
   std::size_t flipped_triangles_before_untangling = 0;
   std::vector<std::size_t> inverted_triangles; // after untangling (exact predicate)
   bool merged_opposite_labels = false;
+  bool polygons_valid = false; // every chart's PolyCube face is a valid polygon after the hard solve
   Foldover_free_statistics untangling;
 };
 
@@ -320,26 +347,19 @@ Planar_untangled planar_untangled(const Tetrahedral_mesh& tets, Deformation& def
                                   const std::vector<std::size_t>& labels, const std::vector<Vec3>& u, double diag,
                                   unsigned int max_untangling_iterations, double max_untangling_work,
                                   double max_untangling_seconds, bool verbose,
-                                  const std::vector<Vec3>* start = nullptr)
+                                  const std::vector<Vec3>* start = nullptr, bool skip_when_polygons_valid = false)
 {
   Planar_untangled pu;
   std::vector<Vec3>& h = pu.points;
   h = u;
-  Reduced_coordinates rc;
-  std::array<Axis_variables, 3> avs;
-  for(int a = 0; a < 3; ++a)
-  {
-    avs[std::size_t(a)] = make_axis_variables(a, cd, tris, h.size());
-    pu.merged_opposite_labels = pu.merged_opposite_labels || avs[std::size_t(a)].merged_opposite_labels;
-  }
+  const std::array<Axis_variables, 3> avs = all_axis_variables(cd, tris, h.size());
+  for(const Axis_variables& av : avs)
+    pu.merged_opposite_labels = pu.merged_opposite_labels || av.merged_opposite_labels;
+  const Reduced_coordinates rc = reduced_coordinates(avs);
   const std::array<std::vector<Order_pair>, 3> required = boundary_order_pairs(cd, tris, points, avs);
   for(int a = 0; a < 3; ++a)
   {
     const Axis_variables& av = avs[std::size_t(a)];
-    rc.var[a] = av.var;
-    rc.offset[a] = rc.size;
-    rc.planes[a] = av.number_of_groups;
-    rc.size += av.number_of_variables;
     // the orders required by the boundaries, then those of the soft solution that do not contradict them
     if(start)
     {
@@ -401,8 +421,12 @@ Planar_untangled planar_untangled(const Tetrahedral_mesh& tets, Deformation& def
   }
   pu.flipped_tetrahedra_before_untangling = count_inverted_tetrahedra(tets, h);
   pu.flipped_triangles_before_untangling = count_flipped_triangles(tris, labels, h);
+  // when every PolyCube face is a valid polygon, the planes can stay: the straight-boundary step
+  // of the caller untangles with them fixed
+  pu.polygons_valid = invalid_chart_polygons(cd, tris, h, points.size(), 1e-9 * diag).empty();
   if((pu.flipped_tetrahedra_before_untangling > 0 || pu.flipped_triangles_before_untangling > 0) &&
-     max_untangling_iterations > 0 && max_untangling_seconds > 0. && max_untangling_work > 0.)
+     max_untangling_iterations > 0 && max_untangling_seconds > 0. && max_untangling_work > 0. &&
+     !(skip_when_polygons_valid && pu.polygons_valid))
   {
     Foldover_free_untangler::Settings fs;
     fs.max_outer_iterations = max_untangling_iterations;

@@ -39,6 +39,22 @@ const char* tetgen_error_message(int code)
 
 } // namespace
 
+bool surface_self_intersects(const std::vector<std::array<double, 3> >& points,
+                             const std::vector<std::array<std::size_t, 3> >& triangles)
+{
+  typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
+  std::vector<K::Point_3> pts;
+  pts.reserve(points.size());
+  for(const auto& p : points)
+    pts.emplace_back(p[0], p[1], p[2]);
+  std::vector<std::array<std::size_t, 3> > tris = triangles;
+  if(!CGAL::Polygon_mesh_processing::is_polygon_soup_a_polygon_mesh(tris))
+    throw Tetrahedralization_error("the triangles do not form a manifold, consistently oriented surface");
+  CGAL::Surface_mesh<K::Point_3> sm;
+  CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(pts, tris, sm);
+  return CGAL::Polygon_mesh_processing::does_self_intersect(sm);
+}
+
 Tetrahedral_mesh tetrahedralize_surface(const std::vector<std::array<double, 3> >& points,
                                         const std::vector<std::array<std::size_t, 3> >& triangles,
                                         const std::string& quality_switches)
@@ -55,21 +71,9 @@ Tetrahedral_mesh tetrahedralize_surface(const std::vector<std::array<double, 3> 
 
   // TetGen 1.5 crashes (segmentation fault in its cleanup) on self-intersecting surfaces instead of
   // reporting them: check first, with CGAL's exact predicates.
-  {
-    typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
-    std::vector<K::Point_3> pts;
-    pts.reserve(points.size());
-    for(const auto& p : points)
-      pts.emplace_back(p[0], p[1], p[2]);
-    std::vector<std::array<std::size_t, 3> > tris = triangles;
-    if(!CGAL::Polygon_mesh_processing::is_polygon_soup_a_polygon_mesh(tris))
-      throw Tetrahedralization_error("the triangles do not form a manifold, consistently oriented surface");
-    CGAL::Surface_mesh<K::Point_3> sm;
-    CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(pts, tris, sm);
-    if(CGAL::Polygon_mesh_processing::does_self_intersect(sm))
-      throw Tetrahedralization_error("the surface self-intersects: the interior cannot be tetrahedralized "
-                                     "(repair the input, e.g. with CGAL::Polygon_mesh_processing::autorefine)");
-  }
+  if(surface_self_intersects(points, triangles))
+    throw Tetrahedralization_error("the surface self-intersects: the interior cannot be tetrahedralized "
+                                   "(repair the input, e.g. with CGAL::Polygon_mesh_processing::autorefine)");
 
   tetgenio in, out;
   in.firstnumber = 0;

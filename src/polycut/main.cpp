@@ -238,6 +238,10 @@ int run(const polycut::Options& opt)
     j["untangling_iterations"] = pc.untangling_moves;
     j["fixed_flat_elements"] = pc.fixed_flat_elements;
     j["relabeled_faces"] = pc.relabeled_faces;
+    j["merged_charts"] = pc.merged_charts;
+    j["invalid_chart_polygons"] = pc.invalid_chart_polygons;
+    j["straightened_boundary_vertices"] = pc.straightened_boundary_vertices;
+    j["surface_self_intersects"] = pc.surface_self_intersects;
     j["untangling_time_limit_reached"] = pc.untangling_time_limit_reached;
     j["untangling_work_limit_reached"] = pc.untangling_work_limit_reached;
     j["warnings"] = polycut::Json::array(pc.warnings);

@@ -845,6 +845,23 @@ TEST(ChartPolygons, StraightBoundariesOnTheSphere)
   EXPECT_EQ(sb.placed_vertices, std::size_t(std::count_if(cl.charts_at.begin(), cl.charts_at.end(), [](std::size_t n) { return n >= 2; })));
 }
 
+TEST(ChartPolygons, SurfaceSelfIntersection)
+{
+  const Mesh m = make_subdivided_cube(2);
+  std::vector<V3> pts;
+  std::vector<PC::internal::Tri> tris;
+  surface_arrays(m, pts, tris);
+  EXPECT_FALSE(PC::surface_self_intersects(pts, tris));
+  // the centre vertex of the +Z face pushed through the -Z face
+  std::size_t centre = pts.size();
+  for(std::size_t v = 0; v < pts.size(); ++v)
+    if(pts[v][0] == 0.5 && pts[v][1] == 0.5 && pts[v][2] == 1.)
+      centre = v;
+  ASSERT_LT(centre, pts.size());
+  pts[centre][2] = -0.5;
+  EXPECT_TRUE(PC::surface_self_intersects(pts, tris));
+}
+
 TEST(ChartPolygons, SmallChartMerge)
 {
   const Mesh m = make_subdivided_cube(6);

@@ -58,6 +58,7 @@ struct Polycube_result
   std::size_t fixed_flat_elements = 0;                ///< tetrahedra and triangles that the chart planes force flat (cannot be untangled)
   std::size_t relabeled_faces = 0;                    ///< faces relabeled at chart corners so that they can be untangled
   std::size_t merged_charts = 0;                      ///< small charts whose PolyCube face could not be embedded, merged into a neighbour (their faces count in `relabeled_faces`)
+  bool surface_self_intersects = false;                ///< tested when inverted tetrahedra remain but no triangle is inverted: the PolyCube surface intersects itself
   std::size_t invalid_chart_polygons = 0;             ///< charts whose PolyCube face (the polygon through its corners) is not simple and counterclockwise after hard planarity and untangling
   std::size_t straightened_boundary_vertices = 0;     ///< chart-boundary vertices placed on their PolyCube edge by arc length (0 when that step did not help)
   bool untangling_time_limit_reached = false;         ///< the untangling stopped at `untangling_time_limit` (wall clock)
@@ -261,6 +262,26 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   const std::size_t small_chart_faces = std::max<std::size_t>(50, tris.size() / 500);
   std::vector<internal::Vec3> best_points;
   std::vector<std::size_t> best_labels;
+  // small charts whose PolyCube face is not a valid polygon right after the hard solve are merged
+  // into a neighbour before any untangling (each merge is followed by a new hard solve)
+  for(unsigned int pre = 0; pre < n_repairs; ++pre)
+  {
+    const internal::Chart_decomposition wcd = internal::compute_charts(tris, work_labels);
+    const internal::Planar_untangled hard =
+      internal::planar_untangled(res.tets, def, wcd, tris, points, work_labels, u, diag, 0u, 0., 0., false);
+    const std::vector<std::size_t> invalid = internal::invalid_chart_polygons(wcd, tris, hard.points, points.size(), 1e-9 * diag);
+    const std::vector<std::size_t> before = work_labels;
+    const std::size_t merged = internal::merge_small_charts(tris, work_labels, invalid, small_chart_faces, points.size());
+    if(verbose)
+      std::cerr << "polycube: hard solve: " << invalid.size() << " chart polygons invalid, " << merged
+                << " small charts merged, " << std::chrono::duration<double>(Clock::now() - t1).count() << " s"
+                << std::endl;
+    if(merged == 0)
+      break;
+    res.merged_charts += merged;
+    for(std::size_t f = 0; f < tris.size(); ++f)
+      res.relabeled_faces += work_labels[f] != before[f] ? 1 : 0;
+  }
   for(unsigned int round = 0;; ++round)
   {
     const internal::Chart_decomposition wcd = internal::compute_charts(tris, work_labels);
@@ -289,7 +310,8 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     std::size_t straightened = 0;
     {
       const std::size_t inv = internal::count_inverted_tetrahedra(res.tets, h) + pu.inverted_triangles.size();
-      const double budget = untangle_work - work_done;
+      // the first round leaves a fifth of the work for the repair rounds
+      const double budget = (round == 0 ? 0.8 : 1.) * untangle_work - work_done;
       if(inv > 0 && n_untangle > 0 && budget > 0.)
       {
         internal::Foldover_free_untangler::Settings fs;
@@ -332,7 +354,7 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
       best_straightened = straightened;
     }
     if(round >= n_repairs || pu.inverted_triangles.empty() || res.untangling_time_limit_reached ||
-       res.untangling_work_limit_reached)
+       work_done >= untangle_work)
       break;
     // small charts whose PolyCube face is not a valid polygon are merged into a neighbour, then
     // faces alone in their chart at a corner are relabeled
@@ -382,6 +404,17 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
               << " -> " << res.flipped_triangles << std::endl;
   if(res.flipped_tetrahedra > 0)
     warn(std::to_string(res.flipped_tetrahedra) + " inverted tetrahedra left in the PolyCube after untangling");
+  if(res.flipped_tetrahedra > 0 && res.flipped_triangles == 0)
+  {
+    // the surface is a valid PolyCube chart by chart: is it one surface without overlaps?
+    res.surface_self_intersects =
+      surface_self_intersects(std::vector<internal::Vec3>(h.begin(), h.begin() + std::ptrdiff_t(points.size())), tris);
+    if(res.surface_self_intersects)
+      warn("the PolyCube surface intersects itself: with these chart planes its volume cannot be embedded");
+  }
+  if(res.invalid_chart_polygons > 0)
+    warn(std::to_string(res.invalid_chart_polygons) +
+         " charts have a PolyCube face that is not a simple counterclockwise polygon (their planes cannot realize them)");
   if(res.flipped_triangles > 0)
     warn(std::to_string(res.flipped_triangles) + " surface triangles left inverted (normal against their label)");
   res.max_planarity_deviation = diag > 0. ? internal::max_chart_spread(cd_final, h) / diag : 0.;

@@ -61,6 +61,16 @@ Tetrahedral_mesh tetrahedralize_surface(const std::vector<std::array<double, 3> 
 
 /*!
  * \ingroup PkgPolycubeRef
+ * returns whether the closed triangle surface self-intersects (two triangles that are not neighbours
+ * intersect, or a triangle is degenerate), with `CGAL::Polygon_mesh_processing::does_self_intersect()`
+ * and exact predicates.
+ * \throws Tetrahedralization_error when the triangles do not form a manifold, consistently oriented surface
+ */
+bool surface_self_intersects(const std::vector<std::array<double, 3> >& points,
+                             const std::vector<std::array<std::size_t, 3> >& triangles);
+
+/*!
+ * \ingroup PkgPolycubeRef
  * writes `tets` in the Medit `.mesh` format (1-based indices); returns `false` if the file cannot be written.
  * `points`, when not empty, replaces the positions of `tets` (to write a deformed copy with the same tetrahedra).
  */

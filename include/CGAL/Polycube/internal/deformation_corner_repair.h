@@ -14,6 +14,7 @@
 #include <CGAL/Polycube/internal/collapsed_triangles.h>
 #include <CGAL/Polycube/internal/deformation_tet_mesh.h>
 #include <CGAL/Polycube/internal/polycube_chart_polygons.h>
+#include <CGAL/Polycube/internal/union_find.h>
 
 #include <cstddef>
 #include <algorithm>
@@ -144,6 +145,94 @@ inline bool is_valid_polycube_segmentation(const std::vector<Tri>& tris, const s
   return true;
 }
 
+// the face adjacency of a triangle soup, for repeated validity checks of labelings
+struct Soup_adjacency
+{
+  std::vector<std::pair<std::size_t, std::size_t> > edge_pairs; // faces sharing an edge
+  std::vector<std::size_t> vertex_offsets, vertex_faces;          // faces around each vertex (CSR)
+
+  Soup_adjacency(const std::vector<Tri>& tris, std::size_t number_of_vertices)
+  {
+    std::unordered_map<std::uint64_t, std::size_t> edge_face;
+    edge_face.reserve(3 * tris.size());
+    for(std::size_t f = 0; f < tris.size(); ++f)
+      for(int k = 0; k < 3; ++k)
+        edge_face.emplace((std::uint64_t(tris[f][k]) << 32) | std::uint64_t(tris[f][(k + 1) % 3]), f);
+    for(std::size_t f = 0; f < tris.size(); ++f)
+      for(int k = 0; k < 3; ++k)
+      {
+        const auto it = edge_face.find((std::uint64_t(tris[f][(k + 1) % 3]) << 32) | std::uint64_t(tris[f][k]));
+        if(it != edge_face.end() && f < it->second)
+          edge_pairs.emplace_back(f, it->second);
+      }
+    vertex_offsets.assign(number_of_vertices + 1, 0);
+    for(const Tri& t : tris)
+      for(std::size_t v : t)
+        ++vertex_offsets[v + 1];
+    for(std::size_t v = 0; v < number_of_vertices; ++v)
+      vertex_offsets[v + 1] += vertex_offsets[v];
+    vertex_faces.resize(vertex_offsets.back());
+    std::vector<std::size_t> fill(vertex_offsets.begin(), vertex_offsets.end() - 1);
+    for(std::size_t f = 0; f < tris.size(); ++f)
+      for(std::size_t v : tris[f])
+        vertex_faces[fill[v]++] = f;
+  }
+
+  // the first three rules of is_valid_polycube_segmentation (neighbour counts, corner valences,
+  // opposite labels at a vertex), without the loop rule, on arrays
+  bool is_valid_without_loops(const std::vector<std::size_t>& labels) const
+  {
+    const std::size_t nf = labels.size();
+    Union_find uf(nf);
+    for(const auto& e : edge_pairs)
+      if(labels[e.first] == labels[e.second])
+        uf.unite(e.first, e.second);
+    std::vector<std::size_t> chart(nf);
+    for(std::size_t f = 0; f < nf; ++f)
+      chart[f] = uf.find(f);
+    std::vector<std::pair<std::size_t, std::size_t> > adjacent;
+    for(const auto& e : edge_pairs)
+    {
+      const std::size_t a = chart[e.first], b = chart[e.second];
+      if(a != b)
+      {
+        adjacent.emplace_back(a, b);
+        adjacent.emplace_back(b, a);
+      }
+    }
+    std::sort(adjacent.begin(), adjacent.end());
+    adjacent.erase(std::unique(adjacent.begin(), adjacent.end()), adjacent.end());
+    std::vector<std::size_t> neighbours(nf, 0);
+    std::vector<char> is_root(nf, 0);
+    for(std::size_t f = 0; f < nf; ++f)
+      is_root[chart[f]] = 1;
+    for(const auto& a : adjacent)
+      ++neighbours[a.first];
+    for(std::size_t c = 0; c < nf; ++c)
+      if(is_root[c] && neighbours[c] < 4)
+        return false;
+    std::vector<std::size_t> around;
+    for(std::size_t v = 0; v + 1 < vertex_offsets.size(); ++v)
+    {
+      around.clear();
+      for(std::size_t i = vertex_offsets[v]; i < vertex_offsets[v + 1]; ++i)
+      {
+        const std::size_t f = vertex_faces[i];
+        if(std::find(around.begin(), around.end(), chart[f]) == around.end())
+        {
+          for(std::size_t c : around)
+            if(are_opposite_labels(labels[c], labels[f]))
+              return false;
+          around.push_back(chart[f]);
+        }
+      }
+      if(around.size() > 3)
+        return false;
+    }
+    return true;
+  }
+};
+
 // merges each chart of `charts` (indices in compute_charts(tris, labels)) that has at most
 // `max_faces` faces into the neighbour it shares the longest boundary with (or the next ones),
 // when the segmentation stays valid (is_valid_polycube_segmentation). Such charts come out of
@@ -154,30 +243,29 @@ inline std::size_t merge_small_charts(const std::vector<Tri>& tris, std::vector<
                                       std::size_t number_of_vertices)
 {
   const Chart_decomposition cd = compute_charts(tris, labels);
-  std::unordered_map<std::uint64_t, std::size_t> edge_face; // directed edge -> face
-  edge_face.reserve(3 * tris.size());
-  for(std::size_t f = 0; f < tris.size(); ++f)
-    for(int k = 0; k < 3; ++k)
-      edge_face.emplace((std::uint64_t(tris[f][k]) << 32) | std::uint64_t(tris[f][(k + 1) % 3]), f);
+  const Soup_adjacency adjacency(tris, number_of_vertices);
   std::vector<std::vector<std::size_t> > chart_faces(cd.chart_label.size());
   for(std::size_t f = 0; f < tris.size(); ++f)
     chart_faces[cd.face_chart[f]].push_back(f);
+  std::vector<std::map<std::size_t, std::size_t> > shared(cd.chart_label.size()); // label -> shared edges
+  for(const auto& e : adjacency.edge_pairs)
+  {
+    const std::size_t a = cd.face_chart[e.first], b = cd.face_chart[e.second];
+    if(a != b)
+    {
+      ++shared[a][cd.chart_label[b]];
+      ++shared[b][cd.chart_label[a]];
+    }
+  }
   std::size_t merged = 0;
   for(std::size_t c : charts)
   {
     if(c >= chart_faces.size() || chart_faces[c].size() > max_faces)
       continue;
     // the labels around, by shared boundary length (edge count), larger first, then by label
-    std::map<std::size_t, std::size_t> shared;
-    for(std::size_t f : chart_faces[c])
-      for(int k = 0; k < 3; ++k)
-      {
-        const auto it = edge_face.find((std::uint64_t(tris[f][(k + 1) % 3]) << 32) | std::uint64_t(tris[f][k]));
-        if(it != edge_face.end() && labels[it->second] != labels[f])
-          ++shared[labels[it->second]];
-      }
+    // (counted on the input labeling: merges of neighbours do not change the order)
     std::vector<std::pair<std::size_t, std::size_t> > order; // (-count, label)
-    for(const auto& e : shared)
+    for(const auto& e : shared[c])
       order.emplace_back(std::size_t(0) - e.second, e.first);
     std::sort(order.begin(), order.end());
     const std::size_t own = labels[chart_faces[c].front()];
@@ -185,7 +273,7 @@ inline std::size_t merge_small_charts(const std::vector<Tri>& tris, std::vector<
     {
       for(std::size_t f : chart_faces[c])
         labels[f] = o.second;
-      if(is_valid_polycube_segmentation(tris, labels, number_of_vertices))
+      if(adjacency.is_valid_without_loops(labels) && is_valid_polycube_segmentation(tris, labels, number_of_vertices))
       {
         ++merged;
         break;

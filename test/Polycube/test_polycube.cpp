@@ -933,8 +933,9 @@ TEST(ExactPolycube, DISABLED_SharedMeshes)
   }
   const char* label_dir = std::getenv("POLYCUBE_BENCH_LABELS");
   std::cout << "| mesh | faces | labels | charts | tets | flipped tets before/after | flipped tris before/after | "
-               "relabeled at corners | untangling iterations | planarity | tet mesh s | deformation s | angle | area | L2 | "
-               "stretch eff. |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+               "relabeled faces | merged charts | invalid chart polygons | surface self-intersects | untangling iterations | "
+               "planarity | tet mesh s | deformation s | angle | area | L2 | stretch eff. |\n"
+               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for(const std::string& stem : stems)
   {
     Mesh m;
@@ -964,7 +965,8 @@ TEST(ExactPolycube, DISABLED_SharedMeshes)
       std::cout << "| " << stem << " | " << m.number_of_faces() << " | " << source << " | " << r.charts << " | "
                 << r.tets.tetrahedra.size() << " | " << r.flipped_tetrahedra_before_untangling << " / " << r.flipped_tetrahedra
                 << " | " << r.flipped_triangles_before_untangling << " / " << r.flipped_triangles << " | "
-                << r.relabeled_faces << " | " << r.untangling_moves << " | " << r.max_planarity_deviation << " | " << r.time_tet_mesh << " | " << r.time_deformation << " | "
+                << r.relabeled_faces << " | " << r.merged_charts << " | " << r.invalid_chart_polygons << " | "
+                << (r.surface_self_intersects ? "yes" : "no") << " | " << r.untangling_moves << " | " << r.max_planarity_deviation << " | " << r.time_tet_mesh << " | " << r.time_deformation << " | "
                 << mm.angle_distortion << " | " << mm.area_distortion << " | " << mm.l2_stretch << " | "
                 << mm.stretch_efficiency << " |" << std::endl;
     }

@@ -892,6 +892,15 @@ TEST(ChartPolygons, SmallChartMerge)
   std::vector<std::size_t> l = island;
   EXPECT_EQ(PC::internal::merge_small_charts(tris, l, {island_chart}, top.size() - 1, pts.size()), 0u);
   EXPECT_EQ(l, island);
+  // a caller's test that refuses every labeling (e.g. one whose boundaries would not stay monotone)
+  std::size_t asked = 0;
+  const PC::internal::Labeling_acceptance refuse = [&asked](const std::vector<std::size_t>&) {
+    ++asked;
+    return false;
+  };
+  EXPECT_EQ(PC::internal::merge_small_charts(tris, l, {island_chart}, top.size(), pts.size(), refuse), 0u);
+  EXPECT_EQ(l, island);
+  EXPECT_EQ(asked, 1u); // asked only about the merge that passed the validity rules
   // merged back into the +Z chart, the only merge that leaves a valid segmentation
   EXPECT_EQ(PC::internal::merge_small_charts(tris, l, {island_chart}, top.size(), pts.size()), 1u);
   EXPECT_EQ(l, labels);

@@ -10,7 +10,9 @@
 #ifndef CGAL_POLYCUBE_EXACT_POLYCUBE_H
 #define CGAL_POLYCUBE_EXACT_POLYCUBE_H
 
+#include <CGAL/Polycube/Segmentation.h>
 #include <CGAL/Polycube/polycube_deformation.h>
+#include <CGAL/Polycube/turning_points.h>
 #include <CGAL/Polycube/internal/deformation_corner_repair.h>
 #include <CGAL/Polycube/internal/deformation_hard_planarity.h>
 #include <CGAL/Polycube/internal/deformation_straight_boundaries.h>
@@ -260,6 +262,18 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   double work_done = 0.;
   std::size_t best_inverted = std::size_t(-1), best_relabeled = 0, best_merged = 0, best_straightened = 0;
   const std::size_t small_chart_faces = std::max<std::size_t>(50, tris.size() / 500);
+  // repairs of the labeling must not make it less valid or less monotone (paper's rules, on the
+  // input geometry of `tm` with its default vertex points and face indices)
+  Segmentation<TriangleMesh> seg(tm);
+  auto labeling_defects = [&seg](const std::vector<std::size_t>& l) {
+    seg.update(l);
+    const Monotonicity_analysis mono = compute_turning_points(seg);
+    return (seg.is_valid() ? 0 : std::size_t(1) << 32) + mono.number_of_non_monotone_boundaries;
+  };
+  const std::size_t input_defects = labeling_defects(labels);
+  const internal::Labeling_acceptance no_new_defects = [&](const std::vector<std::size_t>& l) {
+    return labeling_defects(l) <= input_defects;
+  };
   std::vector<internal::Vec3> best_points;
   std::vector<std::size_t> best_labels;
   // small charts whose PolyCube face is not a valid polygon right after the hard solve are merged
@@ -271,7 +285,7 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
       internal::planar_untangled(res.tets, def, wcd, tris, points, work_labels, u, diag, 0u, 0., 0., false);
     const std::vector<std::size_t> invalid = internal::invalid_chart_polygons(wcd, tris, hard.points, points.size(), 1e-9 * diag);
     const std::vector<std::size_t> before = work_labels;
-    const std::size_t merged = internal::merge_small_charts(tris, work_labels, invalid, small_chart_faces, points.size());
+    const std::size_t merged = internal::merge_small_charts(tris, work_labels, invalid, small_chart_faces, points.size(), no_new_defects);
     if(verbose)
       std::cerr << "polycube: hard solve: " << invalid.size() << " chart polygons invalid, " << merged
                 << " small charts merged, " << std::chrono::duration<double>(Clock::now() - t1).count() << " s"
@@ -360,12 +374,12 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     // faces alone in their chart at a corner are relabeled
     const std::vector<std::size_t> invalid = internal::invalid_chart_polygons(wcd, tris, h, points.size(), 1e-9 * diag);
     const std::vector<std::size_t> before_merge = work_labels;
-    const std::size_t merged = internal::merge_small_charts(tris, work_labels, invalid, small_chart_faces, points.size());
+    const std::size_t merged = internal::merge_small_charts(tris, work_labels, invalid, small_chart_faces, points.size(), no_new_defects);
     std::size_t changed = 0;
     for(std::size_t f = 0; f < tris.size(); ++f)
       changed += work_labels[f] != before_merge[f] ? 1 : 0;
     res.merged_charts += merged;
-    changed += internal::repair_corner_sectors(tris, work_labels, pu.inverted_triangles, points.size());
+    changed += internal::repair_corner_sectors(tris, work_labels, pu.inverted_triangles, points.size(), no_new_defects);
     if(verbose)
       std::cerr << "polycube: " << pu.inverted_triangles.size() << " triangles left inverted, " << invalid.size()
                 << " chart polygons invalid, " << merged << " small charts merged, " << changed << " faces relabeled"

@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <set>
 #include <unordered_map>
@@ -28,6 +29,9 @@
 namespace CGAL {
 namespace Polycube {
 namespace internal {
+
+// an extra test of a repaired labeling by the caller (e.g. that its boundaries stay monotone)
+typedef std::function<bool(const std::vector<std::size_t>&)> Labeling_acceptance;
 
 // the number of charts and of chart adjacencies (a summary of the chart graph)
 inline std::pair<std::size_t, std::size_t> chart_graph_size(const std::vector<Tri>& tris, const std::vector<std::size_t>& labels)
@@ -44,7 +48,8 @@ inline std::pair<std::size_t, std::size_t> chart_graph_size(const std::vector<Tr
 // the vertices of f has the opposite label and the chart graph and the number of collapsing
 // triangles do not grow. Returns the number of faces relabeled.
 inline std::size_t repair_corner_sectors(const std::vector<Tri>& tris, std::vector<std::size_t>& labels,
-                                         const std::vector<std::size_t>& faces, std::size_t number_of_vertices)
+                                         const std::vector<std::size_t>& faces, std::size_t number_of_vertices,
+                                         const Labeling_acceptance& accept = Labeling_acceptance())
 {
   std::unordered_map<std::uint64_t, std::size_t> edge_face; // directed edge -> face
   std::vector<std::vector<std::size_t> > vertex_faces(number_of_vertices);
@@ -102,7 +107,8 @@ inline std::size_t repair_corner_sectors(const std::vector<Tri>& tris, std::vect
       if(opposite)
         continue;
       labels[f] = candidate;
-      if(chart_graph_size(tris, labels) == graph && collapsing_triangles(tris, labels, number_of_vertices).size() <= collapsing)
+      if(chart_graph_size(tris, labels) == graph && collapsing_triangles(tris, labels, number_of_vertices).size() <= collapsing &&
+         (!accept || accept(labels)))
       {
         ++changed;
         break;
@@ -235,12 +241,14 @@ struct Soup_adjacency
 
 // merges each chart of `charts` (indices in compute_charts(tris, labels)) that has at most
 // `max_faces` faces into the neighbour it shares the longest boundary with (or the next ones),
-// when the segmentation stays valid (is_valid_polycube_segmentation). Such charts come out of
+// when the segmentation stays valid (is_valid_polycube_segmentation) and `accept` (when given)
+// accepts the result. Such charts come out of
 // hill climbing as valid, but their PolyCube face cannot be embedded (its polygon is inverted or
 // self-intersecting). Returns the number of charts merged.
 inline std::size_t merge_small_charts(const std::vector<Tri>& tris, std::vector<std::size_t>& labels,
                                       const std::vector<std::size_t>& charts, std::size_t max_faces,
-                                      std::size_t number_of_vertices)
+                                      std::size_t number_of_vertices,
+                                      const Labeling_acceptance& accept = Labeling_acceptance())
 {
   const Chart_decomposition cd = compute_charts(tris, labels);
   const Soup_adjacency adjacency(tris, number_of_vertices);
@@ -273,7 +281,8 @@ inline std::size_t merge_small_charts(const std::vector<Tri>& tris, std::vector<
     {
       for(std::size_t f : chart_faces[c])
         labels[f] = o.second;
-      if(adjacency.is_valid_without_loops(labels) && is_valid_polycube_segmentation(tris, labels, number_of_vertices))
+      if(adjacency.is_valid_without_loops(labels) && is_valid_polycube_segmentation(tris, labels, number_of_vertices) &&
+         (!accept || accept(labels)))
       {
         ++merged;
         break;

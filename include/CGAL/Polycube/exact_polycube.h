@@ -95,8 +95,9 @@ struct Polycube_result
  * intersections of the chart planes) is simple and counterclockwise gets its boundary vertices
  * placed on the PolyCube edges by arc length on the input, and fixed; the untangling runs again
  * with the planes and these boundaries kept, moving the unknowns within three rings of the
- * inverted elements (the chart interiors in their planes and the volume). This is kept when it
- * leaves fewer inverted elements.
+ * inverted elements (the chart interiors in their planes and the volume). This is kept unless it
+ * leaves more inverted elements (it also runs when none is inverted: the boundaries become straight
+ * and nearly degenerate elements are spread out).
  *
  * When inverted triangles remain, the labeling is repaired and the hard solve and the untangling
  * run again (`number_of_corner_repairs` times at most): small charts (at most 50 faces, or 0.2 % of
@@ -320,13 +321,15 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     }
     // §4: the boundaries of the charts whose PolyCube face is a valid polygon are placed on their
     // PolyCube edges by arc length and fixed; the chart interiors and the volume are untangled
-    // around them. Kept when it leaves fewer inverted elements.
+    // around them. Kept unless it leaves more inverted elements.
     std::size_t straightened = 0;
     {
       const std::size_t inv = internal::count_inverted_tetrahedra(res.tets, h) + pu.inverted_triangles.size();
       // the first round leaves a fifth of the work for the repair rounds
       const double budget = (round == 0 ? 0.8 : 1.) * untangle_work - work_done;
-      if(inv > 0 && n_untangle > 0 && budget > 0.)
+      // also without inverted elements: the boundaries become straight and nearly degenerate
+      // elements (e.g. after a repair snapped faces to a new plane) are spread out
+      if(n_untangle > 0 && budget > 0.)
       {
         internal::Foldover_free_untangler::Settings fs;
         fs.max_outer_iterations = n_untangle;
@@ -345,7 +348,7 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
                     << " chart polygons invalid), " << sb.placed_vertices << " boundary vertices placed ("
                     << sb.released_vertices << " released): inverted "
                     << inv << " -> " << sb.inverted_tetrahedra + sb.inverted_triangles << std::endl;
-        if(sb.inverted_tetrahedra + sb.inverted_triangles < inv)
+        if(sb.inverted_tetrahedra + sb.inverted_triangles <= inv)
         {
           h.swap(sb.points);
           straightened = sb.placed_vertices;

@@ -9,7 +9,7 @@
 // PolyCube face (the polygon through its corners) is a valid polygon are placed on the segments
 // between their corners by arc length on the input, and fixed; the untangling of
 // deformation_foldover_free.h then moves the chart interiors (in their planes) and the interior of
-// the volume. The caller keeps the result only when it has fewer inverted elements.
+// the volume. The caller keeps the result unless it has more inverted elements.
 
 #ifndef CGAL_POLYCUBE_INTERNAL_DEFORMATION_STRAIGHT_BOUNDARIES_H
 #define CGAL_POLYCUBE_INTERNAL_DEFORMATION_STRAIGHT_BOUNDARIES_H
@@ -68,10 +68,27 @@ inline Straight_boundaries straighten_boundaries_and_untangle(const Tetrahedral_
   // a triangle whose three vertices are all on the boundaries cannot move: when it ends inverted
   // (e.g. a triangle spanning a 270 degree corner, or squeezed by the arc-length placement), its
   // vertices that are not corners stay free to slide along their PolyCube edge
+  // (or nearly degenerate: less than 1 % of the mean area ratio of the map)
+  double input_area = 0., polycube_area = 0.;
+  std::vector<double> ratio(tris.size(), 0.);
   for(std::size_t f = 0; f < tris.size(); ++f)
   {
     const Tri& t = tris[f];
-    if(fixed_point[t[0]] && fixed_point[t[1]] && fixed_point[t[2]] && is_flipped_triangle(t, labels[f], sb.points))
+    const double a = 0.5 * norm3(cross3(sub3(input[t[1]], input[t[0]]), sub3(input[t[2]], input[t[0]])));
+    const std::pair<int, int> ij = in_plane_axes(labels[f]);
+    const Vec3 &p0 = sb.points[t[0]], &p1 = sb.points[t[1]], &p2 = sb.points[t[2]];
+    const double b = 0.5 * ((p1[ij.first] - p0[ij.first]) * (p2[ij.second] - p0[ij.second]) -
+                            (p1[ij.second] - p0[ij.second]) * (p2[ij.first] - p0[ij.first]));
+    input_area += a;
+    polycube_area += std::abs(b);
+    ratio[f] = a > 0. ? b / a : 0.;
+  }
+  const double mean_ratio = input_area > 0. ? polycube_area / input_area : 1.;
+  for(std::size_t f = 0; f < tris.size(); ++f)
+  {
+    const Tri& t = tris[f];
+    if(fixed_point[t[0]] && fixed_point[t[1]] && fixed_point[t[2]] &&
+       (is_flipped_triangle(t, labels[f], sb.points) || ratio[f] < 0.01 * mean_ratio))
       for(std::size_t v : t)
         if(cl.charts_at[v] < 3)
           fixed_point[v] = 0;
@@ -92,7 +109,6 @@ inline Straight_boundaries straighten_boundaries_and_untangle(const Tetrahedral_
   Foldover_free_untangler::Settings s = settings;
   s.fixed_planes = true;
   s.fixed_unknowns = &fixed;
-  if(count_inverted_tetrahedra(tets, sb.points) > 0 || count_flipped_triangles(tris, labels, sb.points) > 0)
   {
     Foldover_free_untangler untangler(tets, tris, labels, rc, s);
     untangler.run(x);

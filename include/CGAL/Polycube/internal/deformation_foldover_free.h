@@ -295,6 +295,37 @@ private:
   // the unknowns that move in the next minimization and the elements that depend on them
   void select_active(const std::vector<double>& x)
   {
+    select_active_elements(x);
+    // the gradient of each movable unknown gathers the buffer entries of the active elements that
+    // touch it, in element order (a fixed order: the sum does not depend on the threads)
+    const std::size_t nt = active_tets_.size(), nf = active_tris_.size();
+    gather_offsets_.assign(rc_.size + 1, 0);
+    auto each_entry = [&](auto&& f) {
+      for(std::size_t i = 0; i < nt; ++i)
+        for(int k = 0; k < 4; ++k)
+          for(int a = 0; a < 3; ++a)
+            f(tets_[active_tets_[i]].x[std::size_t(k)][std::size_t(a)], 12 * i + 3 * std::size_t(k) + std::size_t(a));
+      for(std::size_t i = 0; i < nf; ++i)
+        for(int k = 0; k < 3; ++k)
+          for(int a = 0; a < 2; ++a)
+            f(tris_[active_tris_[i]].x[std::size_t(k)][std::size_t(a)], 12 * nt + 6 * i + 2 * std::size_t(k) + std::size_t(a));
+    };
+    each_entry([&](std::size_t u, std::size_t) {
+      if(movable_[u])
+        ++gather_offsets_[u + 1];
+    });
+    for(std::size_t u = 0; u < rc_.size; ++u)
+      gather_offsets_[u + 1] += gather_offsets_[u];
+    gather_entries_.resize(gather_offsets_.back());
+    std::vector<std::size_t> fill(gather_offsets_.begin(), gather_offsets_.end() - 1);
+    each_entry([&](std::size_t u, std::size_t e) {
+      if(movable_[u])
+        gather_entries_[fill[u]++] = e;
+    });
+  }
+
+  void select_active_elements(const std::vector<double>& x)
+  {
     movable_.assign(rc_.size, 1);
     if(s_.fixed_planes)
       for(int a = 0; a < 3; ++a)
@@ -605,26 +636,22 @@ private:
       e += term_[i];
     if(!g)
       return e;
-    std::fill(g->begin(), g->end(), 0.);
-    for(std::size_t i = 0; i < nt; ++i)
-    {
-      const Element& el = tets_[active_tets_[i]];
-      const double* gr = grad_.data() + 12 * i;
-      for(int k = 0; k < 4; ++k)
-        for(int a = 0; a < 3; ++a)
-          (*g)[el.x[std::size_t(k)][std::size_t(a)]] += gr[3 * k + a];
-    }
-    for(std::size_t i = 0; i < nf; ++i)
-    {
-      const Element& el = tris_[active_tris_[i]];
-      const double* gr = grad_.data() + 12 * nt + 6 * i;
-      for(int k = 0; k < 3; ++k)
-        for(int a = 0; a < 2; ++a)
-          (*g)[el.x[std::size_t(k)][std::size_t(a)]] += gr[2 * k + a];
-    }
-    for(std::size_t i = 0; i < g->size(); ++i)
-      if(!movable_[i])
-        (*g)[i] = 0.;
+    auto gather = [&](std::size_t begin, std::size_t end) {
+      for(std::size_t u = begin; u < end; ++u)
+      {
+        double sum = 0.;
+        for(std::size_t i = gather_offsets_[u]; i < gather_offsets_[u + 1]; ++i)
+          sum += grad_[gather_entries_[i]];
+        (*g)[u] = sum;
+      }
+    };
+#ifdef CGAL_LINKED_WITH_TBB
+    if(n > 4096)
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g->size(), 4096),
+                        [&](const tbb::blocked_range<std::size_t>& r) { gather(r.begin(), r.end()); });
+    else
+#endif
+      gather(0, g->size()); // an unknown that does not move has no entry: its gradient is 0
     return e;
   }
 
@@ -746,6 +773,7 @@ private:
   std::vector<std::size_t> active_tets_, active_tris_;
   std::vector<char> movable_;
   std::vector<double> term_, grad_; // per active element: its energy term and its corner gradients
+  std::vector<std::size_t> gather_offsets_, gather_entries_; // per unknown, its entries of grad_ (CSR)
   std::vector<std::vector<std::size_t> > vertex_elements_;
   Foldover_free_statistics stats_;
 };

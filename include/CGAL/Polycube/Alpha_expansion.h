@@ -547,16 +547,16 @@ private:
             warm_[wf.pair] = wf.flow;
         std::size_t unions = 0;
         const double* talpha = tables + alpha * L;       // row alpha of table 0; add mp.tab
-        // processes pair k of pairs_; returns false if the move is not submodular
-        auto add_pair_term = [&](std::size_t k) -> bool
+        // processes pair k of pairs_, whose fields (read from pairs_ or, for a zero-weight pair, from the
+        // zero-weight adjacency) are passed; returns false if the move is not submodular
+        auto add_pair_term = [&](std::uint32_t pi, std::uint32_t pj, std::uint32_t ptab, double w, std::size_t k) -> bool
         {
-          const Move_pair& mp = pairs_[k];
-          const std::size_t fp = lab_[mp.i], fq = lab_[mp.j];
-          const double tb = tables[mp.tab + fp * L + alpha], tc = talpha[mp.tab + fq], td = talpha[mp.tab + alpha];
+          const std::size_t fp = lab_[pi], fq = lab_[pj];
+          const double tb = tables[ptab + fp * L + alpha], tc = talpha[ptab + fq], td = talpha[ptab + alpha];
           double A, B, C, D;
           if(k < n_weighted)
           {
-            const double w = mp.w, ta = tables[mp.tab + fp * L + fq];
+            const double ta = tables[ptab + fp * L + fq];
             A = (ta == inf) ? H : w * ta;
             B = (tb == inf) ? H : w * tb;
             C = (tc == inf) ? H : w * tc;
@@ -581,7 +581,7 @@ private:
             const double scale = (std::max)((std::max)(std::abs(A), std::abs(B)), (std::max)(std::abs(C), std::abs(D)));
             if(S < -1e-10 * scale)
             {
-              const Internal_pair& ip = v.internal[mp.k];
+              const Internal_pair& ip = v.internal[pairs_[k].k];
               std::ostringstream os;
               os << "non-submodular move: expanding label " << alpha << " on pair " << ip.pair << " (nodes "
                  << v.nodes[ip.i] << ", " << v.nodes[ip.j] << ", labels " << fp << ", " << fq
@@ -598,22 +598,22 @@ private:
           else if(C - A >= S) { c2 = S; c1 = 0.; a = D - B; b = B - A; }
           else                { c2 = C - A; c1 = B - D; a = 0.; b = D - A; }
           constant += A;
-          if(a >= 0.) tc_[mp.i].s += a; else { constant += a; tc_[mp.i].t -= a; }
-          if(b >= 0.) tc_[mp.j].s += b; else { constant += b; tc_[mp.j].t -= b; }
+          if(a >= 0.) tc_[pi].s += a; else { constant += a; tc_[pi].t -= a; }
+          if(b >= 0.) tc_[pj].s += b; else { constant += b; tc_[pj].t -= b; }
           if(tb == inf && tc == inf)        // p and q must end on the same side of the cut
           {
             // contracted into one node below: the edge would be dropped by the contraction (which keeps the
             // order of the other edges), so it is not added
             if(unions == 0)
               std::iota(parent_.begin(), parent_.begin() + m, std::uint32_t(0));
-            unions += unite(mp.i, mp.j);
+            unions += unite(pi, pj);
           }
           else if(S > 0.)
           {
             // p->q is cut when p keeps its label and q takes alpha, q->p when p takes alpha and q keeps its label
             const double q1 = quantize(c1), q2 = quantize(c2);
             if(q1 > 0. || q2 > 0.)
-              flow_.add_edge(mp.i, mp.j, q1, q2, reuse ? warm_[k] : 0., static_cast<std::uint32_t>(k));
+              flow_.add_edge(pi, pj, q1, q2, reuse ? warm_[k] : 0., static_cast<std::uint32_t>(k));
           }
           return true;
         };
@@ -634,14 +634,13 @@ private:
                 trigger_[l] = 1;
           }
         }
-        for(std::size_t k = 0; k < n_weighted && !non_submodular; ++k)
-          add_pair_term(k);
-        if(all_zero_pairs)
+        const std::size_t n_scanned = all_zero_pairs ? pairs_.size() : n_weighted;
+        for(std::size_t k = 0; k < n_scanned && !non_submodular; ++k)
         {
-          for(std::size_t k = n_weighted; k < pairs_.size() && !non_submodular; ++k)
-            add_pair_term(k);
+          const Move_pair& mp = pairs_[k];
+          add_pair_term(mp.i, mp.j, mp.tab, mp.w, k);
         }
-        else
+        if(!all_zero_pairs)
         {
           // most tied zero-weight pairs join nodes already tied by the weighted pairs: with every node pointing
           // to its root, equal parents prove it without a find
@@ -676,7 +675,8 @@ private:
                   unions += unite(i, ze.other);
                 continue;
               }
-              if(!add_pair_term(zpair_[z]))
+              if(!(first ? add_pair_term(i, ze.other, ze.tab_first >> 1, 0., zpair_[z])
+                         : add_pair_term(ze.other, i, ze.tab_first >> 1, 0., zpair_[z])))
                 break;
             }
           }

@@ -131,11 +131,18 @@ public:
   double max_flow()
   {
     CGAL_precondition_msg(2 * edges_.size() < std::size_t(NONE - 3), "too many edges");
-    build_arcs();
-    flow_ = 0.;
     const bool warm = has_initial_flow_;
+    // With an initial flow, the value is the total sink capacity before it is routed minus the sink capacity
+    // left at the end: every unit that reaches the sink (in pre_push(), push_relabel() or augment()) lowers
+    // the sink capacity by as much, and routing the initial flow changes every cut by the same constant
+    // (see add_edge()). Exact, hence equal to the capacity of the final cut, when the capacities are
+    // multiples of a common power of two q and these sums stay below 2^53 q.
+    double sink_capacity = 0.;
     if(warm)
-      route_initial_flow();
+      for(const Node& v : nodes_)
+        sink_capacity -= (v.tr < 0.) ? v.tr : 0.;
+    build_arcs(); // also routes the initial flow
+    flow_ = 0.;
     pre_push();
     // Choice of the method (both give the same flow value and the same cut). The search trees are fast when
     // the sink capacities are few (then most nodes only join the source tree); when they are about as many
@@ -159,7 +166,11 @@ public:
       run((std::numeric_limits<std::size_t>::max)());
     }
     if(warm)
-      flow_ = cut_value();
+    {
+      flow_ = sink_capacity;
+      for(const Node& v : nodes_)
+        flow_ += (v.tr < 0.) ? v.tr : 0.;
+    }
     return flow_;
   }
 
@@ -236,44 +247,13 @@ private:
       arcs_[av].head = u;
       arcs_[av].sister = au;
       edge_arc_[k] = au;
+      // the initial flow is on the arcs; it is taken from the terminal capacities of the edge's ends
+      if(ed.flow0 != 0.)
+      {
+        nodes_[u].tr -= ed.flow0;
+        nodes_[v].tr += ed.flow0;
+      }
     }
-  }
-  // the initial flows are on the arcs (build_arcs()); takes them from the terminal capacities, keeping a copy of
-  // these for cut_value()
-  void route_initial_flow()
-  {
-    tr0_.resize(n_);
-    for(Index v = 0; v < n_; ++v)
-      tr0_[v] = nodes_[v].tr;
-    for(const Edge& ed : edges_)
-    {
-      const double f = ed.flow0;
-      if(f == 0.)
-        continue;
-      nodes_[ed.u].tr -= f;
-      nodes_[ed.v].tr += f;
-    }
-  }
-  // the capacity of the final cut in the graph without the initial flow (= the maximum flow value of that graph);
-  // every term is a capacity, so the sum is exact when they are all multiples of a common power of two
-  double cut_value() const
-  {
-    double c = 0.;
-    for(Index v = 0; v < n_; ++v)
-    {
-      const double t = tr0_[v];
-      if(is_source_side(v) ? t < 0. : t > 0.)
-        c += (t < 0.) ? -t : t;
-    }
-    for(const Edge& ed : edges_)
-    {
-      const bool su = is_source_side(ed.u), sv = is_source_side(ed.v);
-      if(su && !sv)
-        c += ed.cap_uv;
-      else if(sv && !su)
-        c += ed.cap_vu;
-    }
-    return c;
   }
   Index arc_begin(Index v) const { return first_[v]; }
   Index arc_end(Index v) const { return first_[v + 1]; }
@@ -763,7 +743,6 @@ private:
     double cap_uv, cap_vu, flow0; // capacities; initial flow (u -> v)
   };
   std::vector<Edge> edges_;
-  std::vector<double> tr0_;
   bool has_initial_flow_ = false;
   std::vector<Index> orphans_, order_, queue_;
   std::size_t work_ = 0;

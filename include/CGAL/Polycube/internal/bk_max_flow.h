@@ -286,15 +286,26 @@ private:
     }
   }
 
-  // global relabelling: exact distances to the sink in the residual graph (nodes with sink capacity are at
-  // distance 1, unreachable nodes get `unreachable`); returns the number of reached nodes
+  // Push-relabel works on the residual graph (`Reverse == false`: source excess pushed to the nodes with sink
+  // capacity) or on its reverse (`Reverse == true`: sink capacity pushed back to the nodes with source
+  // capacity, i.e. flow pulled from them); the "excess" of v is then -tr. These give its residual capacities.
+  template <bool Reverse>
+  double forward_rcap(const Arc& arc) const { return Reverse ? arcs_[arc.sister].rcap : arc.rcap; }
+  template <bool Reverse>
+  double backward_rcap(const Arc& arc) const { return Reverse ? arc.rcap : arcs_[arc.sister].rcap; }
+  template <bool Reverse>
+  static double excess(const Node& v) { return Reverse ? -v.tr : v.tr; }
+
+  // global relabelling: exact distances to the sink (to the source if `Reverse`) in the residual graph (nodes
+  // with sink capacity are at distance 1, unreachable nodes get `unreachable`)
+  template <bool Reverse>
   void global_relabel(Index unreachable)
   {
     order_.clear();
     for(Index v = 0; v < n_; ++v)
     {
       Node& nv = nodes_[v];
-      if(nv.tr < 0.)
+      if(excess<Reverse>(nv) < 0.)
       {
         nv.dist = 1;
         order_.push_back(v);
@@ -310,7 +321,7 @@ private:
       {
         const Arc& arc = arcs_[a];
         Node& nu = nodes_[arc.head];
-        if(nu.dist == unreachable && arcs_[arc.sister].rcap > 0.)
+        if(nu.dist == unreachable && backward_rcap<Reverse>(arc) > 0.)
         {
           nu.dist = d;
           order_.push_back(arc.head);
@@ -324,17 +335,32 @@ private:
   // that is left stays at its node as a source capacity, which leaves the maximum flow value and the minimum
   // cut with the smallest source side unchanged (the nodes with excess are on the source side of every
   // minimum cut); the search trees then only have to confirm the cut. Returns the flow that reached the sink.
+  // It runs in the direction that has the smaller total to move (source capacities forward, sink capacities
+  // backward): most of it typically cannot be moved, and that part costs relabels until a global relabelling
+  // sees it stuck. Backward, the sink capacity that is left is on the sink side of every minimum cut; the
+  // search trees find the same cut either way.
+  double push_relabel()
+  {
+    double source_total = 0., sink_total = 0.;
+    for(const Node& v : nodes_)
+    {
+      source_total += (v.tr > 0.) ? v.tr : 0.;
+      sink_total -= (v.tr < 0.) ? v.tr : 0.;
+    }
+    return (sink_total < source_total) ? push_relabel<true>() : push_relabel<false>();
+  }
+  template <bool Reverse>
   double push_relabel()
   {
     const Index unreachable = n_ + 1;
     double absorbed = 0.;
-    global_relabel(unreachable);
+    global_relabel<Reverse>(unreachable);
     queue_.clear();
     for(Index v = 0; v < n_; ++v)
     {
       Node& nv = nodes_[v];
       nv.next = arc_begin(v); // current arc
-      if(nv.tr > 0. && nv.dist < unreachable)
+      if(excess<Reverse>(nv) > 0. && nv.dist < unreachable)
         queue_.push_back(v);
     }
     const std::size_t relabel_period = 4 * std::size_t(n_) + arcs_.size();
@@ -345,7 +371,7 @@ private:
       if(work > relabel_period)
       {
         work = 0;
-        global_relabel(unreachable);
+        global_relabel<Reverse>(unreachable);
         std::size_t out = 0;
         for(std::size_t k = h; k < queue_.size(); ++k)
         {
@@ -361,7 +387,7 @@ private:
       const Index u = queue_[h++];
       Node& nu = nodes_[u];
       // discharge u
-      while(nu.tr > 0. && nu.dist < unreachable)
+      while(excess<Reverse>(nu) > 0. && nu.dist < unreachable)
       {
         const Index target = nu.dist - 1;
         Index a = nu.next;
@@ -369,26 +395,37 @@ private:
         for(; a < e; ++a)
         {
           Arc& arc = arcs_[a];
-          if(arc.rcap <= 0.)
+          const double r = forward_rcap<Reverse>(arc);
+          if(r <= 0.)
             continue;
           Node& nv = nodes_[arc.head];
           if(nv.dist != target)
             continue;
-          const double f = (std::min)(nu.tr, arc.rcap);
-          nu.tr -= f;
-          arc.rcap -= f;
-          arcs_[arc.sister].rcap += f;
-          const double before = nv.tr;
-          nv.tr += f;
+          const double f = (std::min)(excess<Reverse>(nu), r);
+          const double before = excess<Reverse>(nv);
+          if(Reverse)
+          {
+            nu.tr += f;
+            nv.tr -= f;
+            arcs_[arc.sister].rcap -= f;
+            arc.rcap += f;
+          }
+          else
+          {
+            nu.tr -= f;
+            nv.tr += f;
+            arc.rcap -= f;
+            arcs_[arc.sister].rcap += f;
+          }
           if(before < 0.)
             absorbed += (std::min)(f, -before);
-          if(before <= 0. && nv.tr > 0.)
+          if(before <= 0. && excess<Reverse>(nv) > 0.)
             queue_.push_back(arc.head);
-          if(nu.tr <= 0.)
+          if(excess<Reverse>(nu) <= 0.)
             break;
         }
         nu.next = a;
-        if(nu.tr <= 0.)
+        if(excess<Reverse>(nu) <= 0.)
           break;
         // relabel
         Index dmin = unreachable;
@@ -396,7 +433,7 @@ private:
         for(Index b = arc_begin(u); b < e; ++b)
         {
           const Arc& arc = arcs_[b];
-          if(arc.rcap > 0. && nodes_[arc.head].dist < dmin)
+          if(forward_rcap<Reverse>(arc) > 0. && nodes_[arc.head].dist < dmin)
           {
             dmin = nodes_[arc.head].dist;
             amin = b;

@@ -772,15 +772,19 @@ double checked_max_flow(CGAL::Polycube::internal::Bk_max_flow& mf, const Flow_pr
   for(std::size_t v = 0; v < fp.n; ++v)
   {
     const double tr = mf.residual_terminal(static_cast<Index>(v));
-    // the result may be a maximum preflow: the excess left at a node is kept in its residual source
-    // capacity; it is never negative, and only nodes of the source side have some
-    const double excess = tr - (fp.cs[v] - fp.ct[v] - out[v]);
-    EXPECT_GE(excess, -tol) << "conservation at " << v;
-    if(excess > tol)
+    // conservation: the residual terminal capacity is (cs - ct) minus the net flow leaving v by its arcs
+    EXPECT_NEAR(tr, fp.cs[v] - fp.ct[v] - out[v], tol) << "conservation at " << v;
+    // the result may be a maximum preflow: the excess left at a node (more flow in than ct takes) stays in
+    // its residual source capacity, and only nodes of the source side have some; or, after the backward
+    // push-relabel, a maximum "reverse preflow": a deficit (more flow out than cs brings) stays in the
+    // residual sink capacity, and only nodes of the sink side have some
+    if(std::max(tr, 0.) > fp.cs[v] + tol)
       EXPECT_TRUE(mf.is_source_side(static_cast<Index>(v))) << "excess on the sink side at " << v;
-    // sink flow of v: ct - (residual sink capacity), with the constant min(cs, ct) routed s -> v -> t
+    if(std::max(-tr, 0.) > fp.ct[v] + tol)
+      EXPECT_FALSE(mf.is_source_side(static_cast<Index>(v))) << "deficit on the source side at " << v;
+    // sink flow of v: ct - (residual sink capacity), with the constant min(cs, ct) routed s -> v -> t; a
+    // deficit counts negatively (the flow it sent on did not come from the source)
     into_sink += fp.ct[v] - std::max(-tr, 0.);
-    EXPECT_LE(std::max(-tr, 0.), fp.ct[v] + tol);
   }
   EXPECT_NEAR(into_sink, flow, tol);
   // capacity of the cut (source side = S)

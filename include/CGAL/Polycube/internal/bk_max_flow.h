@@ -36,9 +36,12 @@ namespace internal {
 //   among the candidate parents the closest to the terminal is chosen; growth re-parents a node to a closer one;
 // * a greedy one-hop pre-push (source -> u -> v -> sink) runs first; then, when the sink capacities are about
 //   as many as the source capacities, or when the trees exceed a work budget, a push-relabel preflow (FIFO,
-//   global relabelling; Goldberg and Tarjan 1988) moves the excess before the trees (re)start. Its excess
-//   that cannot reach the sink stays as source capacity: the result is then a maximum preflow, with the
-//   same value and the same minimum cut as a maximum flow.
+//   global relabelling; Goldberg and Tarjan 1988) moves the excess before the trees (re)start, forward
+//   (source capacity towards the sink) or backward (sink capacity towards the source), whichever has the
+//   smaller total. The excess that cannot reach the sink stays as source capacity (the result is then a
+//   maximum preflow), and backward the deficit that cannot reach the source stays as sink capacity (a
+//   maximum "reverse preflow": its nodes are on the sink side); either way the value and the minimum cut are
+//   those of a maximum flow.
 //
 // The algorithm does not depend on exact arithmetic, but the caller gets a deterministic and exactly
 // balanced result when all capacities are multiples of a common power of two (no rounding then occurs).

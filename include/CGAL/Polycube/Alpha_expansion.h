@@ -476,16 +476,26 @@ private:
         ++zfirst_[pairs_[k].i + 1];
         ++zfirst_[pairs_[k].j + 1];
       }
+      // each node's entries: first those whose other node has a smaller index, from zfirst_ to zmid_ (in the
+      // order of the pairs within each part)
+      zmid_.assign(m, 0);
+      for(std::size_t k = weighted_pairs_; k < pairs_.size(); ++k)
+        ++zmid_[(std::max)(pairs_[k].i, pairs_[k].j)];
       for(std::size_t i = 0; i < m; ++i)
+      {
         zfirst_[i + 1] += zfirst_[i];
+        zmid_[i] += zfirst_[i];
+      }
       zadj_.resize(2 * n_zero);
       zpair_.resize(2 * n_zero);
       zfill_.assign(zfirst_.begin(), zfirst_.end() - 1);
+      zfill_hi_.assign(zmid_.begin(), zmid_.end());
       for(std::size_t k = weighted_pairs_; k < pairs_.size(); ++k)
       {
         const Move_pair& mp = pairs_[k];
         CGAL_assertion(mp.tab < (std::uint32_t(1) << 31));
-        const std::uint32_t zi = zfill_[mp.i]++, zj = zfill_[mp.j]++;
+        const std::uint32_t zi = (mp.j < mp.i) ? zfill_[mp.i]++ : zfill_hi_[mp.i]++;
+        const std::uint32_t zj = (mp.i < mp.j) ? zfill_[mp.j]++ : zfill_hi_[mp.j]++;
         zadj_[zi] = Zero_entry{mp.j, (mp.tab << 1) | 1u};
         zadj_[zj] = Zero_entry{mp.i, mp.tab << 1};
         zpair_[zi] = zpair_[zj] = static_cast<std::uint32_t>(k);
@@ -520,14 +530,40 @@ private:
       ++result.cycles;
       for(std::size_t alpha = 0; alpha < L; ++alpha)
       {
-        // --- unary and boundary terms: cs = cost of taking alpha (x = 1), ct = cost of keeping the label
+        bool all_zero_pairs = true;                      // scan every zero-weight pair
+        if(use_zero_adjacency)
+        {
+          // a zero-weight pair contributes only if one of its labels is in the `trigger` set for alpha
+          all_zero_pairs = false;
+          for(std::size_t l = 0; l < L; ++l)
+            trigger_[l] = 0;
+          for(std::size_t t = 0; t < energy_.number_of_pair_tables() && !all_zero_pairs; ++t)
+          {
+            const double* tab = tables + t * L * L;
+            if(tab[alpha * L + alpha] == inf)
+              all_zero_pairs = true;
+            for(std::size_t l = 0; l < L; ++l)
+              if(tab[l * L + alpha] == inf || tab[alpha * L + l] == inf)
+                trigger_[l] = 1;
+          }
+        }
+        // --- unary and boundary terms: cs = cost of taking alpha (x = 1), ct = cost of keeping the label;
+        // the nodes with a trigger label are listed (without a branch: they are hard to predict)
         double constant = 0.;
+        std::size_t n_triggered = 0;
+        if(!all_zero_pairs)
+          triggered_.resize(m + 1);
         for(std::size_t i = 0; i < m; ++i)
         {
           const double* d = energy_.unary_costs(v.nodes[i]);
           const double da = d[alpha];
           tc_[i].s = (da == inf) ? H : da;
           tc_[i].t = d[lab_[i]]; // finite: the current labeling is feasible
+          if(!all_zero_pairs)
+          {
+            triggered_[n_triggered] = static_cast<std::uint32_t>(i);
+            n_triggered += trigger_[lab_[i]];
+          }
         }
         for(const Boundary_pair& bp : v.boundary)
         {
@@ -617,23 +653,6 @@ private:
           }
           return true;
         };
-        bool all_zero_pairs = true;                      // scan every zero-weight pair
-        if(use_zero_adjacency)
-        {
-          // a zero-weight pair contributes only if one of its labels is in the `trigger` set for alpha
-          all_zero_pairs = false;
-          for(std::size_t l = 0; l < L; ++l)
-            trigger_[l] = 0;
-          for(std::size_t t = 0; t < energy_.number_of_pair_tables() && !all_zero_pairs; ++t)
-          {
-            const double* tab = tables + t * L * L;
-            if(tab[alpha * L + alpha] == inf)
-              all_zero_pairs = true;
-            for(std::size_t l = 0; l < L; ++l)
-              if(tab[l * L + alpha] == inf || tab[alpha * L + l] == inf)
-                trigger_[l] = 1;
-          }
-        }
         const std::size_t n_scanned = all_zero_pairs ? pairs_.size() : n_weighted;
         for(std::size_t k = 0; k < n_scanned && !non_submodular; ++k)
         {
@@ -647,27 +666,30 @@ private:
           if(unions > 0)
             for(std::uint32_t i = 0; i < M; ++i)
               parent_[i] = parent_[parent_[i]]; // roots are the smallest index of their set: one pass suffices
-          for(std::uint32_t i = 0; i < M && !non_submodular; ++i)
+          // A zero-weight pair is processed from its node of smaller index if that node has a trigger label, else
+          // from the other one: the entries towards smaller indices (zfirst_ to zmid_) are skipped when the other
+          // node has a trigger label. (The order of the pairs does not matter here: a tie or a hard edge of a
+          // zero-weight pair adds nothing to the terminal costs or to the constant, D being finite.)
+          for(std::size_t t = 0; t < n_triggered && !non_submodular; ++t)
           {
-            if(!trigger_[lab_[i]])
-              continue;
+            const std::uint32_t i = triggered_[t];
             const std::size_t li = lab_[i];
             for(std::uint32_t z = zfirst_[i]; z < zfirst_[i + 1]; ++z)
             {
               const Zero_entry& ze = zadj_[z];
               const std::size_t lo = lab_[ze.other];
-              if(ze.other < i && trigger_[lo])
+              if(z < zmid_[i] && trigger_[lo])
                 continue; // processed from the other node
-              // the entries B, C, D of the move read from the table (A is finite): all finite -> no term;
-              // B and C forbidden, D allowed -> the nodes are tied and nothing else (see add_pair_term)
+              // the entries B, C of the move read from the table (A and D are finite): both finite -> no term;
+              // both forbidden -> the nodes are tied and nothing else (see add_pair_term)
               const bool first = (ze.tab_first & 1u) != 0;
               const std::size_t fp = first ? li : lo, fq = first ? lo : li;
               const double* tab = tables + (ze.tab_first >> 1);
               const bool hb = tab[fp * L + alpha] == inf, hc = tab[alpha * L + fq] == inf;
-              const bool hd = tab[alpha * L + alpha] == inf;
-              if(!hb && !hc && !hd)
+              CGAL_assertion(tab[alpha * L + alpha] != inf);
+              if(!hb && !hc)
                 continue;
-              if(hb && hc && !hd)
+              if(hb && hc)
               {
                 if(unions == 0)
                   std::iota(parent_.begin(), parent_.begin() + m, std::uint32_t(0));
@@ -835,9 +857,10 @@ private:
   // a zero-weight pair seen from one of its nodes: the other node, and the table offset times 2 plus 1 if the
   // node is the pair's first node (8 bytes: the scan is memory-bound); zpair_: the index in pairs_, read rarely
   struct Zero_entry { std::uint32_t other, tab_first; };
-  std::vector<std::uint32_t> zfirst_, zfill_, zpair_;
+  std::vector<std::uint32_t> zfirst_, zmid_, zfill_, zfill_hi_, zpair_;
   std::vector<Zero_entry> zadj_;
   std::vector<char> trigger_;
+  std::vector<std::uint32_t> triggered_; // the nodes with a trigger label in the current move, in order
   std::vector<std::uint32_t> changed_, saved_label_;
   struct Warm_flow { std::uint32_t pair; double flow; };
   std::vector<std::vector<Warm_flow> > warm_flows_;

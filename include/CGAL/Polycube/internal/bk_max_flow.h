@@ -140,10 +140,7 @@ public:
     // the sink capacity by as much, and routing the initial flow changes every cut by the same constant
     // (see add_edge()). Exact, hence equal to the capacity of the final cut, when the capacities are
     // multiples of a common power of two q and these sums stay below 2^53 q.
-    double sink_capacity = 0.;
-    if(warm)
-      for(const Node& v : nodes_)
-        sink_capacity -= (v.tr < 0.) ? v.tr : 0.;
+    const double sink_capacity = warm ? total_sink_capacity() : 0.;
     build_arcs(); // also routes the initial flow
     flow_ = 0.;
     pre_push();
@@ -169,11 +166,7 @@ public:
       run((std::numeric_limits<std::size_t>::max)());
     }
     if(warm)
-    {
-      flow_ = sink_capacity;
-      for(const Node& v : nodes_)
-        flow_ += (v.tr < 0.) ? v.tr : 0.;
-    }
+      flow_ = sink_capacity - total_sink_capacity();
     return flow_;
   }
 
@@ -250,13 +243,27 @@ private:
       arcs_[av].head = u;
       arcs_[av].sister = au;
       edge_arc_[k] = au;
-      // the initial flow is on the arcs; it is taken from the terminal capacities of the edge's ends
-      if(ed.flow0 != 0.)
+      // the initial flow is on the arcs; it is taken from the terminal capacities of the edge's ends (adding a
+      // zero flow changes nothing: no test, whose outcome would be hard to predict)
+      if(has_initial_flow_)
       {
         nodes_[u].tr -= ed.flow0;
         nodes_[v].tr += ed.flow0;
       }
     }
+  }
+  // the sum of the sink capacities; four partial sums break the chain of dependent additions (the sum is exact,
+  // so independent of the order, when the capacities are multiples of a common power of two)
+  double total_sink_capacity() const
+  {
+    double c[4] = {0., 0., 0., 0.};
+    const Index n4 = n_ & ~Index(3);
+    for(Index v = 0; v < n4; v += 4)
+      for(Index k = 0; k < 4; ++k)
+        c[k] -= (nodes_[v + k].tr < 0.) ? nodes_[v + k].tr : 0.;
+    for(Index v = n4; v < n_; ++v)
+      c[0] -= (nodes_[v].tr < 0.) ? nodes_[v].tr : 0.;
+    return (c[0] + c[1]) + (c[2] + c[3]);
   }
   Index arc_begin(Index v) const { return first_[v]; }
   Index arc_end(Index v) const { return first_[v + 1]; }

@@ -144,17 +144,20 @@ public:
     build_arcs(); // also routes the initial flow
     flow_ = 0.;
     pre_push();
-    // Choice of the method (both give the same flow value and the same cut). The search trees are fast when
-    // the sink capacities are few (then most nodes only join the source tree); when they are about as many
-    // as the source capacities, the flow typically spreads over many small sink capacities far from the
-    // sources, and push-relabel moves it in far fewer operations.
+    // Choice of the method (both give the same flow value and the same cut). Without an initial flow, or when
+    // the sink capacities are about as many as the source capacities (the flow then typically spreads over many
+    // small capacities far apart), push-relabel moves most of the flow in far fewer operations than the
+    // search trees, which then only finish; with a good initial flow little is left to move, and the trees alone
+    // do it. (When the sink capacities were few, the trees were faster than the forward push-relabel; the
+    // backward one, chosen then, pulls them from the sources faster than the trees: fertility_52k, -35 % in
+    // that move.)
     std::size_t sources = 0, sinks = 0;
     for(const Node& v : nodes_)
     {
       sources += (v.tr > 0.);
       sinks += (v.tr < 0.);
     }
-    if(2 * sinks >= sources && sinks > 0)
+    if((!warm || 2 * sinks >= sources) && sinks > 0)
       flow_ += push_relabel();
     init_trees();
     if(!run(work_budget_factor_ * (std::size_t(n_) + arcs_.size())))

@@ -143,7 +143,8 @@ public:
     const double sink_capacity = warm ? total_sink_capacity() : 0.;
     build_arcs(); // also routes the initial flow
     flow_ = 0.;
-    pre_push();
+    if(!warm)
+      pre_push(); // with an initial flow, few short paths are left: not worth a pass over the arcs
     // Choice of the method (both give the same flow value and the same cut). Without an initial flow, or when
     // the sink capacities are about as many as the source capacities (the flow then typically spreads over many
     // small capacities far apart), push-relabel moves most of the flow in far fewer operations than the

@@ -241,6 +241,8 @@ int run(const polycut::Options& opt)
     j["merged_charts"] = pc.merged_charts;
     j["invalid_chart_polygons"] = pc.invalid_chart_polygons;
     j["straightened_boundary_vertices"] = pc.straightened_boundary_vertices;
+    j["enforced_side_orders"] = pc.enforced_side_orders;
+    j["contradictory_chart_sides"] = pc.contradictory_chart_sides;
     j["surface_self_intersects"] = pc.surface_self_intersects;
     j["untangling_time_limit_reached"] = pc.untangling_time_limit_reached;
     j["untangling_work_limit_reached"] = pc.untangling_work_limit_reached;

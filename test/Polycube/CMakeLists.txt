@@ -24,6 +24,7 @@ foreach(t test_graph_cut test_input test_segmentation test_labeling test_polycub
   endif()
 endforeach()
 if(TARGET test_polycube)
+  target_sources(test_polycube PRIVATE test_plane_order.cpp)
   target_link_libraries(test_polycube PRIVATE Polycube_tetgen)
 endif()
 if(TARGET test_boundary_optimization)

@@ -63,6 +63,8 @@ struct Polycube_result
   bool surface_self_intersects = false;                ///< tested when inverted tetrahedra remain but no triangle is inverted: the PolyCube surface intersects itself
   std::size_t invalid_chart_polygons = 0;             ///< charts whose PolyCube face (the polygon through its corners) is not simple and counterclockwise after hard planarity and untangling
   std::size_t straightened_boundary_vertices = 0;     ///< chart-boundary vertices placed on their PolyCube edge by arc length (0 when that step did not help)
+  std::size_t enforced_side_orders = 0;              ///< plane orders required by the chart sides enforced after the first hard solve (0: not asked, not needed or not better; see `enforce_side_orders`)
+  std::size_t contradictory_chart_sides = 0;         ///< chart sides whose required plane order contradicts others (a cycle of orders) after the first hard solve: the labeling cannot realize them
   bool untangling_time_limit_reached = false;         ///< the untangling stopped at `untangling_time_limit` (wall clock)
   bool untangling_work_limit_reached = false;         ///< the untangling stopped at `untangling_work_limit`
   std::vector<std::size_t> labels;                    ///< the labeling of the PolyCube: the input labels, with the faces relabeled at corners
@@ -90,7 +92,14 @@ struct Polycube_result
  * are any, untangled: the regularized barrier energy of Garanzha et al. ("Foldover-free maps in 50
  * lines of code", 2021) of the map from the input elements to the PolyCube elements (tetrahedra, and
  * surface triangles projected on their chart plane) is minimized with a decreasing regularization,
- * first with the chart planes free (the lowest and highest of each axis fixed). Then, as in §4 of
+ * first with the chart planes free (the lowest and highest of each axis fixed). When some PolyCube
+ * face is not a valid polygon after the hard solve, the orders that the chart sides require are
+ * analysed: each side (between two corners) runs along an axis in the direction that the convexity
+ * of its edge and the orientation of its chart fix, so the planes through its end corners must be
+ * ordered. Sides whose orders form a cycle cannot be realized by the labeling
+ * (`Polycube_result::contradictory_chart_sides`). With `enforce_side_orders`, the plane offsets
+ * closest to the hard solution that satisfy the other orders are computed and the other unknowns
+ * solved again with them, when that leaves fewer invalid faces. Then, as in §4 of
  * the paper, each chart whose PolyCube face (the polygon through its corners, which are the
  * intersections of the chart planes) is simple and counterclockwise gets its boundary vertices
  * placed on the PolyCube edges by arc length on the input, and fixed; the untangling runs again
@@ -146,6 +155,13 @@ struct Polycube_result
  *                           (the default takes 10-15 s on a 2-core machine of 2026)}
  *     \cgalParamType{double}
  *     \cgalParamDefault{`1.2e8`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{enforce_side_orders}
+ *     \cgalParamDescription{whether the plane orders required by the chart sides are enforced after the hard solve
+ *                           (see above; measured on the shared meshes: fewer invalid PolyCube faces after the hard
+ *                           solve, but about as many inverted elements in the end)}
+ *     \cgalParamType{bool}
+ *     \cgalParamDefault{`false`}
  *   \cgalParamNEnd
  *   \cgalParamNBegin{untangling_time_limit}
  *     \cgalParamDescription{seconds (wall clock) after which the untangling stops, over all its runs: a safety
@@ -203,6 +219,7 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   const unsigned int n_repairs = choose_parameter(get_parameter(np, internal_np::number_of_corner_repairs), 3u);
   const double untangle_seconds = choose_parameter(get_parameter(np, internal_np::untangling_time_limit), 60.);
   const double untangle_work = choose_parameter(get_parameter(np, internal_np::untangling_work_limit), 1.2e8);
+  const bool enforce_orders = choose_parameter(get_parameter(np, internal_np::enforce_side_orders), false);
 
   Polycube_result res;
   std::vector<internal::Vec3> points;
@@ -283,7 +300,8 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   {
     const internal::Chart_decomposition wcd = internal::compute_charts(tris, work_labels);
     const internal::Planar_untangled hard =
-      internal::planar_untangled(res.tets, def, wcd, tris, points, work_labels, u, diag, 0u, 0., 0., false);
+      internal::planar_untangled(res.tets, def, wcd, tris, points, work_labels, u, diag, 0u, 0., 0., false, nullptr,
+                                 false, enforce_orders);
     const std::vector<std::size_t> invalid = internal::invalid_chart_polygons(wcd, tris, hard.points, points.size(), 1e-9 * diag);
     const std::vector<std::size_t> before = work_labels;
     const std::size_t merged = internal::merge_small_charts(tris, work_labels, invalid, small_chart_faces, points.size(), no_new_defects);
@@ -304,7 +322,8 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     const double left = untangle_seconds - std::chrono::duration<double>(Clock::now() - t_untangle).count();
     internal::Planar_untangled pu = internal::planar_untangled(res.tets, def, wcd, tris, points, work_labels, u, diag,
                                                                round == 0 ? n_untangle : 0u, 0.5 * untangle_work,
-                                                               left, verbose, round == 0 ? nullptr : &h, true);
+                                                               left, verbose, round == 0 ? nullptr : &h, true,
+                                                               enforce_orders);
     work_done += pu.untangling.work;
     res.untangling_time_limit_reached = res.untangling_time_limit_reached || pu.untangling.time_cap_reached;
     res.untangling_work_limit_reached = res.untangling_work_limit_reached || pu.untangling.work_cap_reached;
@@ -314,6 +333,8 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     res.fixed_flat_elements = pu.untangling.fixed_flat_tetrahedra + pu.untangling.fixed_flat_triangles;
     if(round == 0)
     {
+      res.enforced_side_orders = pu.enforced_side_orders;
+      res.contradictory_chart_sides = pu.contradictory_sides == std::size_t(-1) ? 0 : pu.contradictory_sides;
       res.flipped_tetrahedra_before_untangling = pu.flipped_tetrahedra_before_untangling;
       res.flipped_triangles_before_untangling = pu.flipped_triangles_before_untangling;
       if(pu.merged_opposite_labels)
@@ -429,6 +450,9 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     if(res.surface_self_intersects)
       warn("the PolyCube surface intersects itself: with these chart planes its volume cannot be embedded");
   }
+  if(res.contradictory_chart_sides > 0 && res.invalid_chart_polygons > 0)
+    warn(std::to_string(res.contradictory_chart_sides) +
+         " chart sides require plane orders that contradict each other (the labeling cannot realize them)");
   if(res.invalid_chart_polygons > 0)
     warn(std::to_string(res.invalid_chart_polygons) +
          " charts have a PolyCube face that is not a simple counterclockwise polygon (their planes cannot realize them)");

@@ -291,44 +291,72 @@ public:
   /*!
    * solves Eq. 4 along axis `a` with hard planarity by variable elimination: point `i` takes the
    * value of the reduced variable `var[i]` (points of one chart share one variable), plus the
-   * soft `penalties` between reduced variables. Returns the `m` reduced values.
+   * soft `penalties` between reduced variables; the reduced variables listed in `fixed` (variable,
+   * value) keep their value (they are eliminated). Returns the `m` reduced values.
    */
   Eigen::VectorXd solve_reduced(int a, const std::vector<std::size_t>& var, std::size_t m,
-                                const std::vector<Order_penalty>& penalties)
+                                const std::vector<Order_penalty>& penalties,
+                                const std::vector<std::pair<std::size_t, double> >& fixed = {})
   {
     const Eigen::MatrixXd b = right_hand_side();
+    const std::size_t none = std::size_t(-1);
+    std::vector<std::size_t> col(m, 0);
+    std::vector<double> value(m, 0.);
+    for(const auto& fv : fixed)
+    {
+      col[fv.first] = none;
+      value[fv.first] = fv.second;
+    }
+    std::size_t n_free = 0;
+    for(std::size_t k = 0; k < m; ++k)
+      if(col[k] != none)
+        col[k] = n_free++;
     std::vector<Eigen::Triplet<double> > trip;
     trip.reserve(4 * edges_.size() + 4 * penalties.size() + 1);
-    Eigen::VectorXd rb = Eigen::VectorXd::Zero(Eigen::Index(m));
+    Eigen::VectorXd rb = Eigen::VectorXd::Zero(Eigen::Index(n_free));
+    // w (z[i] - z[j] - g)^2 with fixed ends moved to the right-hand side
+    auto add_term = [&](std::size_t i, std::size_t j, double w, double g) {
+      const std::size_t ci = col[i], cj = col[j];
+      if(ci != none)
+      {
+        trip.emplace_back(ci, ci, w);
+        rb(Eigen::Index(ci)) += w * g + (cj == none ? w * value[j] : 0.);
+      }
+      if(cj != none)
+      {
+        trip.emplace_back(cj, cj, w);
+        rb(Eigen::Index(cj)) += -w * g + (ci == none ? w * value[i] : 0.);
+      }
+      if(ci != none && cj != none)
+      {
+        trip.emplace_back(ci, cj, -w);
+        trip.emplace_back(cj, ci, -w);
+      }
+    };
     for(const auto& e : edges_)
     {
       const std::size_t i = var[e.first], j = var[e.second];
-      if(i == j)
-        continue;
-      trip.emplace_back(i, i, 1.);
-      trip.emplace_back(j, j, 1.);
-      trip.emplace_back(i, j, -1.);
-      trip.emplace_back(j, i, -1.);
+      if(i != j)
+        add_term(i, j, 1., 0.);
     }
     for(std::size_t i = 0; i < rest_.size(); ++i)
-      rb(Eigen::Index(var[i])) += b(Eigen::Index(i), a);
+      if(col[var[i]] != none)
+        rb(Eigen::Index(col[var[i]])) += b(Eigen::Index(i), a);
     for(const Order_penalty& p : penalties)
-    {
-      trip.emplace_back(p.hi, p.hi, p.weight);
-      trip.emplace_back(p.lo, p.lo, p.weight);
-      trip.emplace_back(p.hi, p.lo, -p.weight);
-      trip.emplace_back(p.lo, p.hi, -p.weight);
-      rb(Eigen::Index(p.hi)) += p.weight * p.gap;
-      rb(Eigen::Index(p.lo)) -= p.weight * p.gap;
-    }
-    // the anchor term of vertex 0 was already added to b (right_hand_side) and goes to the matrix here
-    trip.emplace_back(var[0], var[0], 1.);
-    const Eigen::Index mm = static_cast<Eigen::Index>(m);
+      add_term(p.hi, p.lo, p.weight, p.gap);
+    // the anchor term of vertex 0 was already added to b (right_hand_side) and goes to the matrix
+    // here (a fixed variable anchors the system as well)
+    if(col[var[0]] != none)
+      trip.emplace_back(col[var[0]], col[var[0]], 1.);
+    const Eigen::Index mm = static_cast<Eigen::Index>(n_free);
     Eigen::SparseMatrix<double> A(mm, mm);
     A.setFromTriplets(trip.begin(), trip.end());
     auto solver = factorize(A, "Eq. 4 with hard planarity");
-    const Eigen::VectorXd x = solver->solve(rb);
-    check_solution(x, "Eq. 4 with hard planarity");
+    const Eigen::VectorXd y = solver->solve(rb);
+    check_solution(y, "Eq. 4 with hard planarity");
+    Eigen::VectorXd x(static_cast<Eigen::Index>(m));
+    for(std::size_t k = 0; k < m; ++k)
+      x(Eigen::Index(k)) = col[k] == none ? value[k] : y(Eigen::Index(col[k]));
     return x;
   }
 

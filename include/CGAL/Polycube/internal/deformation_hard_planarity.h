@@ -14,6 +14,7 @@
 #include <CGAL/Polycube/tetrahedralize.h>
 #include <CGAL/Polycube/internal/deformation_foldover_free.h>
 #include <CGAL/Polycube/internal/polycube_chart_polygons.h>
+#include <CGAL/Polycube/internal/polycube_plane_order.h>
 #include <CGAL/Polycube/internal/deformation_tet_mesh.h>
 #include <CGAL/Polycube/internal/union_find.h>
 
@@ -336,8 +337,111 @@ struct Planar_untangled
   std::vector<std::size_t> inverted_triangles; // after untangling (exact predicate)
   bool merged_opposite_labels = false;
   bool polygons_valid = false; // every chart's PolyCube face is a valid polygon after the hard solve
+  std::size_t contradictory_sides = 0; // chart sides whose required plane order lies on a cycle of orders
+  std::size_t enforced_side_orders = 0; // plane orders of chart sides enforced after the hard solve (0: not kept)
   Foldover_free_statistics untangling;
 };
+
+// The plane orders that the chart sides require (polycube_plane_order.h). When some chart polygon
+// of the hard solution h is invalid, the plane offsets closest to those of h (weighted by the
+// number of points on each plane) that satisfy the orders without cycle are computed, and the
+// other unknowns are solved again with these planes fixed. The convexity of the sides is measured
+// on each of `references` (e.g. the input, the soft solution, h), and taken as measured or with
+// the quarter turns of the loops corrected (correct_side_directions()): the candidate that leaves
+// the fewest invalid chart polygons is kept, if it leaves fewer than h. Returns the orders enforced (0 when
+// none is kept); `contradictory` receives the number of orders on a cycle for the reference kept
+// (or the fewest): the labeling cannot realize those sides.
+template <class Deformation>
+std::size_t enforce_side_orders(Deformation& def, const Chart_decomposition& cd, const std::vector<Tri>& tris,
+                                std::size_t number_of_surface_points, const std::array<Axis_variables, 3>& avs,
+                                const std::vector<const std::vector<Vec3>*>& references, double diag,
+                                std::vector<Vec3>& h, std::size_t& contradictory, bool apply = true)
+{
+  const double tol = 1e-9 * diag;
+  const std::size_t invalid_before = invalid_chart_polygons(cd, tris, h, number_of_surface_points, tol).size();
+  contradictory = 0;
+  if(invalid_before == 0)
+    return 0;
+  const Chart_loops cl = chart_loops(cd, tris, number_of_surface_points);
+  std::size_t best_invalid = invalid_before, best_enforced = 0;
+  contradictory = std::size_t(-1);
+  std::array<std::vector<double>, 3> best_z;
+  for(std::size_t candidate = 0; candidate < 2 * references.size(); ++candidate)
+  {
+    const std::vector<Vec3>* ref = references[candidate / 2];
+    std::vector<Chart_side> sides = chart_sides(cl, cd, tris, *ref);
+    // the directions as measured, then with the loops' quarter turns corrected
+    if(candidate % 2 == 1 && correct_side_directions(cl, cd, sides) == 0)
+      continue;
+    const std::array<std::vector<Plane_order>, 3> orders = plane_orders(sides, avs);
+    std::array<std::vector<double>, 3> z;
+    std::vector<Vec3> p = h;
+    std::size_t enforced = 0, cycles = 0;
+    bool converged = true;
+    for(int a = 0; a < 3 && converged; ++a)
+    {
+      const Axis_variables& av = avs[std::size_t(a)];
+      const std::vector<Plane_order>& ord = orders[std::size_t(a)];
+      const std::vector<std::size_t> cyclic = cyclic_plane_orders(ord, av.number_of_groups);
+      cycles += cyclic.size();
+      std::vector<char> drop(ord.size(), 0);
+      for(std::size_t k : cyclic)
+        drop[k] = 1;
+      std::vector<Plane_order> kept;
+      for(std::size_t k = 0; k < ord.size(); ++k)
+        if(!drop[k])
+        {
+          Plane_order o = ord[k];
+          // half the run on the reference, between 0.1 % and 0.5 % of the diagonal
+          const Chart_side& sd = sides[o.side];
+          const double run = double(sd.direction) * ((*ref)[sd.last][a] - (*ref)[sd.first][a]);
+          o.gap = std::min(5e-3 * diag, std::max(1e-3 * diag, 0.5 * run));
+          kept.push_back(o);
+        }
+      std::vector<double>& za = z[std::size_t(a)];
+      std::vector<double> w(av.number_of_groups, 0.);
+      za.assign(av.number_of_groups, 0.);
+      for(std::size_t g = 0; g < av.number_of_groups; ++g)
+      {
+        for(std::size_t v : av.group_vertices[g])
+          za[g] += h[v][a];
+        w[g] = double(std::max<std::size_t>(1, av.group_vertices[g].size()));
+        za[g] /= w[g];
+      }
+      if(!apply)
+        continue; // only the cycles are counted
+      converged = project_plane_offsets(za, w, kept, 1e-9 * diag) <= 1e-6 * diag; // without cycles it converges
+      enforced += kept.size();
+      for(std::size_t v = 0; v < p.size(); ++v)
+        if(av.var[v] < av.number_of_groups)
+          p[v][a] = za[av.var[v]];
+    }
+    const std::size_t invalid =
+      converged && apply ? invalid_chart_polygons(cd, tris, p, number_of_surface_points, tol).size() : invalid_before;
+    if(invalid < best_invalid)
+    {
+      best_invalid = invalid;
+      best_enforced = enforced;
+      best_z = z;
+      contradictory = cycles;
+    }
+    else if(best_enforced == 0)
+      contradictory = std::min(contradictory, cycles);
+  }
+  if(best_enforced == 0)
+    return 0;
+  for(int a = 0; a < 3; ++a)
+  {
+    const Axis_variables& av = avs[std::size_t(a)];
+    std::vector<std::pair<std::size_t, double> > fixed;
+    for(std::size_t g = 0; g < av.number_of_groups; ++g)
+      fixed.emplace_back(g, best_z[std::size_t(a)][g]);
+    const Eigen::VectorXd x = def.solve_reduced(a, av.var, av.number_of_variables, {}, fixed);
+    for(std::size_t v = 0; v < h.size(); ++v)
+      h[v][a] = x(Eigen::Index(av.var[v]));
+  }
+  return best_enforced;
+}
 
 // hard planarity by variable elimination from the soft solution u (the rest points and identity
 // rotations of `def` must be set to u), chart order kept, then the untangling of foldover_free.h
@@ -347,7 +451,8 @@ Planar_untangled planar_untangled(const Tetrahedral_mesh& tets, Deformation& def
                                   const std::vector<std::size_t>& labels, const std::vector<Vec3>& u, double diag,
                                   unsigned int max_untangling_iterations, double max_untangling_work,
                                   double max_untangling_seconds, bool verbose,
-                                  const std::vector<Vec3>* start = nullptr, bool skip_when_polygons_valid = false)
+                                  const std::vector<Vec3>* start = nullptr, bool skip_when_polygons_valid = false,
+                                  bool enforce_orders = false)
 {
   Planar_untangled pu;
   std::vector<Vec3>& h = pu.points;
@@ -418,6 +523,13 @@ Planar_untangled planar_untangled(const Tetrahedral_mesh& tets, Deformation& def
     pu.order_violations += violated;
     for(std::size_t v = 0; v < h.size(); ++v)
       h[v][a] = z(Eigen::Index(av.var[v]));
+  }
+  if(!start)
+  {
+    const std::vector<Vec3> hard = h;
+    pu.enforced_side_orders =
+      enforce_side_orders(def, cd, tris, points.size(), avs, {&points, &u, &hard}, diag, h, pu.contradictory_sides,
+                          enforce_orders);
   }
   pu.flipped_tetrahedra_before_untangling = count_inverted_tetrahedra(tets, h);
   pu.flipped_triangles_before_untangling = count_flipped_triangles(tris, labels, h);

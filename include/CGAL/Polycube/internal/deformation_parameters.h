@@ -24,6 +24,7 @@ enum number_of_untangling_iterations_t { number_of_untangling_iterations };
 enum number_of_corner_repairs_t { number_of_corner_repairs };
 enum untangling_time_limit_t { untangling_time_limit };
 enum untangling_work_limit_t { untangling_work_limit };
+enum enforce_side_orders_t { enforce_side_orders };
 } // namespace internal_np
 
 namespace parameters {
@@ -36,6 +37,7 @@ CGAL_POLYCUBE_ADD_NAMED_PARAMETER(number_of_untangling_iterations_t, number_of_u
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(number_of_corner_repairs_t, number_of_corner_repairs)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(untangling_time_limit_t, untangling_time_limit)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(untangling_work_limit_t, untangling_work_limit)
+CGAL_POLYCUBE_ADD_NAMED_PARAMETER(enforce_side_orders_t, enforce_side_orders)
 
 } // namespace parameters
 /// \endcond

@@ -1,0 +1,355 @@
+// Copyright (c) 2026 CGAL Polycube contributors.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// Author(s) : CGAL Polycube team
+//
+// The order of the chart planes that a labeling requires for its PolyCube faces to be valid
+// polygons (§4 of the paper). Each side of a chart loop, between two consecutive corners, is
+// shared with one neighbouring chart of another axis b and runs along the third axis c. Whether
+// the edge between the two charts is convex or concave, and the orientation of the loop (the chart
+// on its left), fix the direction of that run: the plane of axis c through its last corner must
+// lie beyond the plane through its first corner. These difference constraints are feasible iff
+// their graph has no cycle; when they are, the plane offsets closest to given ones that satisfy
+// them are computed (Hildreth's dual coordinate ascent). When they are not, the charts on the
+// cycles cannot be realized with these labels.
+
+#ifndef CGAL_POLYCUBE_INTERNAL_POLYCUBE_PLANE_ORDER_H
+#define CGAL_POLYCUBE_INTERNAL_POLYCUBE_PLANE_ORDER_H
+
+#include <CGAL/Polycube/label.h>
+#include <CGAL/Polycube/internal/deformation_tet_mesh.h>
+#include <CGAL/Polycube/internal/polycube_chart_polygons.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <tuple>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+namespace CGAL {
+namespace Polycube {
+namespace internal {
+
+// one side of a chart loop: the chart boundary between two consecutive corners
+struct Chart_side
+{
+  std::size_t chart = 0, neighbor = 0;
+  std::size_t first = 0, last = 0; // the corner vertices at its ends, in the loop's direction
+  int axis = -1;                   // the axis it runs along in the PolyCube (-1: the neighbour has the chart's axis)
+  int direction = 0;               // +1 / -1: the run from `first` to `last` along `axis` the labeling requires
+  double convexity = 0.;           // < 0: the edge between the chart and its neighbour is convex (measured on the reference points)
+  std::size_t edges = 0;           // mesh edges on the side
+};
+
+// the unit vector of `axis` times `sign`
+inline Vec3 axis_vector(int axis, int sign)
+{
+  Vec3 v{{0., 0., 0.}};
+  v[std::size_t(axis)] = double(sign);
+  return v;
+}
+
+// the sides of every chart loop, their neighbour, axis, convexity (on `ref`: the input or a
+// deformed model) and required direction. The convexity of a side sums, over its mesh edges, the
+// signed heights of the opposite vertices of the two incident triangles over the plane of the
+// other chart (measured along that chart's label): both are negative on a convex edge.
+inline std::vector<Chart_side> chart_sides(const Chart_loops& cl, const Chart_decomposition& cd, const std::vector<Tri>& tris,
+                                           const std::vector<Vec3>& ref)
+{
+  std::unordered_map<std::uint64_t, std::size_t> edge_face; // directed edge -> face
+  edge_face.reserve(3 * tris.size());
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    for(int k = 0; k < 3; ++k)
+      edge_face.emplace((std::uint64_t(tris[f][k]) << 32) | std::uint64_t(tris[f][(k + 1) % 3]), f);
+  auto face_of = [&edge_face](std::size_t u, std::size_t v) {
+    const auto it = edge_face.find((std::uint64_t(u) << 32) | std::uint64_t(v));
+    return it == edge_face.end() ? std::size_t(-1) : it->second;
+  };
+  auto opposite = [&tris](std::size_t f, std::size_t u, std::size_t v) {
+    for(std::size_t w : tris[f])
+      if(w != u && w != v)
+        return w;
+    return u;
+  };
+  std::vector<Chart_side> sides;
+  for(std::size_t c = 0; c < cl.loops.size(); ++c)
+    for(const Chart_loop& loop : cl.loops[c])
+    {
+      const std::size_t k = loop.corners.size(), n = loop.vertices.size();
+      for(std::size_t s = 0; s < k; ++s)
+      {
+        const std::size_t b = loop.corners[s], e = s + 1 < k ? loop.corners[s + 1] : loop.corners[0] + n;
+        Chart_side side;
+        side.chart = c;
+        side.first = loop.vertices[b];
+        side.last = loop.vertices[e % n];
+        const std::size_t g0 = face_of(loop.vertices[(b + 1) % n], loop.vertices[b]);
+        if(g0 == std::size_t(-1))
+          continue;
+        side.neighbor = cd.face_chart[g0];
+        const std::size_t la = cd.chart_label[c], lb = cd.chart_label[side.neighbor];
+        const int a = int(label_axis(la)), bx = int(label_axis(lb));
+        if(a != bx)
+        {
+          side.axis = 3 - a - bx;
+          for(std::size_t i = b; i < e; ++i)
+          {
+            const std::size_t u = loop.vertices[i % n], v = loop.vertices[(i + 1) % n];
+            const std::size_t f = face_of(u, v), g = face_of(v, u);
+            if(f == std::size_t(-1) || g == std::size_t(-1))
+              continue;
+            ++side.edges;
+            const double mb = 0.5 * (ref[u][bx] + ref[v][bx]), ma = 0.5 * (ref[u][a] + ref[v][a]);
+            side.convexity += label_sign(lb) * (ref[opposite(f, u, v)][bx] - mb) + label_sign(la) * (ref[opposite(g, v, u)][a] - ma);
+          }
+          // the chart lies on its left: left = n x d, so d = left x n, with left = -/+ the
+          // neighbour's label on a convex / concave edge
+          const Vec3 normal = axis_vector(a, label_sign(la));
+          const Vec3 left = axis_vector(bx, side.convexity < 0. ? -label_sign(lb) : label_sign(lb));
+          const Vec3 d = cross3(left, normal);
+          side.direction = d[std::size_t(side.axis)] > 0. ? 1 : -1;
+        }
+        sides.push_back(side);
+      }
+    }
+  return sides;
+}
+
+// the number of quarter turns (counterclockwise around the chart's label) of the loop made of
+// sides[first .. first + k), with their directions
+inline int loop_quarter_turns(const std::vector<Chart_side>& sides, std::size_t first, std::size_t k, std::size_t label)
+{
+  const Vec3 n = axis_vector(int(label_axis(label)), label_sign(label));
+  int turns = 0;
+  for(std::size_t s = 0; s < k; ++s)
+  {
+    const Chart_side& a = sides[first + s];
+    const Chart_side& b = sides[first + (s + 1) % k];
+    if(a.axis < 0 || b.axis < 0)
+      return 0;
+    const double t = dot3(cross3(axis_vector(a.axis, a.direction), axis_vector(b.axis, b.direction)), n);
+    turns += t > 0. ? 1 : (t < 0. ? -1 : 0);
+  }
+  return turns;
+}
+
+// A chart is a polygon whose outer loop turns four quarter turns counterclockwise, and each hole
+// four clockwise. Where the measured convexities give other counts, sides (with the same side seen
+// from the neighbouring chart) are taken the other way, one at a time: each time, among those that
+// lower the total miscount of the loops they lie on, the one whose convexity is the least certain
+// (the smallest mean height per edge). A chart with one loop needs +4; on a chart with several,
+// each loop needs +4 or -4. Returns the number of sides turned (`sides` as from chart_sides()).
+inline std::size_t correct_side_directions(const Chart_loops& cl, const Chart_decomposition& cd, std::vector<Chart_side>& sides)
+{
+  struct Loop_range
+  {
+    std::size_t first, size, label;
+    bool single;
+  };
+  std::vector<Loop_range> loops;
+  std::vector<std::size_t> loop_of(sides.size(), 0);
+  std::size_t first = 0;
+  for(std::size_t c = 0; c < cl.loops.size(); ++c)
+    for(const Chart_loop& loop : cl.loops[c])
+    {
+      const std::size_t k = loop.corners.size();
+      if(first + k > sides.size())
+        return 0; // sides missing (an open mesh)
+      for(std::size_t s = first; s < first + k; ++s)
+        loop_of[s] = loops.size();
+      loops.push_back(Loop_range{first, k, cd.chart_label[c], cl.loops[c].size() == 1});
+      first += k;
+    }
+  auto miscount = [&](std::size_t i) {
+    const Loop_range& r = loops[i];
+    const int t = loop_quarter_turns(sides, r.first, r.size, r.label);
+    return r.single ? std::abs(t - 4) : std::abs(std::abs(t) - 4);
+  };
+  // the same side seen from the neighbour: same corners, the other way
+  std::map<std::tuple<std::size_t, std::size_t, std::size_t, std::size_t>, std::size_t> index;
+  for(std::size_t s = 0; s < sides.size(); ++s)
+    index.emplace(std::make_tuple(sides[s].chart, sides[s].neighbor, sides[s].first, sides[s].last), s);
+  std::vector<std::size_t> twin(sides.size(), std::size_t(-1));
+  for(std::size_t s = 0; s < sides.size(); ++s)
+  {
+    const auto it = index.find(std::make_tuple(sides[s].neighbor, sides[s].chart, sides[s].last, sides[s].first));
+    if(it != index.end())
+      twin[s] = it->second;
+  }
+  std::size_t turned = 0;
+  for(std::size_t round = 0; round < sides.size(); ++round)
+  {
+    std::size_t best = sides.size();
+    double best_certainty = std::numeric_limits<double>::infinity();
+    for(std::size_t i = 0; i < loops.size(); ++i)
+    {
+      if(miscount(i) == 0)
+        continue;
+      for(std::size_t s = loops[i].first; s < loops[i].first + loops[i].size; ++s)
+      {
+        if(sides[s].axis < 0)
+          continue;
+        const std::size_t t = twin[s];
+        const std::size_t other = t == std::size_t(-1) || loop_of[t] == i ? loops.size() : loop_of[t];
+        const int before = miscount(i) + (other < loops.size() ? miscount(other) : 0);
+        sides[s].direction = -sides[s].direction;
+        if(t != std::size_t(-1))
+          sides[t].direction = -sides[t].direction;
+        const int after = miscount(i) + (other < loops.size() ? miscount(other) : 0);
+        sides[s].direction = -sides[s].direction;
+        if(t != std::size_t(-1))
+          sides[t].direction = -sides[t].direction;
+        const double certainty = std::abs(sides[s].convexity) / double(std::max<std::size_t>(1, sides[s].edges));
+        if(after < before && certainty < best_certainty)
+        {
+          best = s;
+          best_certainty = certainty;
+        }
+      }
+    }
+    if(best == sides.size())
+      break;
+    sides[best].direction = -sides[best].direction;
+    if(twin[best] != std::size_t(-1))
+      sides[twin[best]].direction = -sides[twin[best]].direction;
+    ++turned;
+  }
+  return turned;
+}
+
+// a required order of two plane groups of one axis: z[hi] - z[lo] >= gap
+struct Plane_order
+{
+  std::size_t hi, lo;
+  std::size_t side;  // index in the sides
+  double gap = 0.;   // the least distance, set by the caller
+};
+
+// per axis, the orders required by the sides (groups as in `var` / `number_of_groups` of each
+// axis); a side whose end corners lie on the same plane group gives an order with hi == lo,
+// which no offsets satisfy
+template <class AxisVariables>
+std::array<std::vector<Plane_order>, 3> plane_orders(const std::vector<Chart_side>& sides, const std::array<AxisVariables, 3>& avs)
+{
+  std::array<std::vector<Plane_order>, 3> orders;
+  for(std::size_t i = 0; i < sides.size(); ++i)
+  {
+    const Chart_side& s = sides[i];
+    if(s.axis < 0)
+      continue;
+    const AxisVariables& av = avs[std::size_t(s.axis)];
+    const std::size_t gp = av.var[s.first], gq = av.var[s.last];
+    if(gp >= av.number_of_groups || gq >= av.number_of_groups)
+      continue; // a corner without a chart of that axis (not of valence 3)
+    orders[std::size_t(s.axis)].push_back(s.direction > 0 ? Plane_order{gq, gp, i, 0.} : Plane_order{gp, gq, i, 0.});
+  }
+  return orders;
+}
+
+// the orders that lie on a cycle of their graph (lo -> hi) over `number_of_groups` nodes: no
+// offsets satisfy them together. Strongly connected components (iterative Tarjan).
+inline std::vector<std::size_t> cyclic_plane_orders(const std::vector<Plane_order>& orders, std::size_t number_of_groups)
+{
+  std::vector<std::vector<std::size_t> > out(number_of_groups);
+  for(const Plane_order& o : orders)
+    out[o.lo].push_back(o.hi);
+  const std::size_t none = std::size_t(-1);
+  std::vector<std::size_t> index(number_of_groups, none), low(number_of_groups, 0), comp(number_of_groups, none);
+  std::vector<char> on_stack(number_of_groups, 0);
+  std::vector<std::size_t> stack;
+  std::vector<std::pair<std::size_t, std::size_t> > call; // (node, next out-edge)
+  std::size_t counter = 0, ncomp = 0;
+  for(std::size_t r = 0; r < number_of_groups; ++r)
+  {
+    if(index[r] != none)
+      continue;
+    call.emplace_back(r, 0);
+    while(!call.empty())
+    {
+      const std::size_t v = call.back().first;
+      if(call.back().second == 0 && index[v] == none)
+      {
+        index[v] = low[v] = counter++;
+        stack.push_back(v);
+        on_stack[v] = 1;
+      }
+      if(call.back().second < out[v].size())
+      {
+        const std::size_t w = out[v][call.back().second++];
+        if(index[w] == none)
+          call.emplace_back(w, 0);
+        else if(on_stack[w])
+          low[v] = std::min(low[v], index[w]);
+        continue;
+      }
+      if(low[v] == index[v])
+      {
+        for(;;)
+        {
+          const std::size_t w = stack.back();
+          stack.pop_back();
+          on_stack[w] = 0;
+          comp[w] = ncomp;
+          if(w == v)
+            break;
+        }
+        ++ncomp;
+      }
+      call.pop_back();
+      if(!call.empty())
+        low[call.back().first] = std::min(low[call.back().first], low[v]);
+    }
+  }
+  std::vector<std::size_t> size(ncomp, 0);
+  for(std::size_t v = 0; v < number_of_groups; ++v)
+    ++size[comp[v]];
+  std::vector<std::size_t> cyclic;
+  for(std::size_t k = 0; k < orders.size(); ++k)
+    if(orders[k].hi == orders[k].lo || (comp[orders[k].hi] == comp[orders[k].lo] && size[comp[orders[k].hi]] > 1))
+      cyclic.push_back(k);
+  return cyclic;
+}
+
+// the offsets z closest to z0 (weighted least squares, weights w > 0) with z[hi] - z[lo] >= gap
+// for every order (its own gap) (Hildreth's method: cyclic projections on the constraints with dual variables,
+// which converges to the exact projection when the orders have no cycle). Returns the largest
+// violation left (<= tol when converged).
+inline double project_plane_offsets(std::vector<double>& z, const std::vector<double>& w, const std::vector<Plane_order>& orders,
+                                    double tol, std::size_t max_sweeps = 20000)
+{
+  std::vector<double> lambda(orders.size(), 0.);
+  double worst = 0.;
+  for(std::size_t sweep = 0; sweep < max_sweeps; ++sweep)
+  {
+    worst = 0.;
+    double moved = 0.;
+    for(std::size_t k = 0; k < orders.size(); ++k)
+    {
+      const Plane_order& o = orders[k];
+      if(o.hi == o.lo)
+        continue;
+      const double r = o.gap - (z[o.hi] - z[o.lo]);
+      worst = std::max(worst, r);
+      const double step = std::max(-lambda[k], r / (1. / w[o.hi] + 1. / w[o.lo]));
+      lambda[k] += step;
+      z[o.hi] += step / w[o.hi];
+      z[o.lo] -= step / w[o.lo];
+      moved = std::max(moved, std::abs(step) * (1. / w[o.hi] + 1. / w[o.lo]));
+    }
+    if(worst <= tol && moved <= tol)
+      break;
+  }
+  return worst;
+}
+
+} // namespace internal
+} // namespace Polycube
+} // namespace CGAL
+
+#endif // CGAL_POLYCUBE_INTERNAL_POLYCUBE_PLANE_ORDER_H

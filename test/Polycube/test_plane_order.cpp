@@ -1,0 +1,200 @@
+// Copyright (c) 2026 CGAL Polycube contributors.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// Author(s) : CGAL Polycube team
+//
+// Tests of the plane orders required by the chart sides (internal/polycube_plane_order.h) and of
+// their enforcement after hard planarity (internal/deformation_hard_planarity.h). Part of the
+// test_polycube executable.
+
+#include "test_shapes.h"
+
+#include <CGAL/Polycube/exact_polycube.h>
+#include <CGAL/Polycube/internal/polycube_plane_order.h>
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+namespace PC = CGAL::Polycube;
+using namespace Polycube_test;
+
+namespace {
+
+typedef std::array<double, 3> V3;
+
+struct Surface
+{
+  std::vector<V3> pts;
+  std::vector<PC::internal::Tri> tris;
+  std::vector<std::size_t> labels;
+  PC::internal::Chart_decomposition cd;
+  PC::internal::Chart_loops cl;
+  std::array<PC::internal::Axis_variables, 3> av;
+};
+
+Surface polycube_surface(const Mesh& m)
+{
+  Surface s;
+  PC::internal::extract_surface(m, s.pts, s.tris, CGAL::parameters::default_values());
+  s.labels = normal_labeling(m);
+  s.cd = PC::internal::compute_charts(s.tris, s.labels);
+  s.cl = PC::internal::chart_loops(s.cd, s.tris, s.pts.size());
+  s.av = PC::internal::all_axis_variables(s.cd, s.tris, s.pts.size());
+  return s;
+}
+
+// the number of quarter turns of a loop of sides, counterclockwise around the chart's label
+int quarter_turns(const std::vector<PC::internal::Chart_side>& sides, std::size_t first, std::size_t k, std::size_t label)
+{
+  const V3 n = PC::internal::axis_vector(int(PC::label_axis(label)), PC::label_sign(label));
+  int turns = 0;
+  for(std::size_t s = 0; s < k; ++s)
+  {
+    const PC::internal::Chart_side& a = sides[first + s];
+    const PC::internal::Chart_side& b = sides[first + (s + 1) % k];
+    const double t = PC::internal::dot3(PC::internal::cross3(PC::internal::axis_vector(a.axis, a.direction),
+                                                             PC::internal::axis_vector(b.axis, b.direction)),
+                                        n);
+    turns += t > 0. ? 1 : (t < 0. ? -1 : 0);
+  }
+  return turns;
+}
+
+} // namespace
+
+// On exact polycubes, the direction each side gets from its convexity is the direction it has,
+// every outer loop makes four quarter turns counterclockwise (a hole four clockwise), the L shape
+// has concave sides, and the orders have no cycle and hold for the input planes.
+TEST(PlaneOrder, SidesOfExactPolycubes)
+{
+  for(const Mesh& m : {make_l_shape(3), make_stepped(3, 2), make_box_with_hole(2)})
+  {
+    const Surface s = polycube_surface(m);
+    const std::vector<PC::internal::Chart_side> sides = PC::internal::chart_sides(s.cl, s.cd, s.tris, s.pts);
+    std::size_t concave = 0, i = 0;
+    for(std::size_t c = 0; c < s.cl.loops.size(); ++c)
+    {
+      int total = 0;
+      for(const PC::internal::Chart_loop& loop : s.cl.loops[c])
+      {
+        const std::size_t k = loop.corners.size();
+        ASSERT_GE(k, 4u);
+        const int turns = quarter_turns(sides, i, k, s.cd.chart_label[c]);
+        EXPECT_TRUE(turns == 4 || turns == -4) << "chart " << c << ": " << turns;
+        total += turns;
+        i += k;
+      }
+      // one outer loop, the others holes
+      EXPECT_EQ(total, 4 - 4 * int(s.cl.loops[c].size() - 1)) << "chart " << c;
+    }
+    ASSERT_EQ(i, sides.size());
+    for(const PC::internal::Chart_side& sd : sides)
+    {
+      ASSERT_GE(sd.axis, 0);
+      const double run = s.pts[sd.last][sd.axis] - s.pts[sd.first][sd.axis];
+      EXPECT_GT(run * sd.direction, 0.);
+      concave += sd.convexity > 0. ? 1 : 0;
+    }
+    EXPECT_GT(concave, 0u);
+    const auto orders = PC::internal::plane_orders(sides, s.av);
+    for(int a = 0; a < 3; ++a)
+    {
+      EXPECT_FALSE(orders[std::size_t(a)].empty());
+      EXPECT_TRUE(PC::internal::cyclic_plane_orders(orders[std::size_t(a)], s.av[std::size_t(a)].number_of_groups).empty());
+      for(const PC::internal::Plane_order& o : orders[std::size_t(a)])
+        EXPECT_GT(s.pts[s.av[std::size_t(a)].group_vertices[o.hi].front()][a],
+                  s.pts[s.av[std::size_t(a)].group_vertices[o.lo].front()][a]);
+    }
+  }
+}
+
+TEST(PlaneOrder, Cycles)
+{
+  typedef PC::internal::Plane_order O;
+  // 0 < 1 < 2, 3 < 4 < 3 (a cycle), 5 < 5 (a side squeezed onto one plane)
+  const std::vector<O> orders{O{1, 0, 0, 0.}, O{2, 1, 1, 0.}, O{4, 3, 2, 0.}, O{3, 4, 3, 0.}, O{5, 5, 4, 0.},
+                              O{3, 2, 5, 0.}};
+  const std::vector<std::size_t> cyclic = PC::internal::cyclic_plane_orders(orders, 6);
+  EXPECT_EQ(cyclic, (std::vector<std::size_t>{2, 3, 4}));
+  EXPECT_TRUE(PC::internal::cyclic_plane_orders({O{1, 0, 0, 0.}, O{2, 0, 1, 0.}, O{2, 1, 2, 0.}}, 3).empty());
+}
+
+// the projection is the weighted closest point: its KKT conditions hold
+TEST(PlaneOrder, ProjectionOfPlaneOffsets)
+{
+  typedef PC::internal::Plane_order O;
+  {
+    std::vector<double> z{0., 0.};
+    EXPECT_LE(PC::internal::project_plane_offsets(z, {1., 3.}, {O{1, 0, 0, 1.}}, 1e-12), 1e-12);
+    EXPECT_NEAR(z[0], -0.75, 1e-9); // the lighter plane moves three times as far
+    EXPECT_NEAR(z[1], 0.25, 1e-9);
+  }
+  // a chain 0 < 1 < 2 < 3 with gaps 1 from offsets in the wrong order, plus one order that holds
+  const std::vector<double> z0{3., 2., 1., 0.}, w{1., 2., 1., 4.};
+  const std::vector<O> orders{O{1, 0, 0, 1.}, O{2, 1, 1, 1.}, O{3, 2, 2, 1.}, O{3, 0, 3, 0.5}};
+  std::vector<double> z = z0;
+  EXPECT_LE(PC::internal::project_plane_offsets(z, w, orders, 1e-12), 1e-9);
+  // stationarity w (z - z0) = sum of lambda_k (e_hi - e_lo) with lambda >= 0 and complementarity:
+  // along the chain, with every order active, lambda follows from the first three nodes
+  for(const O& o : orders)
+    EXPECT_GE(z[o.hi] - z[o.lo], o.gap - 1e-9);
+  const double l0 = -w[0] * (z[0] - z0[0]);         // node 0: w0 (z0 - z00) = -l0 - l3, l3 = 0 (inactive)
+  const double l1 = l0 - w[1] * (z[1] - z0[1]);      // node 1: w1 (z1 - z01) = l0 - l1
+  const double l2 = l1 - w[2] * (z[2] - z0[2]);      // node 2: w2 (z2 - z02) = l1 - l2
+  EXPECT_GE(l0, -1e-9);
+  EXPECT_GE(l1, -1e-9);
+  EXPECT_GE(l2, -1e-9);
+  EXPECT_NEAR(w[3] * (z[3] - z0[3]), l2, 1e-6);      // node 3: w3 (z3 - z03) = l2
+  EXPECT_NEAR(z[0], -1., 1e-6);                       // all three chain orders active: z = (-1, 0, 1, 2)
+  EXPECT_NEAR(z[3], 2., 1e-6);
+  EXPECT_GT(z[3] - z[0], 0.5 + 1e-3); // the fourth order is inactive
+}
+
+// the planes of an exact L shape put out of order are put back in order by the enforcement,
+// which makes every chart polygon valid again
+TEST(PlaneOrder, EnforcementRepairsPlanesOutOfOrder)
+{
+  const Mesh m = make_l_shape(3);
+  const Surface s = polycube_surface(m);
+  const double diag = PC::internal::bbox_diagonal(s.pts, s.pts.size());
+  PC::Tetrahedral_mesh tets = PC::tetrahedralize_surface(s.pts, s.tris, "q2.0");
+  PC::internal::prepare_tetrahedral_mesh(tets, s.tris);
+  const std::array<PC::internal::Axis_variables, 3> av = PC::internal::all_axis_variables(s.cd, s.tris, tets.points.size());
+  PC::Polycube_deformation def(tets, s.tris, s.labels);
+  def.set_rest_points(tets.points);
+  def.reset_rotations();
+  ASSERT_TRUE(PC::internal::invalid_chart_polygons(s.cd, s.tris, tets.points, s.pts.size(), 1e-9 * diag).empty());
+  // swap the two extreme planes of axis 0
+  const PC::internal::Axis_variables& a0 = av[0];
+  std::size_t lo = 0, hi = 0;
+  std::vector<double> plane(a0.number_of_groups);
+  for(std::size_t g = 0; g < a0.number_of_groups; ++g)
+  {
+    plane[g] = tets.points[a0.group_vertices[g].front()][0];
+    lo = plane[g] < plane[lo] ? g : lo;
+    hi = plane[g] > plane[hi] ? g : hi;
+  }
+  std::vector<V3> h = tets.points;
+  for(std::size_t v = 0; v < h.size(); ++v)
+    if(a0.var[v] == lo)
+      h[v][0] = plane[hi];
+    else if(a0.var[v] == hi)
+      h[v][0] = plane[lo];
+  const std::size_t invalid = PC::internal::invalid_chart_polygons(s.cd, s.tris, h, s.pts.size(), 1e-9 * diag).size();
+  ASSERT_GT(invalid, 0u);
+  std::size_t contradictory = 0;
+  const std::size_t enforced =
+    PC::internal::enforce_side_orders(def, s.cd, s.tris, s.pts.size(), av, {&s.pts}, diag, h, contradictory);
+  EXPECT_GT(enforced, 0u);
+  EXPECT_EQ(contradictory, 0u);
+  EXPECT_TRUE(PC::internal::invalid_chart_polygons(s.cd, s.tris, h, s.pts.size(), 1e-9 * diag).empty());
+  EXPECT_LT(PC::internal::max_chart_spread(s.cd, h), 1e-9 * diag);
+  // with nothing to repair, nothing is enforced
+  std::vector<V3> exact = tets.points;
+  EXPECT_EQ(PC::internal::enforce_side_orders(def, s.cd, s.tris, s.pts.size(), av, {&s.pts}, diag, exact, contradictory), 0u);
+  EXPECT_EQ(exact, tets.points);
+}

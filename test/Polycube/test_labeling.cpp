@@ -474,6 +474,43 @@ TEST(HillClimbing, RealMeshesEndValidAndMonotone)
   }
 }
 
+// Slivers (a few faces, valid by the rules) are absorbed by their neighbours: on the wrench, the
+// search that absorbs them ends with fewer slivers and fewer corners than the one that does not.
+TEST(HillClimbing, SliversAreAbsorbed)
+{
+  const std::string path = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/wrench.off";
+  if(!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " is absent (the shared data folder is not next to the project)";
+  Mesh m;
+  PC::Input_report rep;
+  PC::read_input_mesh(path, m, rep);
+  const std::vector<std::size_t> start = run_label_faces(m, 3.);
+  const PC::Labeling_energy E(m, PC::parameters::compactness(3.));
+  const std::size_t sliver_faces = std::max<std::size_t>(10, num_faces(m) / 2000);
+  PC::Segmentation<Mesh> seg(m);
+  double total_area = 0.;
+  for(std::size_t f = 0; f < seg.number_of_faces(); ++f)
+    total_area += seg.face_area(f);
+  auto slivers = [&](const std::vector<std::size_t>& labels) {
+    seg.update(labels);
+    std::size_t n = 0;
+    for(std::size_t c = 0; c < seg.number_of_charts(); ++c)
+      n += seg.chart_faces(c).size() <= sliver_faces && seg.chart_area(c) < 0.0005 * total_area ? 1 : 0;
+    return n;
+  };
+  std::vector<std::size_t> kept = start, absorbed = start;
+  const PC::Hill_climbing_result rk = PC::hill_climb(m, E, kept, PC::parameters::absorb_sliver_charts(false));
+  const PC::Hill_climbing_result ra = PC::hill_climb(m, E, absorbed);
+  ASSERT_TRUE(rk.valid && rk.all_monotone) << rk.stop_reason;
+  ASSERT_TRUE(ra.valid && ra.all_monotone) << ra.stop_reason;
+  EXPECT_LT(slivers(absorbed), slivers(kept));
+  seg.update(kept);
+  const std::size_t corners_kept = seg.corners().size();
+  seg.update(absorbed);
+  EXPECT_LT(seg.corners().size(), corners_kept);
+  EXPECT_EQ(opposite_pairs_by_vertex(m, absorbed), 0u);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Collapsing triangles (faces that degenerate in the exact PolyCube) and their clean-up
 

@@ -103,10 +103,12 @@ struct Hill_climbing_result
 namespace internal_np {
 enum hill_climbing_callback_t { hill_climbing_callback };
 enum remove_collapsing_triangles_t { remove_collapsing_triangles };
+enum absorb_sliver_charts_t { absorb_sliver_charts };
 }
 namespace parameters {
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(hill_climbing_callback_t, hill_climbing_callback)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(remove_collapsing_triangles_t, remove_collapsing_triangles)
+CGAL_POLYCUBE_ADD_NAMED_PARAMETER(absorb_sliver_charts_t, absorb_sliver_charts)
 } // namespace parameters
 /// \endcond
 
@@ -116,7 +118,8 @@ namespace internal {
 // the search of hill_climb(), without the final removal of collapsing triangles
 template <typename TriangleMesh, typename NamedParameters>
 Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_energy& energy,
-                                       std::vector<std::size_t>& labels, const NamedParameters& np)
+                                       std::vector<std::size_t>& labels, const NamedParameters& np,
+                                       bool absorb_slivers)
 {
   using parameters::choose_parameter;
   using parameters::get_parameter;
@@ -142,6 +145,7 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
 
   internal::Hill_climbing_shared shared(energy);
   shared.delta = delta;
+  shared.absorb_slivers = absorb_slivers;
   {
     Seg probe(tm);
     shared.init_geometry(probe, radius_fraction);
@@ -423,7 +427,10 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
  * within `perturbation_radius` of it (X_less adds it to the ±X labels, X_more to the four others),
  * and relabel the faces that are not frozen, within twice the radius of a defect, by graph cut.
  * A chart with fewer than four neighbours and no turning point has its own label penalized on its
- * faces in every branch, so that it is absorbed (unless it is the only chart of its label).
+ * faces in every branch, so that it is absorbed (unless it is the only chart of its label). So has
+ * a sliver (a chart of a few faces, see `absorb_sliver_charts`), which is moreover never frozen:
+ * valid by the rules, a sliver is usually squeezed between its neighbours' planes in the exact
+ * PolyCube (`compute_exact_polycube()`), and absorbing slivers removes many corners.
  *
  * A closed surface needs all six labels, but at a very high compactness the alpha-expansion of
  * §3.1 can end in a local minimum that lacks some (bunny at \f$c = 17\f$: two labels). When the start
@@ -509,6 +516,16 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
  *     \cgalParamType{bool}
  *     \cgalParamDefault{`true`}
  *   \cgalParamNEnd
+ *   \cgalParamNBegin{absorb_sliver_charts}
+ *     \cgalParamDescription{whether slivers (charts of at most max(10, F / 2000) faces and 0.05 % of the area) are
+ *                           kept from being frozen and their label penalized so that their neighbours absorb them,
+ *                           as for charts with fewer than four neighbours (the search still ends at the first valid,
+ *                           all-monotone labeling, slivers or not): valid by the rules, a sliver is usually
+ *                           squeezed between the planes of its neighbours in the exact PolyCube. When the search
+ *                           does not reach a valid, all-monotone labeling this way, it is run again without}
+ *     \cgalParamType{bool}
+ *     \cgalParamDefault{`true`}
+ *   \cgalParamNEnd
  *   \cgalParamNBegin{hill_climbing_callback}
  *     \cgalParamDescription{called after each iteration with the progress of the search}
  *     \cgalParamType{`std::function<void(const Hill_climbing_progress&)>`}
@@ -523,7 +540,23 @@ Hill_climbing_result hill_climb(const TriangleMesh& tm, const Labeling_energy& e
 {
   using parameters::choose_parameter;
   using parameters::get_parameter;
-  Hill_climbing_result result = internal::hill_climb_search(tm, energy, labels, np);
+  const bool absorb_slivers = choose_parameter(get_parameter(np, internal_np::absorb_sliver_charts), true);
+  const std::vector<std::size_t> start = labels;
+  Hill_climbing_result result = internal::hill_climb_search(tm, energy, labels, np, absorb_slivers);
+  if(absorb_slivers && !(result.valid && result.all_monotone))
+  {
+    // slivers cannot always be absorbed: search again without absorbing them
+    std::vector<std::size_t> again = start;
+    Hill_climbing_result r = internal::hill_climb_search(tm, energy, again, np, false);
+    if(r.valid && r.all_monotone)
+    {
+      r.iterations += result.iterations;
+      r.graph_cuts += result.graph_cuts;
+      r.stop_reason += " (searched again without absorbing slivers)";
+      result = r;
+      labels.swap(again);
+    }
+  }
   if(choose_parameter(get_parameter(np, internal_np::remove_collapsing_triangles), true))
   {
     Segmentation<TriangleMesh> seg(tm);

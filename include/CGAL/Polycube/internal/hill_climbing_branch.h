@@ -74,6 +74,7 @@ struct Hill_climbing_shared
                                   (hi[2] - lo[2]) * (hi[2] - lo[2]));
     radius = radius_fraction * diag;
     window = 1.5 * radius;
+    sliver_faces = (std::max)(std::size_t(10), nf / 2000);
     total_area = 0.;
     for(std::size_t f = 0; f < nf; ++f)
       total_area += E.area(f);
@@ -194,6 +195,9 @@ struct Hill_climbing_shared
   std::size_t number_of_frozen_faces = 0;
   std::size_t freeze_source = 0;
   double radius = 0., window = 0., total_area = 0., delta = 0.01;
+  // slivers: charts of at most `sliver_faces` faces and 0.05 % of the area (absorbed when `absorb_slivers`)
+  std::size_t sliver_faces = 10;
+  bool absorb_slivers = true;
   std::size_t max_cycles = 4;
 };
 
@@ -256,7 +260,13 @@ struct Hill_climbing_branch
       // (never a large chart: absorbing it would collapse the labeling)
       const bool tiny = seg.chart_area(c) < 0.005 * shared.total_area;
       const bool small = seg.chart_area(c) < 0.02 * shared.total_area;
-      if(few && (tiny || (small && !has_turning_point[c] && !has_loop)))
+      // a sliver (a few faces): valid by the rules, but its PolyCube face is usually squeezed
+      // between its neighbours' planes; it is not frozen and is absorbed like a small chart
+      const bool sliver = shared.absorb_slivers && seg.chart_faces(c).size() <= shared.sliver_faces &&
+                          seg.chart_area(c) < 0.0005 * shared.total_area;
+      if(sliver)
+        good_chart[c] = 0;
+      if(sliver || (few && (tiny || (small && !has_turning_point[c] && !has_loop))))
       {
         bool all_frozen = true;
         for(std::size_t f : seg.chart_faces(c))

@@ -94,6 +94,18 @@ std::vector<double> potts_table(bool forbid_opposite)
   return t;
 }
 
+// FNV-1a hash of a labeling (to check that a change of the solver leaves the labels unchanged)
+unsigned long long labels_hash(const std::vector<std::size_t>& labels)
+{
+  unsigned long long h = 1469598103934665603ull;
+  for(std::size_t l : labels)
+  {
+    h ^= static_cast<unsigned long long>(l);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
 // a window of about `fraction` of the faces, grown by BFS over edge-adjacent faces from a seed
 std::vector<std::size_t> window(const Dual_mesh& dm, std::size_t seed, double fraction)
 {
@@ -222,8 +234,9 @@ int main(int argc, char** argv)
       t_full.push_back(seconds_since(t0, c_full));
     }
     const bool feasible = std::isfinite(pc.energy(labels));
-    std::printf("%s| PolyCut | Polycube Alpha_expansion, constant start | %.4f | %.4f | %.6f | %zu | %s, %s |\n", head,
-                median(t_full), median(c_full), res.energy, res.moves, feasible ? "feasible" : "INFEASIBLE", res.message.c_str());
+    std::printf("%s| PolyCut | Polycube Alpha_expansion, constant start | %.4f | %.4f | %.6f | %zu | %s, %s; labels hash %016llx |\n",
+                head, median(t_full), median(c_full), res.energy, res.moves, feasible ? "feasible" : "INFEASIBLE",
+                res.message.c_str(), labels_hash(labels));
 
     // local cost change on 5% of the faces: perturb the fidelity of a window, then re-solve
     const std::vector<std::size_t> converged = labels;

@@ -442,7 +442,6 @@ private:
     }
 
     tc_.resize(m);
-    side_.resize(m);
     lab_.resize(m);
     for(std::size_t i = 0; i < m; ++i)
       lab_[i] = static_cast<std::uint32_t>(labels[v.nodes[i]]);
@@ -577,7 +576,7 @@ private:
           tc_[bp.i].s += (take == inf) ? H : w * take;
         }
         // --- pairwise terms
-        flow_.reset(M);
+        flow_.reset(M, false); // every terminal capacity is set below
         if(reuse)
           for(const Warm_flow& wf : warm_flows_[alpha])
             warm_[wf.pair] = wf.flow;
@@ -743,7 +742,7 @@ private:
             scs_[comp_[i]] += tc_[i].s;
             sct_[comp_[i]] += tc_[i].t;
           }
-          flow_.contract(comp_.data(), K);
+          flow_.contract(comp_.data(), K, false);
           for(std::uint32_t c = 0; c < K; ++c)
           {
             const double mn = (std::min)(scs_[c], sct_[c]);
@@ -766,13 +765,11 @@ private:
               wfs.push_back(Warm_flow{flow_.edge_tag(e), f});
           }
         }
-        for(std::uint32_t i = 0; i < M; ++i)
-          side_[i] = flow_.is_source_side(comp ? comp[i] : i);
         ++result.moves;
         const double e_new = constant + flow;
         changed_.clear();
         for(std::uint32_t i = 0; i < M; ++i)
-          if(!side_[i] && lab_[i] != alpha)
+          if(lab_[i] != alpha && !flow_.is_source_side(comp ? comp[i] : i))
             changed_.push_back(i);
         saved_label_.clear();
         for(std::uint32_t i : changed_)
@@ -848,7 +845,6 @@ private:
   internal::Bk_max_flow flow_;
   std::vector<std::uint32_t> parent_, comp_, root_id_;
   std::vector<double> scs_, sct_;
-  std::vector<char> side_;
   std::vector<std::uint32_t> subset_nodes_, lab_;
   struct Terminal_costs { double s, t; }; // cost of taking alpha, of keeping the label
   std::vector<Terminal_costs> tc_;

@@ -55,14 +55,16 @@ public:
   typedef std::uint32_t Index;
 
   // --- building ---------------------------------------------------------------------------------------
-  // starts a new problem with `n` nodes, no edge and zero terminal capacities
-  void reset(Index n)
+  // starts a new problem with `n` nodes, no edge and zero terminal capacities (undefined ones if
+  // `zero_terminals` is false: the caller then sets every one of them, or contracts the graph)
+  void reset(Index n, bool zero_terminals = true)
   {
     CGAL_precondition(n < NONE - 3);
     n_ = n;
     nodes_.resize(n);
-    for(Node& v : nodes_)
-      v.tr = 0.;
+    if(zero_terminals)
+      for(Node& v : nodes_)
+        v.tr = 0.;
     edges_.clear();
     has_initial_flow_ = false;
   }
@@ -83,9 +85,9 @@ public:
     nodes_[u].tr = tr;
   }
   // renames every node u to comp[u] (comp[u] < k for all u), merging the nodes of equal image, and drops the
-  // edges whose two ends merge; the terminal capacities are reset to zero (set them afterwards); the order
-  // of the remaining edges is kept
-  void contract(const Index* comp, Index k)
+  // edges whose two ends merge; the terminal capacities are reset to zero (set them afterwards; undefined if
+  // `zero_terminals` is false: the caller then sets every one of them); the order of the remaining edges is kept
+  void contract(const Index* comp, Index k, bool zero_terminals = true)
   {
     std::size_t out = 0;
     for(std::size_t e = 0; e < edges_.size(); ++e)
@@ -102,8 +104,9 @@ public:
     edges_.resize(out);
     n_ = k;
     nodes_.resize(k);
-    for(Node& v : nodes_)
-      v.tr = 0.;
+    if(zero_terminals)
+      for(Node& v : nodes_)
+        v.tr = 0.;
   }
   // adds the arcs u -> v (capacity cap_uv) and v -> u (capacity cap_vu); returns the edge's index.
   // `initial_flow` (from u to v; negative: from v to u), clipped to [-cap_vu, cap_uv], is a flow that max_flow()
@@ -140,8 +143,7 @@ public:
     // the sink capacity by as much, and routing the initial flow changes every cut by the same constant
     // (see add_edge()). Exact, hence equal to the capacity of the final cut, when the capacities are
     // multiples of a common power of two q and these sums stay below 2^53 q.
-    const double sink_capacity = warm ? total_sink_capacity() : 0.;
-    build_arcs(); // also routes the initial flow
+    const double sink_capacity = build_arcs(); // also routes the initial flow
     flow_ = 0.;
     if(!warm)
       pre_push(); // with an initial flow, few short paths are left: not worth a pass over the arcs
@@ -153,20 +155,18 @@ public:
     // backward one, chosen then, pulls them from the sources faster than the trees: fertility_52k, -35 % in
     // that move.)
     std::size_t sources = 0, sinks = 0;
-    for(const Node& v : nodes_)
-    {
-      sources += (v.tr > 0.);
-      sinks += (v.tr < 0.);
-    }
+    init_trees(sources, sinks);
     if((!warm || 2 * sinks >= sources) && sinks > 0)
+    {
       flow_ += push_relabel();
-    init_trees();
+      init_trees(sources, sinks);
+    }
     if(!run(work_budget_factor_ * (std::size_t(n_) + arcs_.size())))
     {
       // the search trees make slow progress (typically: flow spread over many small sink capacities far
       // from the sources): move the excess by push-relabel, then let the trees finish from scratch
       flow_ += push_relabel();
-      init_trees();
+      init_trees(sources, sinks);
       run((std::numeric_limits<std::size_t>::max)());
     }
     if(warm)
@@ -220,7 +220,9 @@ private:
     Index sister;     // reverse arc
   };
 
-  void build_arcs()
+  // builds the arcs and routes the initial flow; returns the total sink capacity before that routing if there
+  // is an initial flow (0 otherwise), summed in the pass over the nodes
+  double build_arcs()
   {
     // counts in first_[v + 2], prefix sums: first_[v + 1] = start of v; the scatter increments first_[v + 1],
     // which ends as the start of v + 1 (first_[0] = 0)
@@ -231,8 +233,16 @@ private:
       ++first_[edges_[k].u + 2];
       ++first_[edges_[k].v + 2];
     }
-    for(Index v = 0; v < n_; ++v)
-      first_[v + 2] += first_[v + 1];
+    double sink_capacity = 0.;
+    if(has_initial_flow_)
+      for(Index v = 0; v < n_; ++v)
+      {
+        first_[v + 2] += first_[v + 1];
+        sink_capacity -= (nodes_[v].tr < 0.) ? nodes_[v].tr : 0.;
+      }
+    else
+      for(Index v = 0; v < n_; ++v)
+        first_[v + 2] += first_[v + 1];
     arcs_.resize(2 * m);
     edge_arc_.resize(m);
     for(std::size_t k = 0; k < m; ++k)
@@ -255,6 +265,7 @@ private:
         nodes_[v].tr += ed.flow0;
       }
     }
+    return sink_capacity;
   }
   // the sum of the sink capacities; four partial sums break the chain of dependent additions (the sum is exact,
   // so independent of the order, when the capacities are multiples of a common power of two)
@@ -461,16 +472,21 @@ private:
     return absorbed;
   }
 
-  void init_trees()
+  // every node with a terminal capacity is a tree root and active; counts the nodes with source and with sink
+  // capacity
+  void init_trees(std::size_t& sources, std::size_t& sinks)
   {
     active_first_ = active_last_ = NONE;
     orphans_.clear();
     time_ = 0;
+    sources = sinks = 0;
     for(Index v = 0; v < n_; ++v)
     {
       Node& nv = nodes_[v];
       nv.next = NONE;
       nv.ts = 0;
+      sources += (nv.tr > 0.);
+      sinks += (nv.tr < 0.);
       if(nv.tr != 0.)
       {
         nv.sink = nv.tr < 0.;

@@ -163,6 +163,8 @@ int run(const polycut::Options& opt)
   }
 
   // --- boundary optimization (§3.2.2) on an approximate PolyCube ----------------------------
+  // (its tetrahedral mesh is reused by the exact PolyCube)
+  std::unique_ptr<PC::Polycube_deformation_result> approximate;
   if(opt.stage == polycut::Stage::POLYCUBE && opt.boundary_optimization)
   {
     progress.begin("boundary optimization");
@@ -171,7 +173,8 @@ int run(const polycut::Options& opt)
     polycut::Json& b = report["boundary_optimization"];
     try
     {
-      const PC::Polycube_deformation_result d = PC::compute_polycube_deformation(mesh, labels);
+      approximate.reset(new PC::Polycube_deformation_result(PC::compute_polycube_deformation(mesh, labels)));
+      const PC::Polycube_deformation_result& d = *approximate;
       timing["approximate_deformation"] = d.time_tet_mesh + d.time_deformation;
       const std::vector<std::array<double, 3> > deformed(
         d.points.begin(), d.points.begin() + std::ptrdiff_t(mesh.number_of_vertices()));
@@ -187,6 +190,7 @@ int run(const polycut::Options& opt)
     catch(const std::exception& e)
     {
       // the exact PolyCube below meets the same problem and reports it
+      approximate.reset();
       b = polycut::Json::object();
       b["ran"] = false;
       b["reason"] = std::string(e.what());
@@ -222,7 +226,8 @@ int run(const polycut::Options& opt)
   if(opt.stage == polycut::Stage::POLYCUBE)
   {
     progress.begin("polycube");
-    const PC::Polycube_result pc = PC::compute_exact_polycube(mesh, labels);
+    const PC::Polycube_result pc =
+      PC::compute_exact_polycube(mesh, labels, PC::parameters::approximate_polycube(approximate.get()));
     polycut::Json& j = report["polycube"];
     j["tetrahedra"] = pc.tets.tetrahedra.size();
     j["points"] = pc.tets.points.size();

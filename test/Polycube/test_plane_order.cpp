@@ -3,9 +3,10 @@
 //
 // Author(s) : CGAL Polycube team
 //
-// Tests of the plane orders required by the chart sides (internal/polycube_plane_order.h) and of
-// their enforcement after hard planarity (internal/deformation_hard_planarity.h). Part of the
-// test_polycube executable.
+// Tests of the plane orders required by the chart sides (internal/polycube_plane_order.h), of
+// their enforcement after hard planarity (internal/deformation_hard_planarity.h), and of the exact
+// PolyCube's reuse of the tetrahedral mesh of an approximate PolyCube. Part of the test_polycube
+// executable.
 
 #include "test_shapes.h"
 
@@ -197,4 +198,22 @@ TEST(PlaneOrder, EnforcementRepairsPlanesOutOfOrder)
   std::vector<V3> exact = tets.points;
   EXPECT_EQ(PC::internal::enforce_side_orders(def, s.cd, s.tris, s.pts.size(), av, {&s.pts}, diag, exact, contradictory), 0u);
   EXPECT_EQ(exact, tets.points);
+}
+
+// the tetrahedral mesh of compute_polycube_deformation() is reused: same PolyCube as with a TetGen
+// run of its own; the approximate PolyCube of another mesh is refused
+TEST(ExactPolycube, ReusesTheTetrahedralMeshOfAnApproximatePolycube)
+{
+  const Mesh m = make_l_shape(3);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  const PC::Polycube_deformation_result d = PC::compute_polycube_deformation(m, labels);
+  const PC::Polycube_result own = PC::compute_exact_polycube(m, labels);
+  const PC::Polycube_result reused = PC::compute_exact_polycube(m, labels, PC::parameters::approximate_polycube(&d));
+  EXPECT_EQ(reused.tets.tetrahedra, own.tets.tetrahedra);
+  EXPECT_EQ(reused.split_edges, own.split_edges);
+  EXPECT_EQ(reused.polycube_points, own.polycube_points);
+  EXPECT_EQ(reused.flipped_tetrahedra, 0u);
+  const Mesh other = make_l_shape(2);
+  EXPECT_THROW(PC::compute_exact_polycube(other, normal_labeling(other), PC::parameters::approximate_polycube(&d)),
+               PC::Deformation_error);
 }

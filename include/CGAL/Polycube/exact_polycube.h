@@ -127,6 +127,12 @@ struct Polycube_result
  *     \cgalParamType{std::string}
  *     \cgalParamDefault{`"q2.0"`}
  *   \cgalParamNEnd
+ *   \cgalParamNBegin{approximate_polycube}
+ *     \cgalParamDescription{the result of `compute_polycube_deformation()` on `tm` (with the same `tetgen_switches`):
+ *                           its tetrahedral mesh is reused instead of running TetGen again (its deformed points are not)}
+ *     \cgalParamType{`const Polycube_deformation_result*`}
+ *     \cgalParamDefault{`nullptr`}
+ *   \cgalParamNEnd
  *   \cgalParamNBegin{number_of_deformation_iterations}
  *     \cgalParamDescription{rotation + Eq. 4 passes without planarity terms, before the soft planarity passes}
  *     \cgalParamType{unsigned int}
@@ -201,7 +207,8 @@ struct Polycube_result
  * \throws Tetrahedralization_error when the surface self-intersects (checked with
  *         `CGAL::Polygon_mesh_processing::does_self_intersect()` by `tetrahedralize_surface()`: TetGen 1.5 crashes on such input)
  *         or TetGen fails (degenerate input)
- * \throws Deformation_error when the labels do not match the faces or a solve fails
+ * \throws Deformation_error when the labels do not match the faces, a solve fails or `approximate_polycube` is
+ *         not one of `tm`
  */
 template <class TriangleMesh, class NamedParameters = parameters::Default_named_parameters>
 Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector<std::size_t>& labels,
@@ -235,14 +242,32 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   };
 
   const auto t0 = Clock::now();
-  res.tets = tetrahedralize_surface(points, tris, switches);
-  const internal::Tet_preparation_statistics st = internal::prepare_tetrahedral_mesh(res.tets, tris);
-  res.split_edges = st.split_edges;
-  res.split_tetrahedra = st.split_tetrahedra;
+  // the tetrahedral mesh of an approximate PolyCube of the same surface is reused (no TetGen run)
+  const Polycube_deformation_result* approximate = choose_parameter(
+    get_parameter(np, internal_np::approximate_polycube), static_cast<const Polycube_deformation_result*>(nullptr));
+  if(approximate != nullptr)
+  {
+    if(approximate->tets.number_of_surface_points != points.size() || approximate->tets.points.size() < points.size())
+      throw Deformation_error("the approximate PolyCube passed to compute_exact_polycube() is not one of this mesh");
+    for(std::size_t v = 0; v < points.size(); ++v)
+      if(approximate->tets.points[v] != points[v])
+        throw Deformation_error("the approximate PolyCube passed to compute_exact_polycube() is not one of this mesh");
+    res.tets = approximate->tets;
+    res.split_edges = approximate->split_edges;
+    res.split_tetrahedra = approximate->split_tetrahedra;
+  }
+  else
+  {
+    res.tets = tetrahedralize_surface(points, tris, switches);
+    const internal::Tet_preparation_statistics st = internal::prepare_tetrahedral_mesh(res.tets, tris);
+    res.split_edges = st.split_edges;
+    res.split_tetrahedra = st.split_tetrahedra;
+  }
   const auto t1 = Clock::now();
   if(verbose)
     std::cerr << "polycube: " << res.tets.tetrahedra.size() << " tetrahedra, " << res.tets.points.size() << " points ("
-              << st.split_edges << " edges and " << st.split_tetrahedra << " tetrahedra split)" << std::endl;
+              << res.split_edges << " edges and " << res.split_tetrahedra << " tetrahedra split"
+              << (approximate ? ", from the approximate PolyCube" : "") << ")" << std::endl;
 
   const internal::Chart_decomposition cd = internal::compute_charts(tris, labels);
   res.charts = cd.chart_label.size();

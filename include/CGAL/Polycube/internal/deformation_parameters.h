@@ -25,6 +25,7 @@ enum number_of_corner_repairs_t { number_of_corner_repairs };
 enum untangling_time_limit_t { untangling_time_limit };
 enum untangling_work_limit_t { untangling_work_limit };
 enum enforce_side_orders_t { enforce_side_orders };
+enum approximate_polycube_t { approximate_polycube };
 } // namespace internal_np
 
 namespace parameters {
@@ -38,6 +39,7 @@ CGAL_POLYCUBE_ADD_NAMED_PARAMETER(number_of_corner_repairs_t, number_of_corner_r
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(untangling_time_limit_t, untangling_time_limit)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(untangling_work_limit_t, untangling_work_limit)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(enforce_side_orders_t, enforce_side_orders)
+CGAL_POLYCUBE_ADD_NAMED_PARAMETER(approximate_polycube_t, approximate_polycube)
 
 } // namespace parameters
 /// \endcond

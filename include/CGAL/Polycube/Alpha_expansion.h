@@ -443,8 +443,12 @@ private:
 
     tc_.resize(m);
     lab_.resize(m);
+    label_count_.assign(l_, 0);
     for(std::size_t i = 0; i < m; ++i)
+    {
       lab_[i] = static_cast<std::uint32_t>(labels[v.nodes[i]]);
+      ++label_count_[lab_[i]];
+    }
     if(parent_.size() < m)
       parent_.resize(m);
     const std::vector<double>& weights = energy_.pair_weights();
@@ -529,6 +533,31 @@ private:
       ++result.cycles;
       for(std::size_t alpha = 0; alpha < L; ++alpha)
       {
+        if(label_count_[alpha] == m)
+        {
+          // every node is labelled alpha: the move is the identity (no edge, no change); it is counted, not built
+          ++result.moves;
+          if(reuse)
+            warm_flows_[alpha].clear();
+          if(callback_)
+          {
+            Alpha_expansion_move_info info;
+            info.cycle = result.cycles;
+            info.alpha = alpha;
+            info.energy_before = e_cur;
+            info.constant = e_cur;
+            info.flow = 0.;
+            info.energy_after = e_cur;
+            info.labels = &labels;
+            callback_(info);
+          }
+          if(++failures >= L)
+          {
+            converged = true;
+            break;
+          }
+          continue;
+        }
         bool all_zero_pairs = true;                      // scan every zero-weight pair
         if(use_zero_adjacency)
         {
@@ -803,6 +832,11 @@ private:
           e_cur = e_new;
           ++result.accepted_moves;
           failures = 1;
+          for(std::size_t k = 0; k < changed_.size(); ++k)
+          {
+            --label_count_[saved_label_[k]];
+            ++label_count_[alpha];
+          }
         }
         else
         {
@@ -858,6 +892,7 @@ private:
   std::vector<char> trigger_;
   std::vector<std::uint32_t> triggered_; // the nodes with a trigger label in the current move, in order
   std::vector<std::uint32_t> changed_, saved_label_;
+  std::vector<std::size_t> label_count_; // the number of nodes with each label
   struct Warm_flow { std::uint32_t pair; double flow; };
   std::vector<std::vector<Warm_flow> > warm_flows_;
   std::vector<double> warm_;

@@ -153,21 +153,20 @@ public:
     // search trees, which then only finish; with a good initial flow little is left to move, and the trees alone
     // do it. (When the sink capacities were few, the trees were faster than the forward push-relabel; the
     // backward one, chosen then, pulls them from the sources faster than the trees: fertility_52k, -35 % in
-    // that move.)
+    // that move.) Push-relabel leaves a maximum (pre)flow, so the cut is then found by one search.
     std::size_t sources = 0, sinks = 0;
     init_trees(sources, sinks);
     if((!warm || 2 * sinks >= sources) && sinks > 0)
     {
       flow_ += push_relabel();
-      init_trees(sources, sinks);
+      mark_source_side();
     }
-    if(!run(work_budget_factor_ * (std::size_t(n_) + arcs_.size())))
+    else if(!run(work_budget_factor_ * (std::size_t(n_) + arcs_.size())))
     {
       // the search trees make slow progress (typically: flow spread over many small sink capacities far
-      // from the sources): move the excess by push-relabel, then let the trees finish from scratch
+      // from the sources): push-relabel moves the rest of the flow
       flow_ += push_relabel();
-      init_trees(sources, sinks);
-      run((std::numeric_limits<std::size_t>::max)());
+      mark_source_side();
     }
     if(warm)
       flow_ = sink_capacity - total_sink_capacity();
@@ -470,6 +469,39 @@ private:
       }
     }
     return absorbed;
+  }
+
+  // after a maximum (pre)flow: marks as the source side (see is_source_side()) the nodes reachable in the
+  // residual graph from the nodes with source capacity (or excess), which is what the search trees end with
+  void mark_source_side()
+  {
+    order_.clear();
+    for(Index v = 0; v < n_; ++v)
+    {
+      Node& nv = nodes_[v];
+      nv.sink = false;
+      if(nv.tr > 0.)
+      {
+        nv.parent = TERMINAL;
+        order_.push_back(v);
+      }
+      else
+        nv.parent = NONE;
+    }
+    for(std::size_t h = 0; h < order_.size(); ++h)
+    {
+      const Index v = order_[h];
+      for(Index a = arc_begin(v), e = arc_end(v); a < e; ++a)
+      {
+        const Arc& arc = arcs_[a];
+        Node& nu = nodes_[arc.head];
+        if(nu.parent == NONE && arc.rcap > 0.)
+        {
+          nu.parent = TERMINAL;
+          order_.push_back(arc.head);
+        }
+      }
+    }
   }
 
   // every node with a terminal capacity is a tree root and active; counts the nodes with source and with sink

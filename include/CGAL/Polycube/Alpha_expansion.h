@@ -786,13 +786,17 @@ private:
           std::vector<Warm_flow>& wfs = warm_flows_[alpha];
           for(const Warm_flow& wf : wfs)
             warm_[wf.pair] = 0.;
-          wfs.clear();
-          for(std::size_t e = 0, ne = flow_.number_of_edges(); e < ne; ++e)
+          // the nonzero flows, kept without a branch (whether a flow is zero is hard to predict)
+          const std::size_t ne = flow_.number_of_edges();
+          wfs.resize(ne);
+          std::size_t nw = 0;
+          for(std::size_t e = 0; e < ne; ++e)
           {
             const double f = flow_.edge_flow(e);
-            if(f != 0.)
-              wfs.push_back(Warm_flow{flow_.edge_tag(e), f});
+            wfs[nw] = Warm_flow{flow_.edge_tag(e), f};
+            nw += (f != 0.);
           }
+          wfs.resize(nw);
         }
         ++result.moves;
         const double e_new = constant + flow;

@@ -368,6 +368,25 @@ private:
     return 1;
   }
 
+  // calls the move callback, if any
+  void report_move(std::size_t cycle, std::size_t alpha, double energy_before, double constant, double flow,
+                   std::size_t changed_nodes, bool accepted, const std::vector<std::size_t>& labels) const
+  {
+    if(!callback_)
+      return;
+    Alpha_expansion_move_info info;
+    info.cycle = cycle;
+    info.alpha = alpha;
+    info.energy_before = energy_before;
+    info.constant = constant;
+    info.flow = flow;
+    info.energy_after = constant + flow;
+    info.changed_nodes = changed_nodes;
+    info.accepted = accepted;
+    info.labels = &labels;
+    callback_(info);
+  }
+
   static std::string status_message(Alpha_expansion_status s)
   {
     switch(s)
@@ -539,18 +558,7 @@ private:
           ++result.moves;
           if(reuse)
             warm_flows_[alpha].clear();
-          if(callback_)
-          {
-            Alpha_expansion_move_info info;
-            info.cycle = result.cycles;
-            info.alpha = alpha;
-            info.energy_before = e_cur;
-            info.constant = e_cur;
-            info.flow = 0.;
-            info.energy_after = e_cur;
-            info.labels = &labels;
-            callback_(info);
-          }
+          report_move(result.cycles, alpha, e_cur, e_cur, 0., 0, false, labels);
           if(++failures >= L)
           {
             converged = true;
@@ -813,20 +821,7 @@ private:
         }
         const double tol = options.relative_tolerance * (std::max)(std::abs(e_cur), 1.) + round_off;
         const bool accepted = !changed_.empty() && e_new < e_cur - tol;
-        if(callback_)
-        {
-          Alpha_expansion_move_info info;
-          info.cycle = result.cycles;
-          info.alpha = alpha;
-          info.energy_before = e_cur;
-          info.constant = constant;
-          info.flow = flow;
-          info.energy_after = e_new;
-          info.changed_nodes = changed_.size();
-          info.accepted = accepted;
-          info.labels = &labels;
-          callback_(info);
-        }
+        report_move(result.cycles, alpha, e_cur, constant, flow, changed_.size(), accepted, labels);
         if(accepted)
         {
 #ifdef CGAL_POLYCUBE_DEBUG

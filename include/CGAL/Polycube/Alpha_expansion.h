@@ -121,8 +121,9 @@ struct Alpha_expansion_move_info
  * \ingroup PkgPolycubeRef
  * The class `Alpha_expansion` minimizes a `Multilabel_energy` by alpha-expansion (Boykov, Veksler and Zabih
  * 2001), each move being a binary graph cut built as in Kolmogorov and Zabih (2004) and solved by the package's
- * own max flow: the search-tree algorithm of Boykov and Kolmogorov (2004), preceded by a push-relabel preflow
- * (Goldberg and Tarjan 1988) in the moves where it is faster (many sink capacities, or slow progress of the trees).
+ * own max flow: the search-tree algorithm of Boykov and Kolmogorov (2004), or a push-relabel preflow (Goldberg
+ * and Tarjan 1988, forward or backward) in the moves where it is faster (no flow to start from, many sink
+ * capacities, or slow progress of the trees).
  *
  * <b>Hard constraints.</b> Inside the flow graph, every `+infinity` cost (unary or pairwise) is replaced by the
  * finite hard cost `H = 2 S + 1`, where `S` is the sum, over the terms of the solved problem, of their largest

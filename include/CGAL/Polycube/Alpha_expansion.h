@@ -762,23 +762,25 @@ private:
         }
         else
         {
-          const std::uint32_t none = std::uint32_t(-1);
+          // a root is the smallest index of its set, so it is met before the other nodes of its set: one pass
+          // numbers the components (in the order of their roots) and sums their costs (in the order of the nodes)
           comp_.resize(m);
-          root_id_.assign(m, none);
+          root_id_.resize(m);
+          scs_.resize(m);
+          sct_.resize(m);
           std::uint32_t K = 0;
           for(std::uint32_t i = 0; i < M; ++i)
           {
             const std::uint32_t r = find(i);
-            if(root_id_[r] == none)
-              root_id_[r] = K++;
-            comp_[i] = root_id_[r];
-          }
-          scs_.assign(K, 0.);
-          sct_.assign(K, 0.);
-          for(std::size_t i = 0; i < m; ++i)
-          {
-            scs_[comp_[i]] += tc_[i].s;
-            sct_[comp_[i]] += tc_[i].t;
+            if(r == i)
+            {
+              scs_[K] = sct_[K] = 0.;
+              root_id_[i] = K++;
+            }
+            const std::uint32_t c = root_id_[r];
+            comp_[i] = c;
+            scs_[c] += tc_[i].s;
+            sct_[c] += tc_[i].t;
           }
           flow_.contract(comp_.data(), K, false);
           for(std::uint32_t c = 0; c < K; ++c)

@@ -98,6 +98,7 @@ int run(const polycut::Options& opt)
   parameters["stage"] = polycut::stage_name(opt.stage);
   parameters["threads"] = opt.threads;
   parameters["boundary_optimization"] = opt.boundary_optimization ? "on" : "off";
+  parameters["slivers"] = opt.absorb_slivers ? "absorb" : "keep";
 
   // --- graph cut (§3.1) ----------------------------------------------------------------
   progress.begin("graphcut");
@@ -142,7 +143,10 @@ int run(const polycut::Options& opt)
                                            std::to_string(p.defects) + " defects left");
       };
     const PC::Hill_climbing_result hc =
-      PC::hill_climb(mesh, energy, labels, PC::parameters::hill_climbing_mode(mode, PC::parameters::hill_climbing_callback(on_iteration, np)));
+      PC::hill_climb(mesh, energy, labels,
+                     PC::parameters::hill_climbing_mode(
+                       mode, PC::parameters::hill_climbing_callback(
+                               on_iteration, PC::parameters::absorb_sliver_charts(opt.absorb_slivers, np))));
     polycut::Json& h = labeling["hill_climbing"];
     h["mode"] = PC::hill_climbing_mode_name(hc.mode);
     h["iterations"] = hc.iterations;

@@ -31,6 +31,7 @@ struct Options
   std::string hill_climbing = "fast";
   std::string energy_weighting = "area_length";
   bool boundary_optimization = true; // §3.2.2, stage polycube only
+  bool absorb_slivers = true;        // hill climbing
   unsigned threads = 0; // 0: all cores
   bool quiet = false;
 };
@@ -42,7 +43,8 @@ inline const char* usage()
   return
 "usage: polycut INPUT [-o OUTDIR] [--compactness C] [--stage graphcut|label|polycube]\n"
 "               [--hill-climbing fast|restartable|none] [--energy-weighting none|area_length|scale_free]\n"
-"               [--boundary-optimization on|off] [--threads N] [--quiet] [--help] [--version]\n"
+"               [--slivers absorb|keep] [--boundary-optimization on|off] [--threads N] [--quiet]\n"
+"               [--help] [--version]\n"
 "\n"
 "Computes a PolyCube labeling of the closed triangle mesh INPUT (OFF, OBJ, PLY or STL) with the\n"
 "PolyCut method (Livesu et al., SIGGRAPH Asia 2013): every triangle gets one of the six axis\n"
@@ -67,6 +69,9 @@ inline const char* usage()
 "                          scale_free: the area_length weights of a uniform mesh of 50,000 faces of the\n"
 "                          same area, so that results do not depend on the mesh resolution (closer to\n"
 "                          the paper's tables on meshes of 20k-60k faces, noisier on coarse meshes)\n"
+"  --slivers absorb|keep   hill climbing: absorb slivers (charts of a few faces, valid by the rules but\n"
+"                          squeezed in the exact PolyCube) into their neighbours, or keep them like\n"
+"                          any chart (default absorb; searched again with keep when absorb fails)\n"
 "  --boundary-optimization on|off\n"
 "                          stage polycube: before the exact PolyCube, deform the labeling into an\n"
 "                          approximate PolyCube and relabel pairs of charts and corner triplets to\n"
@@ -174,6 +179,13 @@ inline Parse_outcome parse_options(const std::vector<std::string>& args, Options
       if(v != "none" && v != "area_length" && v != "scale_free")
       { error = "--energy-weighting expects none, area_length or scale_free, got '" + v + "'"; return Parse_outcome::ERROR; }
       opt.energy_weighting = v;
+    }
+    else if(a == "--slivers")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      if(v != "absorb" && v != "keep")
+      { error = "--slivers expects absorb or keep, got '" + v + "'"; return Parse_outcome::ERROR; }
+      opt.absorb_slivers = v == "absorb";
     }
     else if(a == "--boundary-optimization")
     {

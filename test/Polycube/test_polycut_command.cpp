@@ -233,6 +233,10 @@ TEST(PolycutOptions, DefaultsAndValues)
   r.boundary_optimization = false;
   ASSERT_EQ(polycut::parse_options({"m.off", "--boundary-optimization=on"}, r, err), polycut::Parse_outcome::RUN) << err;
   EXPECT_TRUE(r.boundary_optimization);
+  EXPECT_TRUE(p.absorb_slivers);
+  polycut::Options k;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--slivers", "keep"}, k, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_FALSE(k.absorb_slivers);
 }
 
 TEST(PolycutOptions, HelpVersionAndErrors)
@@ -261,6 +265,7 @@ TEST(PolycutOptions, HelpVersionAndErrors)
     {"a.off", "-o", ""},                  // empty folder
     {"a.off", "--boundary-optimization", "maybe"}, // not on/off
     {"a.off", "--boundary-optimization"},          // missing value
+    {"a.off", "--slivers", "merge"},               // not absorb/keep
   };
   for(const auto& args : bad)
   {
@@ -277,7 +282,7 @@ TEST(PolycutOptions, HelpExplainsEveryOption)
   const std::string u = polycut::usage();
   for(const char* opt : {"-o", "--compactness", "--stage", "graphcut", "label", "--hill-climbing", "--threads",
                          "--quiet", "--help", "--version", "--energy-weighting", "labels.txt", "report.json",
-                         "--boundary-optimization"})
+                         "--boundary-optimization", "--slivers"})
     EXPECT_NE(u.find(opt), std::string::npos) << opt;
 }
 
@@ -314,7 +319,8 @@ void check_run(const std::string& mesh, const fs::path& out, const std::string& 
   const std::size_t faces = std::size_t(in["faces"].number);
   EXPECT_GT(faces, 0u);
   EXPECT_GT(in["bbox_diagonal"].number, 0.);
-  for(const char* k : {"compactness", "fidelity_sigma", "compactness_sigma", "energy_weighting", "hill_climbing"})
+  for(const char* k :
+      {"compactness", "fidelity_sigma", "compactness_sigma", "energy_weighting", "hill_climbing", "slivers"})
     EXPECT_TRUE(rep["parameters"].has(k)) << k;
   const Value& lab = rep["labeling"];
   ASSERT_TRUE(lab.has("initial"));

@@ -48,23 +48,6 @@ Surface polycube_surface(const Mesh& m)
   return s;
 }
 
-// the number of quarter turns of a loop of sides, counterclockwise around the chart's label
-int quarter_turns(const std::vector<PC::internal::Chart_side>& sides, std::size_t first, std::size_t k, std::size_t label)
-{
-  const V3 n = PC::internal::axis_vector(int(PC::label_axis(label)), PC::label_sign(label));
-  int turns = 0;
-  for(std::size_t s = 0; s < k; ++s)
-  {
-    const PC::internal::Chart_side& a = sides[first + s];
-    const PC::internal::Chart_side& b = sides[first + (s + 1) % k];
-    const double t = PC::internal::dot3(PC::internal::cross3(PC::internal::axis_vector(a.axis, a.direction),
-                                                             PC::internal::axis_vector(b.axis, b.direction)),
-                                        n);
-    turns += t > 0. ? 1 : (t < 0. ? -1 : 0);
-  }
-  return turns;
-}
-
 } // namespace
 
 // On exact polycubes, the direction each side gets from its convexity is the direction it has,
@@ -84,7 +67,7 @@ TEST(PlaneOrder, SidesOfExactPolycubes)
       {
         const std::size_t k = loop.corners.size();
         ASSERT_GE(k, 4u);
-        const int turns = quarter_turns(sides, i, k, s.cd.chart_label[c]);
+        const int turns = PC::internal::loop_quarter_turns(sides, i, k, s.cd.chart_label[c]);
         EXPECT_TRUE(turns == 4 || turns == -4) << "chart " << c << ": " << turns;
         total += turns;
         i += k;
@@ -111,6 +94,40 @@ TEST(PlaneOrder, SidesOfExactPolycubes)
                   s.pts[s.av[std::size_t(a)].group_vertices[o.lo].front()][a]);
     }
   }
+}
+
+// a side taken the wrong way (with its twin, seen from the neighbour) and an uncertain convexity
+// is turned back by the quarter-turn correction; correct sides are left alone
+TEST(PlaneOrder, QuarterTurnCorrection)
+{
+  const Surface s = polycube_surface(make_l_shape(3));
+  const std::vector<PC::internal::Chart_side> exact = PC::internal::chart_sides(s.cl, s.cd, s.tris, s.pts);
+  std::vector<PC::internal::Chart_side> sides = exact;
+  EXPECT_EQ(PC::internal::correct_side_directions(s.cl, s.cd, sides), 0u);
+  // a side between two rectangles: turning it changes the count of both loops (4 -> 0)
+  std::vector<std::size_t> loop_size;
+  for(const auto& loops : s.cl.loops)
+    for(const PC::internal::Chart_loop& loop : loops)
+      loop_size.insert(loop_size.end(), loop.corners.size(), loop.corners.size());
+  ASSERT_EQ(loop_size.size(), sides.size());
+  std::size_t wrong = sides.size(), twin = sides.size();
+  for(std::size_t w = 0; w < sides.size() && wrong == sides.size(); ++w)
+    for(std::size_t t = 0; t < sides.size(); ++t)
+      if(sides[t].chart == sides[w].neighbor && sides[t].neighbor == sides[w].chart && sides[t].first == sides[w].last &&
+         sides[t].last == sides[w].first && loop_size[w] == 4 && loop_size[t] == 4)
+      {
+        wrong = w;
+        twin = t;
+      }
+  ASSERT_LT(wrong, sides.size());
+  for(std::size_t t : {wrong, twin})
+  {
+    sides[t].direction = -sides[t].direction;
+    sides[t].convexity = -sides[t].convexity * 1e-9;
+  }
+  EXPECT_EQ(PC::internal::correct_side_directions(s.cl, s.cd, sides), 1u);
+  for(std::size_t t = 0; t < sides.size(); ++t)
+    EXPECT_EQ(sides[t].direction, exact[t].direction) << t;
 }
 
 TEST(PlaneOrder, Cycles)

@@ -474,25 +474,36 @@ private:
     const std::vector<double>& weights = energy_.pair_weights();
     changed_.clear();
     changed_.reserve(m);
+    // the pairs, weighted ones first, then those of weight 0, each in their order (one pass, without a branch):
+    // a pair of weight 0 only matters in a move if one of its entries is +infinity, which is tested first
+    const std::size_t n_internal = v.internal.size();
+    pairs_.resize(n_internal);
+    zero_pairs_.resize(n_internal);
+    std::size_t n_zero = 0;
     weighted_pairs_ = 0;
-    // the pairs, weighted ones first: a pair of weight 0 only matters in a move if one of its entries is
-    // +infinity, which the second loop tests first
-    pairs_.clear();
-    for(int zero = 0; zero < 2; ++zero)
-      for(std::size_t k = 0; k < v.internal.size(); ++k)
-      {
-        const Internal_pair& ip = v.internal[k];
-        const double w = weights[ip.pair];
-        if((w == 0.) == (zero == 1))
-          pairs_.push_back(Move_pair{ip.i, ip.j, ip.tab, static_cast<std::uint32_t>(k), w});
-        if(zero == 0 && w > 0.)
-          ++weighted_pairs_;
-      }
-    // node -> zero-weight pairs (CSR), used when few labels make such pairs matter (see the moves)
-    const std::size_t n_zero = pairs_.size() - weighted_pairs_;
-    const bool use_zero_adjacency = n_zero > m && l_ * energy_.number_of_pair_tables() < n_zero;
-    if(use_zero_adjacency)
+    for(std::size_t k = 0; k < n_internal; ++k)
     {
+      const Internal_pair& ip = v.internal[k];
+      const double w = weights[ip.pair];
+      const Move_pair mp{ip.i, ip.j, ip.tab, static_cast<std::uint32_t>(k), w};
+      pairs_[weighted_pairs_] = mp;
+      zero_pairs_[n_zero] = mp;
+      weighted_pairs_ += (w != 0.);
+      n_zero += (w == 0.);
+    }
+    std::copy(zero_pairs_.begin(), zero_pairs_.begin() + n_zero, pairs_.begin() + weighted_pairs_);
+    // node -> zero-weight pairs (CSR), used when few labels make such pairs matter (see the moves); kept from
+    // the previous solve when its zero-weight pairs were the same (the usual case: same pairs, new costs)
+    const bool use_zero_adjacency = n_zero > m && l_ * energy_.number_of_pair_tables() < n_zero;
+    auto same_pair = [](const Move_pair& a, const Move_pair& b)
+    { return a.i == b.i && a.j == b.j && a.tab == b.tab && a.k == b.k; };
+    const bool same_zero_pairs = zadj_nodes_ == m && zadj_weighted_ == weighted_pairs_ && zadj_pairs_.size() == n_zero
+                                 && std::equal(zero_pairs_.begin(), zero_pairs_.begin() + n_zero, zadj_pairs_.begin(), same_pair);
+    if(use_zero_adjacency && !same_zero_pairs)
+    {
+      zadj_pairs_.assign(zero_pairs_.begin(), zero_pairs_.begin() + n_zero);
+      zadj_nodes_ = m;
+      zadj_weighted_ = weighted_pairs_;
       zfirst_.assign(m + 1, 0);
       for(std::size_t k = weighted_pairs_; k < pairs_.size(); ++k)
       {
@@ -523,8 +534,9 @@ private:
         zadj_[zj] = Zero_entry{mp.i, mp.tab << 1};
         zpair_[zi] = zpair_[zj] = static_cast<std::uint32_t>(k);
       }
-      trigger_.resize(l_);
     }
+    if(use_zero_adjacency)
+      trigger_.resize(l_);
     const double* tables = energy_.table_data().data();
     const std::vector<std::uint32_t>& ptab = energy_.pair_tables();
     const std::size_t L = l_;
@@ -884,7 +896,11 @@ private:
   std::vector<std::uint32_t> subset_nodes_, lab_;
   struct Terminal_costs { double s, t; }; // cost of taking alpha, of keeping the label
   std::vector<Terminal_costs> tc_;
-  std::vector<Move_pair> pairs_;
+  std::vector<Move_pair> pairs_, zero_pairs_;
+  // the zero-weight pairs the zero-weight adjacency (zfirst_, zadj_, ...) was built for, with the number of
+  // nodes and of weighted pairs of that solve
+  std::vector<Move_pair> zadj_pairs_;
+  std::size_t zadj_nodes_ = 0, zadj_weighted_ = 0;
   std::size_t weighted_pairs_ = 0;
   // a zero-weight pair seen from one of its nodes: the other node, and the table offset times 2 plus 1 if the
   // node is the pair's first node (8 bytes: the scan is memory-bound); zpair_: the index in pairs_, read rarely

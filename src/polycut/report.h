@@ -13,6 +13,7 @@
 #include <CGAL/Polycube/boundary_optimization.h>
 #include <CGAL/Polycube/chart_validity.h>
 #include <CGAL/Polycube/internal/collapsed_triangles.h>
+#include <CGAL/Polycube/internal/polycube_plane_order.h>
 #include <CGAL/Polycube/read_input_mesh.h>
 #include <CGAL/Polycube/turning_points.h>
 
@@ -87,8 +88,15 @@ Json labeling_section(CGAL::Polycube::Segmentation<Mesh>& seg, const CGAL::Polyc
   j["energy"] = energy;
   j["fidelity_mean_angle_deg"] = mean_label_angle(E, labels);
   // faces that necessarily degenerate in the exact PolyCube (see hill_climb())
-  j["collapsing_triangles"] = PC::internal::collapsing_triangles(PC::internal::segmentation_triangles(seg), labels,
-                                                                 seg.number_of_vertices()).size();
+  const std::vector<std::array<std::size_t, 3> > tris = PC::internal::segmentation_triangles(seg);
+  j["collapsing_triangles"] = PC::internal::collapsing_triangles(tris, labels, seg.number_of_vertices()).size();
+  // what no choice of chart planes can realize, measured on the input (see compute_exact_polycube())
+  std::vector<std::array<double, 3> > points(seg.number_of_vertices());
+  for(std::size_t v = 0; v < points.size(); ++v)
+    points[v] = seg.point(v);
+  const PC::internal::Unrealizable_labeling u = PC::internal::unrealizable_labeling(tris, points, labels);
+  j["contradictory_chart_sides"] = u.cyclic_sides.size();
+  j["charts_not_turning_as_polygons"] = u.bad_charts.size();
   if(mono_out)
     *mono_out = mono;
   return j;

@@ -15,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -128,6 +129,44 @@ TEST(PlaneOrder, QuarterTurnCorrection)
   EXPECT_EQ(PC::internal::correct_side_directions(s.cl, s.cd, sides), 1u);
   for(std::size_t t = 0; t < sides.size(); ++t)
     EXPECT_EQ(sides[t].direction, exact[t].direction) << t;
+}
+
+// the exact polycubes are realizable; the walls of the box's hole relabeled into one +X chart (a
+// tube, whose two loops turn the same way) are not
+TEST(PlaneOrder, UnrealizableLabelings)
+{
+  for(const Mesh& m : {make_l_shape(3), make_stepped(3, 2), make_box_with_hole(2)})
+  {
+    const Surface s = polycube_surface(m);
+    EXPECT_EQ(PC::internal::unrealizable_labeling(s.tris, s.pts, s.labels).size(), 0u);
+  }
+  Surface s = polycube_surface(make_box_with_hole(2));
+  V3 lo = s.pts.front(), hi = s.pts.front();
+  for(const V3& p : s.pts)
+    for(int d = 0; d < 3; ++d)
+    {
+      lo[d] = std::min(lo[d], p[d]);
+      hi[d] = std::max(hi[d], p[d]);
+    }
+  std::size_t walls = 0;
+  for(std::size_t f = 0; f < s.tris.size(); ++f)
+  {
+    V3 c{{0., 0., 0.}};
+    for(std::size_t v : s.tris[f])
+      for(int d = 0; d < 3; ++d)
+        c[d] += s.pts[v][d] / 3.;
+    bool inside = PC::label_axis(s.labels[f]) != 2;
+    for(int d = 0; d < 3; ++d)
+      inside = inside && c[d] > lo[d] + 1e-9 && c[d] < hi[d] - 1e-9;
+    if(inside)
+    {
+      s.labels[f] = 0; // +X
+      ++walls;
+    }
+  }
+  ASSERT_GT(walls, 0u);
+  const PC::internal::Unrealizable_labeling u = PC::internal::unrealizable_labeling(s.tris, s.pts, s.labels);
+  EXPECT_FALSE(u.bad_charts.empty());
 }
 
 TEST(PlaneOrder, Cycles)

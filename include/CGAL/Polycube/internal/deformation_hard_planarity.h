@@ -119,71 +119,6 @@ inline double max_chart_spread(const Chart_decomposition& cd, const std::vector<
   return m;
 }
 
-// reduced variables of axis a: charts of axis a sharing a vertex form one group (one unknown);
-// every other point has its own unknown
-struct Axis_variables
-{
-  std::vector<std::size_t> var;          // per point
-  std::size_t number_of_groups = 0;      // groups are variables 0 .. number_of_groups - 1
-  std::size_t number_of_variables = 0;
-  std::vector<std::size_t> chart_group;  // per chart of axis a, else -1
-  std::vector<std::vector<std::size_t> > group_vertices;
-  bool merged_opposite_labels = false;
-};
-
-inline Axis_variables make_axis_variables(int a, const Chart_decomposition& cd, const std::vector<Tri>& tris,
-                                          std::size_t number_of_points)
-{
-  Axis_variables av;
-  const std::size_t nc = cd.chart_label.size();
-  Union_find uf(nc);
-  std::vector<std::size_t> vertex_chart(number_of_points, std::size_t(-1));
-  for(std::size_t f = 0; f < tris.size(); ++f)
-  {
-    const std::size_t c = cd.face_chart[f];
-    if(int(label_axis(cd.chart_label[c])) != a)
-      continue;
-    for(std::size_t v : tris[f])
-    {
-      if(vertex_chart[v] == std::size_t(-1))
-        vertex_chart[v] = c;
-      else
-        uf.unite(vertex_chart[v], c);
-    }
-  }
-  av.chart_group.assign(nc, std::size_t(-1));
-  std::vector<std::size_t> root_group(nc, std::size_t(-1)), group_label;
-  for(std::size_t c = 0; c < nc; ++c)
-  {
-    if(int(label_axis(cd.chart_label[c])) != a)
-      continue;
-    const std::size_t r = uf.find(c);
-    if(root_group[r] == std::size_t(-1))
-    {
-      root_group[r] = av.number_of_groups++;
-      group_label.push_back(cd.chart_label[c]);
-    }
-    av.chart_group[c] = root_group[r];
-    if(group_label[root_group[r]] != cd.chart_label[c])
-      av.merged_opposite_labels = true;
-  }
-  av.var.assign(number_of_points, 0);
-  av.group_vertices.assign(av.number_of_groups, {});
-  std::size_t next = av.number_of_groups;
-  for(std::size_t v = 0; v < number_of_points; ++v)
-  {
-    if(vertex_chart[v] != std::size_t(-1))
-    {
-      av.var[v] = root_group[uf.find(vertex_chart[v])];
-      av.group_vertices[av.var[v]].push_back(v);
-    }
-    else
-      av.var[v] = next++;
-  }
-  av.number_of_variables = next;
-  return av;
-}
-
 struct Order_pair
 {
   std::size_t hi, lo; // groups
@@ -315,16 +250,6 @@ inline Reduced_coordinates reduced_coordinates(const std::array<Axis_variables, 
     rc.size += av.number_of_variables;
   }
   return rc;
-}
-
-// the plane groups of the three axes
-inline std::array<Axis_variables, 3> all_axis_variables(const Chart_decomposition& cd, const std::vector<Tri>& tris,
-                                                        std::size_t number_of_points)
-{
-  std::array<Axis_variables, 3> avs;
-  for(int a = 0; a < 3; ++a)
-    avs[std::size_t(a)] = make_axis_variables(a, cd, tris, number_of_points);
-  return avs;
 }
 
 // the result of one hard-planarity solve followed by the untangling

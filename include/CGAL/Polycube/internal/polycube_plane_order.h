@@ -19,6 +19,7 @@
 #include <CGAL/Polycube/label.h>
 #include <CGAL/Polycube/internal/deformation_tet_mesh.h>
 #include <CGAL/Polycube/internal/polycube_chart_polygons.h>
+#include <CGAL/Polycube/internal/union_find.h>
 
 #include <algorithm>
 #include <array>
@@ -35,6 +36,81 @@
 namespace CGAL {
 namespace Polycube {
 namespace internal {
+
+// reduced variables of axis a: charts of axis a sharing a vertex form one group (one unknown);
+// every other point has its own unknown
+struct Axis_variables
+{
+  std::vector<std::size_t> var;          // per point
+  std::size_t number_of_groups = 0;      // groups are variables 0 .. number_of_groups - 1
+  std::size_t number_of_variables = 0;
+  std::vector<std::size_t> chart_group;  // per chart of axis a, else -1
+  std::vector<std::vector<std::size_t> > group_vertices;
+  bool merged_opposite_labels = false;
+};
+
+inline Axis_variables make_axis_variables(int a, const Chart_decomposition& cd, const std::vector<Tri>& tris,
+                                          std::size_t number_of_points)
+{
+  Axis_variables av;
+  const std::size_t nc = cd.chart_label.size();
+  Union_find uf(nc);
+  std::vector<std::size_t> vertex_chart(number_of_points, std::size_t(-1));
+  for(std::size_t f = 0; f < tris.size(); ++f)
+  {
+    const std::size_t c = cd.face_chart[f];
+    if(int(label_axis(cd.chart_label[c])) != a)
+      continue;
+    for(std::size_t v : tris[f])
+    {
+      if(vertex_chart[v] == std::size_t(-1))
+        vertex_chart[v] = c;
+      else
+        uf.unite(vertex_chart[v], c);
+    }
+  }
+  av.chart_group.assign(nc, std::size_t(-1));
+  std::vector<std::size_t> root_group(nc, std::size_t(-1)), group_label;
+  for(std::size_t c = 0; c < nc; ++c)
+  {
+    if(int(label_axis(cd.chart_label[c])) != a)
+      continue;
+    const std::size_t r = uf.find(c);
+    if(root_group[r] == std::size_t(-1))
+    {
+      root_group[r] = av.number_of_groups++;
+      group_label.push_back(cd.chart_label[c]);
+    }
+    av.chart_group[c] = root_group[r];
+    if(group_label[root_group[r]] != cd.chart_label[c])
+      av.merged_opposite_labels = true;
+  }
+  av.var.assign(number_of_points, 0);
+  av.group_vertices.assign(av.number_of_groups, {});
+  std::size_t next = av.number_of_groups;
+  for(std::size_t v = 0; v < number_of_points; ++v)
+  {
+    if(vertex_chart[v] != std::size_t(-1))
+    {
+      av.var[v] = root_group[uf.find(vertex_chart[v])];
+      av.group_vertices[av.var[v]].push_back(v);
+    }
+    else
+      av.var[v] = next++;
+  }
+  av.number_of_variables = next;
+  return av;
+}
+
+// the plane groups of the three axes
+inline std::array<Axis_variables, 3> all_axis_variables(const Chart_decomposition& cd, const std::vector<Tri>& tris,
+                                                        std::size_t number_of_points)
+{
+  std::array<Axis_variables, 3> avs;
+  for(int a = 0; a < 3; ++a)
+    avs[std::size_t(a)] = make_axis_variables(a, cd, tris, number_of_points);
+  return avs;
+}
 
 // one side of a chart loop: the chart boundary between two consecutive corners
 struct Chart_side
@@ -346,6 +422,54 @@ inline double project_plane_offsets(std::vector<double>& z, const std::vector<do
       break;
   }
   return worst;
+}
+
+// What makes a labeling unrealizable as a PolyCube, measured on the geometry `points` (the input):
+// the sides whose plane order lies on a cycle of orders, and the charts whose loops do not turn
+// as a polygon's (one loop +4 quarter turns, each other one -4, after correct_side_directions()).
+struct Unrealizable_labeling
+{
+  std::vector<Chart_side> sides;          // all sides, directions corrected
+  std::vector<std::size_t> cyclic_sides;  // indices in `sides`
+  std::vector<std::size_t> bad_charts;    // charts whose loops miscount
+  std::vector<std::size_t> chart_faces;   // per chart, its number of faces
+  std::size_t size() const { return cyclic_sides.size() + bad_charts.size(); }
+};
+
+inline Unrealizable_labeling unrealizable_labeling(const std::vector<Tri>& tris, const std::vector<Vec3>& points,
+                                                   const std::vector<std::size_t>& labels)
+{
+  Unrealizable_labeling u;
+  const Chart_decomposition cd = compute_charts(tris, labels);
+  const Chart_loops cl = chart_loops(cd, tris, points.size());
+  u.sides = chart_sides(cl, cd, tris, points);
+  correct_side_directions(cl, cd, u.sides);
+  const std::array<Axis_variables, 3> avs = all_axis_variables(cd, tris, points.size());
+  const std::array<std::vector<Plane_order>, 3> orders = plane_orders(u.sides, avs);
+  for(int a = 0; a < 3; ++a)
+    for(std::size_t k : cyclic_plane_orders(orders[std::size_t(a)], avs[std::size_t(a)].number_of_groups))
+      u.cyclic_sides.push_back(orders[std::size_t(a)][k].side);
+  std::sort(u.cyclic_sides.begin(), u.cyclic_sides.end());
+  u.cyclic_sides.erase(std::unique(u.cyclic_sides.begin(), u.cyclic_sides.end()), u.cyclic_sides.end());
+  std::size_t first = 0;
+  for(std::size_t c = 0; c < cl.loops.size(); ++c)
+  {
+    int total = 0;
+    for(const Chart_loop& loop : cl.loops[c])
+    {
+      const std::size_t k = loop.corners.size();
+      if(first + k > u.sides.size())
+        break;
+      total += loop_quarter_turns(u.sides, first, k, cd.chart_label[c]);
+      first += k;
+    }
+    if(total != 4 - 4 * int(cl.loops[c].size()) + 4)
+      u.bad_charts.push_back(c);
+  }
+  u.chart_faces.assign(cd.chart_label.size(), 0);
+  for(std::size_t c : cd.face_chart)
+    ++u.chart_faces[c];
+  return u;
 }
 
 } // namespace internal

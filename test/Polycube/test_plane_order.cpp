@@ -273,3 +273,30 @@ TEST(ExactPolycube, ReusesTheTetrahedralMeshOfAnApproximatePolycube)
   EXPECT_THROW(PC::compute_exact_polycube(other, normal_labeling(other), PC::parameters::approximate_polycube(&d)),
                PC::Deformation_error);
 }
+
+// the labeling checks of the exact PolyCube read the labels through the caller's face index map
+TEST(ExactPolycube, LabelingChecksUseTheFaceIndexMapOfTheCaller)
+{
+  Mesh m = make_l_shape(2);
+  const std::vector<std::size_t> labels = normal_labeling(m); // default face order
+  const std::size_t nf = num_faces(m);
+  auto fim = m.add_property_map<Mesh::Face_index, std::size_t>("f:reversed", 0).first;
+  std::vector<std::size_t> reversed(nf);
+  for(Mesh::Face_index f : faces(m))
+  {
+    fim[f] = nf - 1 - std::size_t(f);
+    reversed[fim[f]] = labels[std::size_t(f)];
+  }
+  PC::Segmentation<Mesh> seg(m);
+  const PC::internal::Segmentation_face_order order(seg, fim);
+  seg.update(order.labels(reversed));
+  PC::Segmentation<Mesh> ref(m, labels);
+  EXPECT_EQ(seg.number_of_charts(), ref.number_of_charts());
+  EXPECT_TRUE(seg.is_valid());
+  for(std::size_t f = 0; f < nf; ++f)
+    EXPECT_EQ(seg.label(f), ref.label(f));
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, reversed, CGAL::parameters::face_index_map(fim));
+  EXPECT_EQ(r.flipped_tetrahedra, 0u);
+  EXPECT_EQ(r.flipped_triangles, 0u);
+  EXPECT_EQ(r.labels, reversed);
+}

@@ -31,6 +31,7 @@
 #include <map>
 #include <set>
 #include <tuple>
+#include <type_traits>
 #include <unordered_map>
 #include <string>
 #include <vector>
@@ -74,6 +75,34 @@ struct Polycube_result
   double time_deformation = 0; ///< seconds spent in the deformation
 };
 
+
+namespace internal {
+
+// the faces of a Segmentation (indexed by the mesh's default face indices) in the order of another
+// face index map: labels indexed by that map are reordered for the segmentation
+struct Segmentation_face_order
+{
+  template <class Seg, class FaceIndexMap>
+  Segmentation_face_order(const Seg& seg, const FaceIndexMap& fim) : index(seg.number_of_faces())
+  {
+    for(std::size_t i = 0; i < index.size(); ++i)
+      index[i] = static_cast<std::size_t>(get(fim, seg.face(i)));
+  }
+
+  // `l` indexed by the other map, reordered for the segmentation
+  const std::vector<std::size_t>& labels(const std::vector<std::size_t>& l) const
+  {
+    reordered.resize(index.size());
+    for(std::size_t i = 0; i < index.size(); ++i)
+      reordered[i] = l[index[i]];
+    return reordered;
+  }
+
+  std::vector<std::size_t> index;
+  mutable std::vector<std::size_t> reordered;
+};
+
+} // namespace internal
 
 /*!
  * \ingroup PkgPolycubeRef
@@ -306,10 +335,13 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   std::size_t best_inverted = std::size_t(-1), best_relabeled = 0, best_merged = 0, best_straightened = 0;
   const std::size_t small_chart_faces = std::max<std::size_t>(50, tris.size() / 500);
   // repairs of the labeling must not make it less valid or less monotone (paper's rules, on the
-  // input geometry of `tm` with its default vertex points and face indices)
-  Segmentation<TriangleMesh> seg(tm);
-  auto labeling_defects = [&seg](const std::vector<std::size_t>& l) {
-    seg.update(l);
+  // input geometry of `tm`: the vertex points and face indices of `np`)
+  const auto vpm = choose_parameter(get_parameter(np, ::CGAL::internal_np::vertex_point),
+                                    get_const_property_map(CGAL::vertex_point, tm));
+  Segmentation<TriangleMesh, typename std::decay<decltype(vpm)>::type> seg(tm, vpm);
+  const internal::Segmentation_face_order seg_order(seg, CGAL::get_initialized_face_index_map(tm, np));
+  auto labeling_defects = [&seg, &seg_order](const std::vector<std::size_t>& l) {
+    seg.update(seg_order.labels(l));
     const Monotonicity_analysis mono = compute_turning_points(seg);
     return (seg.is_valid() ? 0 : std::size_t(1) << 32) + mono.number_of_non_monotone_boundaries;
   };

@@ -76,6 +76,7 @@ struct Polycube_result
 };
 
 
+/// \cond SKIP_IN_MANUAL
 namespace internal {
 
 // the faces of a Segmentation (indexed by the mesh's default face indices) in the order of another
@@ -103,6 +104,7 @@ struct Segmentation_face_order
 };
 
 } // namespace internal
+/// \endcond
 
 /*!
  * \ingroup PkgPolycubeRef

@@ -10,6 +10,7 @@
 #include <CGAL/Polycube/label_faces.h>
 #include <CGAL/Polycube/read_input_mesh.h>
 #include <CGAL/Polycube/turning_points.h>
+#include <CGAL/Polycube/internal/realizability_repair.h>
 
 #include <CGAL/Polygon_mesh_processing/compute_normal.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
@@ -509,6 +510,39 @@ TEST(HillClimbing, SliversAreAbsorbed)
   seg.update(absorbed);
   EXPECT_LT(seg.corners().size(), corners_kept);
   EXPECT_EQ(opposite_pairs_by_vertex(m, absorbed), 0u);
+}
+
+// The hill-climbing labeling of fertility is valid and all-monotone but its chart planes cannot
+// realize it; the realizability moves make it more realizable and keep it valid.
+TEST(HillClimbing, RealizabilityRepairOnFertility)
+{
+  const std::string path = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/fertility.off";
+  if(!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " is absent (the shared data folder is not next to the project)";
+  Mesh m;
+  PC::Input_report rep;
+  PC::read_input_mesh(path, m, rep);
+  std::vector<std::size_t> labels = run_label_faces(m, 3.);
+  const PC::Labeling_energy E(m, PC::parameters::compactness(3.));
+  const PC::Hill_climbing_result r = PC::hill_climb(m, E, labels);
+  ASSERT_TRUE(r.valid && r.all_monotone) << r.stop_reason;
+  PC::Segmentation<Mesh> seg(m);
+  const std::vector<std::array<std::size_t, 3> > tris = PC::internal::segmentation_triangles(seg);
+  std::vector<std::array<double, 3> > points(seg.number_of_vertices());
+  for(std::size_t v = 0; v < points.size(); ++v)
+    points[v] = seg.point(v);
+  const std::size_t before = PC::internal::unrealizable_score(PC::internal::unrealizable_labeling(tris, points, labels));
+  ASSERT_GT(before, 0u);
+  const PC::internal::Labeling_acceptance valid = [&seg](const std::vector<std::size_t>& l) {
+    seg.update(l);
+    return seg.is_valid();
+  };
+  const std::size_t moves = PC::internal::repair_unrealizable_labeling(tris, points, labels, valid);
+  EXPECT_GT(moves, 0u);
+  EXPECT_LT(PC::internal::unrealizable_score(PC::internal::unrealizable_labeling(tris, points, labels)), before);
+  seg.update(labels);
+  EXPECT_TRUE(seg.is_valid());
+  EXPECT_EQ(opposite_pairs_by_vertex(m, labels), 0u);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -300,3 +300,15 @@ TEST(ExactPolycube, LabelingChecksUseTheFaceIndexMapOfTheCaller)
   EXPECT_EQ(r.flipped_triangles, 0u);
   EXPECT_EQ(r.labels, reversed);
 }
+
+// with nothing to repair, the realizability moves change nothing
+TEST(ExactPolycube, RealizabilityRepairLeavesRealizableLabelingsAlone)
+{
+  const Mesh m = make_stepped(3, 2);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  const PC::Polycube_result own = PC::compute_exact_polycube(m, labels);
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, labels, PC::parameters::repair_unrealizable_labeling(true));
+  EXPECT_EQ(r.realizability_moves, 0u);
+  EXPECT_EQ(r.labels, labels);
+  EXPECT_EQ(r.polycube_points, own.polycube_points);
+}

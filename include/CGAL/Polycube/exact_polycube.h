@@ -16,6 +16,7 @@
 #include <CGAL/Polycube/internal/deformation_corner_repair.h>
 #include <CGAL/Polycube/internal/deformation_hard_planarity.h>
 #include <CGAL/Polycube/internal/deformation_straight_boundaries.h>
+#include <CGAL/Polycube/internal/realizability_repair.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
@@ -65,6 +66,7 @@ struct Polycube_result
   std::size_t invalid_chart_polygons = 0;             ///< charts whose PolyCube face (the polygon through its corners) is not simple and counterclockwise after hard planarity and untangling
   std::size_t straightened_boundary_vertices = 0;     ///< chart-boundary vertices placed on their PolyCube edge by arc length (0 when that step did not help)
   std::size_t enforced_side_orders = 0;              ///< plane orders required by the chart sides enforced after the first hard solve (0: not asked, not needed or not better; see `enforce_side_orders`)
+  std::size_t realizability_moves = 0;               ///< relabelings made by `repair_unrealizable_labeling` (their faces count in `relabeled_faces`)
   std::size_t contradictory_chart_sides = 0;         ///< chart sides whose required plane order contradicts others (a cycle of orders) after the first hard solve: the labeling cannot realize them
   bool untangling_time_limit_reached = false;         ///< the untangling stopped at `untangling_time_limit` (wall clock)
   bool untangling_work_limit_reached = false;         ///< the untangling stopped at `untangling_work_limit`
@@ -200,6 +202,16 @@ struct Segmentation_face_order
  *     \cgalParamType{bool}
  *     \cgalParamDefault{`false`}
  *   \cgalParamNEnd
+ *   \cgalParamNBegin{repair_unrealizable_labeling}
+ *     \cgalParamDescription{whether, before anything else, the labeling is relabeled around the chart sides whose plane
+ *                           orders contradict each other and the charts whose loops do not turn as a polygon's (measured
+ *                           on the input): a small chart absorbed, one ring of faces moved across the side, or the side
+ *                           flipped, each kept when the labeling stays valid and gets more realizable. Boundaries may
+ *                           become non-monotone. Measured on the shared meshes: fewer inverted elements on most of the
+ *                           meshes whose labeling is not realizable (see `bench/RESULTS.md`), none of them clean}
+ *     \cgalParamType{bool}
+ *     \cgalParamDefault{`false`}
+ *   \cgalParamNEnd
  *   \cgalParamNBegin{untangling_time_limit}
  *     \cgalParamDescription{seconds (wall clock) after which the untangling stops, over all its runs: a safety
  *                           limit, which makes the result depend on the machine when it is reached}
@@ -258,6 +270,8 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   const double untangle_seconds = choose_parameter(get_parameter(np, internal_np::untangling_time_limit), 60.);
   const double untangle_work = choose_parameter(get_parameter(np, internal_np::untangling_work_limit), 1.2e8);
   const bool enforce_orders = choose_parameter(get_parameter(np, internal_np::enforce_side_orders), false);
+  const bool repair_realizability =
+    choose_parameter(get_parameter(np, internal_np::repair_unrealizable_labeling), false);
 
   Polycube_result res;
   std::vector<internal::Vec3> points;
@@ -347,7 +361,23 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     const Monotonicity_analysis mono = compute_turning_points(seg);
     return (seg.is_valid() ? 0 : std::size_t(1) << 32) + mono.number_of_non_monotone_boundaries;
   };
-  const std::size_t input_defects = labeling_defects(labels);
+  std::size_t input_defects = labeling_defects(labels);
+  if(repair_realizability)
+  {
+    // moves around the sides the chart planes cannot realize, kept when the labeling stays valid
+    // (its boundaries may become non-monotone); the later repairs compare with the result
+    const internal::Labeling_acceptance valid = [&seg, &seg_order](const std::vector<std::size_t>& l) {
+      seg.update(seg_order.labels(l));
+      return seg.is_valid();
+    };
+    res.realizability_moves = internal::repair_unrealizable_labeling(tris, points, work_labels, valid);
+    for(std::size_t f = 0; f < tris.size(); ++f)
+      res.relabeled_faces += work_labels[f] != labels[f] ? 1 : 0;
+    input_defects = labeling_defects(work_labels);
+    if(verbose)
+      std::cerr << "polycube: " << res.realizability_moves << " relabelings for realizability, " << res.relabeled_faces
+                << " faces" << std::endl;
+  }
   const internal::Labeling_acceptance no_new_defects = [&](const std::vector<std::size_t>& l) {
     return labeling_defects(l) <= input_defects;
   };

@@ -26,6 +26,7 @@ enum untangling_time_limit_t { untangling_time_limit };
 enum untangling_work_limit_t { untangling_work_limit };
 enum enforce_side_orders_t { enforce_side_orders };
 enum approximate_polycube_t { approximate_polycube };
+enum repair_unrealizable_labeling_t { repair_unrealizable_labeling };
 } // namespace internal_np
 
 namespace parameters {
@@ -40,6 +41,7 @@ CGAL_POLYCUBE_ADD_NAMED_PARAMETER(untangling_time_limit_t, untangling_time_limit
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(untangling_work_limit_t, untangling_work_limit)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(enforce_side_orders_t, enforce_side_orders)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(approximate_polycube_t, approximate_polycube)
+CGAL_POLYCUBE_ADD_NAMED_PARAMETER(repair_unrealizable_labeling_t, repair_unrealizable_labeling)
 
 } // namespace parameters
 /// \endcond

@@ -99,6 +99,7 @@ int run(const polycut::Options& opt)
   parameters["threads"] = opt.threads;
   parameters["boundary_optimization"] = opt.boundary_optimization ? "on" : "off";
   parameters["slivers"] = opt.absorb_slivers ? "absorb" : "keep";
+  parameters["repair_realizability"] = opt.repair_realizability ? "on" : "off";
 
   // --- graph cut (§3.1) ----------------------------------------------------------------
   progress.begin("graphcut");
@@ -231,7 +232,10 @@ int run(const polycut::Options& opt)
   {
     progress.begin("polycube");
     const PC::Polycube_result pc =
-      PC::compute_exact_polycube(mesh, labels, PC::parameters::approximate_polycube(approximate.get()));
+      PC::compute_exact_polycube(mesh, labels,
+                                 PC::parameters::approximate_polycube(
+                                   approximate.get(),
+                                   PC::parameters::repair_unrealizable_labeling(opt.repair_realizability)));
     polycut::Json& j = report["polycube"];
     j["tetrahedra"] = pc.tets.tetrahedra.size();
     j["points"] = pc.tets.points.size();
@@ -252,6 +256,7 @@ int run(const polycut::Options& opt)
     j["straightened_boundary_vertices"] = pc.straightened_boundary_vertices;
     j["enforced_side_orders"] = pc.enforced_side_orders;
     j["contradictory_chart_sides"] = pc.contradictory_chart_sides;
+    j["realizability_moves"] = pc.realizability_moves;
     j["surface_self_intersects"] = pc.surface_self_intersects;
     j["untangling_time_limit_reached"] = pc.untangling_time_limit_reached;
     j["untangling_work_limit_reached"] = pc.untangling_work_limit_reached;

@@ -32,6 +32,7 @@ struct Options
   std::string energy_weighting = "area_length";
   bool boundary_optimization = true; // §3.2.2, stage polycube only
   bool absorb_slivers = true;        // hill climbing
+  bool repair_realizability = false; // exact PolyCube (stage polycube)
   unsigned threads = 0; // 0: all cores
   bool quiet = false;
 };
@@ -43,8 +44,8 @@ inline const char* usage()
   return
 "usage: polycut INPUT [-o OUTDIR] [--compactness C] [--stage graphcut|label|polycube]\n"
 "               [--hill-climbing fast|restartable|none] [--energy-weighting none|area_length|scale_free]\n"
-"               [--slivers absorb|keep] [--boundary-optimization on|off] [--threads N] [--quiet]\n"
-"               [--help] [--version]\n"
+"               [--slivers absorb|keep] [--boundary-optimization on|off]\n"
+"               [--repair-realizability on|off] [--threads N] [--quiet] [--help] [--version]\n"
 "\n"
 "Computes a PolyCube labeling of the closed triangle mesh INPUT (OFF, OBJ, PLY or STL) with the\n"
 "PolyCut method (Livesu et al., SIGGRAPH Asia 2013): every triangle gets one of the six axis\n"
@@ -77,6 +78,10 @@ inline const char* usage()
 "                          approximate PolyCube and relabel pairs of charts and corner triplets to\n"
 "                          align the boundaries with their axes (section 3.2.2, Eq. 5), keeping the\n"
 "                          charts, their adjacency and corners, validity and monotonicity (default on)\n"
+"  --repair-realizability on|off\n"
+"                          stage polycube: before the exact PolyCube, relabel around the chart sides\n"
+"                          that no chart planes can realize, keeping the labeling valid (boundaries\n"
+"                          may become non-monotone; default off)\n"
 "  --threads N             worker threads (default: all cores); results do not depend on it\n"
 "  -q, --quiet             no progress on stderr (errors are still printed)\n"
 "  -h, --help              print this help and exit\n"
@@ -193,6 +198,13 @@ inline Parse_outcome parse_options(const std::vector<std::string>& args, Options
       if(v != "on" && v != "off")
       { error = "--boundary-optimization expects on or off, got '" + v + "'"; return Parse_outcome::ERROR; }
       opt.boundary_optimization = v == "on";
+    }
+    else if(a == "--repair-realizability")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      if(v != "on" && v != "off")
+      { error = "--repair-realizability expects on or off, got '" + v + "'"; return Parse_outcome::ERROR; }
+      opt.repair_realizability = v == "on";
     }
     else if(a == "--threads")
     {

@@ -237,6 +237,10 @@ TEST(PolycutOptions, DefaultsAndValues)
   polycut::Options k;
   ASSERT_EQ(polycut::parse_options({"m.off", "--slivers", "keep"}, k, err), polycut::Parse_outcome::RUN) << err;
   EXPECT_FALSE(k.absorb_slivers);
+  EXPECT_FALSE(k.repair_realizability);
+  polycut::Options rr;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--repair-realizability", "on"}, rr, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_TRUE(rr.repair_realizability);
 }
 
 TEST(PolycutOptions, HelpVersionAndErrors)
@@ -266,6 +270,7 @@ TEST(PolycutOptions, HelpVersionAndErrors)
     {"a.off", "--boundary-optimization", "maybe"}, // not on/off
     {"a.off", "--boundary-optimization"},          // missing value
     {"a.off", "--slivers", "merge"},               // not absorb/keep
+    {"a.off", "--repair-realizability", "yes"},    // not on/off
   };
   for(const auto& args : bad)
   {
@@ -282,7 +287,7 @@ TEST(PolycutOptions, HelpExplainsEveryOption)
   const std::string u = polycut::usage();
   for(const char* opt : {"-o", "--compactness", "--stage", "graphcut", "label", "--hill-climbing", "--threads",
                          "--quiet", "--help", "--version", "--energy-weighting", "labels.txt", "report.json",
-                         "--boundary-optimization", "--slivers"})
+                         "--boundary-optimization", "--slivers", "--repair-realizability"})
     EXPECT_NE(u.find(opt), std::string::npos) << opt;
 }
 
@@ -394,7 +399,7 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   ASSERT_TRUE(rep.has("polycube"));
   for(const char* k : {"tetrahedra", "flipped_tetrahedra", "flipped_triangles", "max_planarity_deviation", "iterations",
                        "relabeled_faces", "merged_charts", "invalid_chart_polygons", "straightened_boundary_vertices",
-                       "enforced_side_orders", "contradictory_chart_sides"})
+                       "enforced_side_orders", "contradictory_chart_sides", "realizability_moves"})
     EXPECT_TRUE(rep["polycube"].has(k)) << k;
   EXPECT_GT(rep["polycube"]["tetrahedra"].number, 0.);
   EXPECT_LE(rep["polycube"]["max_planarity_deviation"].number, 1e-9);

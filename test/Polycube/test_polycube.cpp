@@ -668,6 +668,51 @@ TEST(ExactPolycube, CornerSectorRepair)
   EXPECT_EQ(r.labels, l);
 }
 
+// where two faces are alone in their charts at the same corner, the inverted one is the one
+// relabeled (rocker_arm: relabeling the other face instead left its last inverted triangle), and
+// one relabeling per corner is enough
+TEST(ExactPolycube, CornerSectorRepairRelabelsTheInvertedFace)
+{
+  const Mesh m = make_subdivided_cube(3);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  std::vector<V3> pts;
+  std::vector<PC::internal::Tri> tris;
+  surface_arrays(m, pts, tris);
+  std::size_t first = 0, last = 0;
+  bool found = false;
+  for(std::size_t v = 0; v < pts.size() && !found; ++v)
+  {
+    std::vector<std::size_t> around;
+    for(std::size_t f = 0; f < tris.size(); ++f)
+      if(std::find(tris[f].begin(), tris[f].end(), v) != tris[f].end())
+        around.push_back(f);
+    std::set<std::size_t> around_labels;
+    std::vector<std::size_t> alone;
+    for(std::size_t f : around)
+    {
+      around_labels.insert(labels[f]);
+      std::size_t same = 0;
+      for(std::size_t g : around)
+        same += labels[g] == labels[f] ? 1 : 0;
+      if(same == 1)
+        alone.push_back(f);
+    }
+    if(around_labels.size() == 3 && alone.size() >= 2)
+    {
+      first = *std::min_element(alone.begin(), alone.end());
+      last = *std::max_element(alone.begin(), alone.end());
+      found = true;
+    }
+  }
+  ASSERT_TRUE(found) << "no cube corner with two faces alone in their charts";
+  // the face of the larger index is the inverted one (the faces are otherwise tried in index order)
+  std::vector<std::size_t> l = labels;
+  EXPECT_EQ(PC::internal::repair_corner_sectors(tris, l, {last}, pts.size()), 1u);
+  EXPECT_NE(l[last], labels[last]);
+  EXPECT_EQ(l[first], labels[first]);
+  EXPECT_EQ(PC::internal::chart_graph_size(tris, l), PC::internal::chart_graph_size(tris, labels));
+}
+
 // --- chart polygons, straight boundaries, small-chart merge (§4) ------------------------------
 
 namespace {

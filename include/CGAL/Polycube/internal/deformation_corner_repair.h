@@ -87,9 +87,25 @@ inline std::size_t repair_corner_sectors(const std::vector<Tri>& tris, std::vect
           lonely.insert(g);
       }
     }
-  std::size_t changed = 0;
+  // the inverted faces first: relabeling the face that cannot span its corner is the direct repair;
+  // a lonely neighbour at the same corner is tried only when no face there was relabeled yet
+  std::vector<std::size_t> order;
+  const std::set<std::size_t> inverted(faces.begin(), faces.end());
   for(std::size_t f : lonely)
+    if(inverted.count(f) != 0)
+      order.push_back(f);
+  for(std::size_t f : lonely)
+    if(inverted.count(f) == 0)
+      order.push_back(f);
+  std::set<std::size_t> repaired_corners;
+  std::size_t changed = 0;
+  for(std::size_t f : order)
   {
+    bool corner_repaired = false;
+    for(std::size_t p : tris[f])
+      corner_repaired = corner_repaired || repaired_corners.count(p) != 0;
+    if(corner_repaired && inverted.count(f) == 0)
+      continue;
     const std::size_t A = labels[f];
     std::set<std::size_t> candidates;
     for(int k = 0; k < 3; ++k)
@@ -111,6 +127,8 @@ inline std::size_t repair_corner_sectors(const std::vector<Tri>& tris, std::vect
          (!accept || accept(labels)))
       {
         ++changed;
+        for(std::size_t p : tris[f])
+          repaired_corners.insert(p);
         break;
       }
       labels[f] = A;

@@ -5,6 +5,10 @@
 // of shared meshes, side by side with CGAL::alpha_expansion_graphcut (Boost adjacency-list backend).
 // Usage: bench_graph_cut [repetitions=3] [mesh.off ...]   (default: bunny, fertility_52k, elephant)
 // Prints a Markdown table (median wall-clock times over the repetitions).
+//        bench_graph_cut --polycut-only [solves=21] [mesh.off ...]   (default: fertility_52k)
+// Runs only the PolyCut-style solve from the constant start, `solves` times on one solver per mesh, and prints
+// the min / median / max thread CPU time (and wall time) of the solves, the energy, the number of moves and the
+// hash of the labels: for reproducible A/B comparisons of two builds (alternate the two binaries).
 
 #include "../test/Polycube/dual_mesh.h"
 
@@ -137,19 +141,91 @@ std::vector<std::size_t> window(const Dual_mesh& dm, std::size_t seed, double fr
   return out;
 }
 
+// the PolyCut-style energy of the bench: fidelity, Potts on edge-adjacent faces with opposite labels forbidden,
+// opposite labels forbidden on vertex-only adjacent faces (weight 0)
+void build_polycut_energy(Multilabel_energy& pc, const Dual_mesh& dm)
+{
+  set_fidelity(pc, dm);
+  const std::size_t te = pc.add_pair_table(potts_table(true));
+  std::vector<double> only_forbidden(36, 0.);
+  for(std::size_t a = 0; a < 6; ++a)
+    only_forbidden[a * 6 + (a ^ 1)] = INF;
+  const std::size_t tv = pc.add_pair_table(only_forbidden);
+  for(std::size_t i = 0; i < dm.edge_pairs.size(); ++i)
+    pc.add_pair(dm.edge_pairs[i][0], dm.edge_pairs[i][1], compactness_weight(dm.edge_dot[i]), te);
+  for(const auto& pq : dm.vertex_pairs)
+    pc.add_pair(pq[0], pq[1], 0., tv);
+}
+
+// --polycut-only: the PolyCut constant-start solve only, `solves` times per mesh
+int polycut_only(int solves, const std::vector<std::string>& files)
+{
+  for(const std::string& file : files)
+  {
+    Dual_mesh dm;
+    if(!read_dual_mesh(file, dm))
+    {
+      std::fprintf(stderr, "cannot read %s (skipped)\n", file.c_str());
+      continue;
+    }
+    const std::string name = file.substr(file.find_last_of('/') + 1);
+    const std::size_t n = dm.normals.size();
+    Multilabel_energy pc(n, 6);
+    build_polycut_energy(pc, dm);
+    Alpha_expansion ae(pc);
+    std::vector<double> wall, cpu;
+    std::vector<std::size_t> labels;
+    Alpha_expansion_result res;
+    unsigned long long hash = 0;
+    bool same_hash = true;
+    for(int r = 0; r < solves; ++r)
+    {
+      labels.assign(n, 0);
+      Stopwatch t0;
+      res = ae.solve(labels);
+      wall.push_back(seconds_since(t0, cpu));
+      const unsigned long long h = labels_hash(labels);
+      if(r > 0 && h != hash)
+        same_hash = false;
+      hash = h;
+    }
+    std::vector<double> sc = cpu;
+    std::sort(sc.begin(), sc.end());
+    std::printf("%s: %zu faces, PolyCut constant start, %d solves: CPU min %.4f median %.4f max %.4f s (wall median "
+                "%.4f s); energy %.6f, %zu moves, %s; labels hash %016llx%s\n",
+                name.c_str(), n, solves, sc.front(), median(cpu), sc.back(), median(wall), res.energy, res.moves,
+                res.message.c_str(), hash, same_hash ? "" : " (HASH DIFFERS BETWEEN SOLVES)");
+    std::fflush(stdout);
+    if(!same_hash)
+      return EXIT_FAILURE;
+  }
+  return EXIT_SUCCESS;
+}
+
 } // namespace
 
 int main(int argc, char** argv)
 {
   int reps = 3;
   std::vector<std::string> files;
-  if(argc > 1)
-    reps = std::max(1, std::atoi(argv[1]));
-  for(int i = 2; i < argc; ++i)
+  const bool only_polycut = argc > 1 && std::string(argv[1]) == "--polycut-only";
+  const int first_arg = only_polycut ? 2 : 1;
+  if(only_polycut)
+    reps = 21;
+  if(argc > first_arg)
+    reps = std::max(1, std::atoi(argv[first_arg]));
+  for(int i = first_arg + 1; i < argc; ++i)
     files.push_back(argv[i]);
   if(files.empty())
-    for(const char* name : {"bunny.off", "fertility_52k.off", "elephant.off"})
-      files.push_back(std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/" + name);
+  {
+    if(only_polycut)
+      files.push_back(std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/fertility_52k.off");
+    else
+      for(const char* name : {"bunny.off", "fertility_52k.off", "elephant.off"})
+        files.push_back(std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/" + name);
+  }
+  if(only_polycut)
+    return polycut_only(reps, files);
 
   std::printf("| mesh | faces | edge pairs | vertex-only pairs | energy | solver | wall (s) | CPU (s) | energy value | moves | note |\n");
   std::printf("|---|---:|---:|---:|---|---|---:|---:|---:|---:|---|\n");
@@ -211,16 +287,7 @@ int main(int argc, char** argv)
 
     // ---------------- PolyCut-style: opposite labels forbidden on edge- and vertex-adjacent pairs
     Multilabel_energy pc(n, 6);
-    set_fidelity(pc, dm);
-    const std::size_t te = pc.add_pair_table(potts_table(true));
-    std::vector<double> only_forbidden(36, 0.);
-    for(std::size_t a = 0; a < 6; ++a)
-      only_forbidden[a * 6 + (a ^ 1)] = INF;
-    const std::size_t tv = pc.add_pair_table(only_forbidden);
-    for(std::size_t i = 0; i < dm.edge_pairs.size(); ++i)
-      pc.add_pair(dm.edge_pairs[i][0], dm.edge_pairs[i][1], compactness_weight(dm.edge_dot[i]), te);
-    for(const auto& pq : dm.vertex_pairs)
-      pc.add_pair(pq[0], pq[1], 0., tv);
+    build_polycut_energy(pc, dm);
 
     Alpha_expansion ae(pc);
     std::vector<double> t_full, t_warm, t_win, c_full, c_warm, c_win;

@@ -21,6 +21,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -1082,4 +1083,192 @@ TEST(Alpha_expansion, FlowReuseGivesSameResult)
   EXPECT_EQ(a, b);
   EXPECT_EQ(ra.energy, rb.energy);
   EXPECT_EQ(warm_moves, cold_moves); // every move: same predicted energy (bit for bit), same changes
+}
+
+// Incremental moves (Alpha_expansion_options::incremental_moves): a move built from the terms of the last move with
+// the same label, with the pairs of the changed nodes recomputed, is the move built from scratch. On grid energies
+// (regions of labels, so that the late moves change few nodes) with weighted pairs, zero-weight forbidding pairs on
+// the diagonals (symmetric and asymmetric tables, sometimes a forbidden diagonal entry, so that some labels are
+// built from scratch always) and forbidden unaries: every move has the same predicted energy, constant and flow,
+// bit for bit, and the same changes, whether it is built incrementally (at any number of changed nodes) or from
+// scratch; also with flow recycling off, for a second solve after a cost change, and for a subset of all nodes.
+TEST(Alpha_expansion, IncrementalMovesGiveSameMoves)
+{
+  struct Move
+  {
+    double energy_after, constant, flow;
+    std::size_t changed;
+    bool accepted;
+    bool operator==(const Move& o) const
+    {
+      return std::memcmp(&energy_after, &o.energy_after, sizeof(double)) == 0
+             && std::memcmp(&constant, &o.constant, sizeof(double)) == 0
+             && std::memcmp(&flow, &o.flow, sizeof(double)) == 0 && changed == o.changed && accepted == o.accepted;
+    }
+  };
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<double> u(0., 1.);
+  int incremental_useful = 0;
+  for(int it = 0; it < 24; ++it)
+  {
+    const std::size_t W = 20 + 7 * (it % 4), Hh = 18 + 5 * (it % 3), n = W * Hh, L = 6;
+    Multilabel_energy e(n, L);
+    // smooth label preferences: label l is cheap near its random centre
+    std::vector<std::array<double, 2> > centre(L);
+    for(auto& c : centre)
+      c = {u(rng) * double(W), u(rng) * double(Hh)};
+    for(std::size_t y = 0; y < Hh; ++y)
+      for(std::size_t x = 0; x < W; ++x)
+        for(std::size_t l = 0; l < L; ++l)
+        {
+          const double dx = double(x) - centre[l][0], dy = double(y) - centre[l][1];
+          const double c = std::sqrt(dx * dx + dy * dy) / double(W) + 0.3 * u(rng);
+          e.set_unary(y * W + x, l, (l != 0 && u(rng) < 0.03) ? INF : c);
+        }
+    const bool truncated = it % 2 == 1;
+    const std::size_t te = e.add_pair_table(truncated ? truncated_linear_table(L, true) : potts_table(L, it % 5 != 4));
+    std::vector<double> forbid(L * L, 0.);
+    for(std::size_t a = 0; a < L; ++a)
+      forbid[a * L + (a ^ 1)] = INF;
+    if(it % 3 == 2)
+    {
+      forbid[2 * L + 4] = INF; // asymmetric
+      forbid[0 * L + 5] = INF;
+    }
+    if(it % 6 == 5)
+      forbid[3 * L + 3] = INF; // expanding 3: every zero-weight pair is scanned, built from scratch
+    const std::size_t tv = e.add_pair_table(forbid);
+    for(std::size_t y = 0; y < Hh; ++y)
+      for(std::size_t x = 0; x < W; ++x)
+      {
+        const std::size_t p = y * W + x;
+        if(x + 1 < W)
+          e.add_pair(p, p + 1, 0.05 + 0.2 * u(rng), te);
+        if(y + 1 < Hh)
+          e.add_pair(p, p + W, 0.05 + 0.2 * u(rng), te);
+        if(it % 4 != 3) // it % 4 == 3: no zero-weight pairs
+        {
+          if(x + 1 < W && y + 1 < Hh)
+            rng() % 2 ? e.add_pair(p, p + W + 1, 0., tv) : e.add_pair(p + W + 1, p, 0., tv);
+          if(x > 0 && y + 1 < Hh)
+            e.add_pair(p, p + W - 1, 0., tv);
+        }
+      }
+    Alpha_expansion_options scratch, incremental, always, cold;
+    scratch.incremental_moves = false;
+    always.incremental_max_changed_fraction = 1.; // incremental whenever the label was expanded before
+    cold = always;
+    cold.reuse_flows = false;
+    for(const Alpha_expansion_options* opt : {&incremental, &always, &cold})
+    {
+      Alpha_expansion a(e), b(e);
+      std::vector<Move> ma, mb;
+      std::vector<Move>* rec = nullptr;
+      auto record = [&](const Alpha_expansion_move_info& info) {
+        rec->push_back(Move{info.energy_after, info.constant, info.flow, info.changed_nodes, info.accepted});
+      };
+      a.set_move_callback(record);
+      b.set_move_callback(record);
+      std::vector<std::size_t> la(n, 0), lb(n, 0);
+      for(int round = 0; round < 3; ++round)
+      {
+        if(round == 1) // a cost change between solves (warm re-solve)
+          for(std::size_t p = 0; p < n; p += 5)
+            for(std::size_t l = 0; l < L; ++l)
+              if(e.unary(p, l) != INF)
+                e.set_unary(p, l, e.unary(p, l) * (0.5 + u(rng)));
+        ma.clear();
+        mb.clear();
+        Alpha_expansion_result ra, rb;
+        rec = &ma;
+        if(round == 2) // a subset of all nodes: no pair to a fixed node
+        {
+          std::vector<std::size_t> all(n);
+          for(std::size_t p = 0; p < n; ++p)
+            all[p] = n - 1 - p;
+          ra = a.solve(la, all, *opt);
+          rec = &mb;
+          rb = b.solve(lb, all, scratch);
+        }
+        else
+        {
+          ra = a.solve(la, *opt);
+          rec = &mb;
+          rb = b.solve(lb, scratch);
+        }
+        ASSERT_EQ(ra.status, rb.status) << "iteration " << it << ", round " << round;
+        ASSERT_EQ(la, lb) << "iteration " << it << ", round " << round;
+        EXPECT_EQ(ra.energy, rb.energy);
+        EXPECT_EQ(ra.moves, rb.moves);
+        EXPECT_EQ(ra.accepted_moves, rb.accepted_moves);
+        ASSERT_EQ(ma.size(), mb.size());
+        for(std::size_t k = 0; k < ma.size(); ++k)
+          ASSERT_TRUE(ma[k] == mb[k]) << "iteration " << it << ", round " << round << ", move " << k << ": "
+                                      << ma[k].energy_after << " vs " << mb[k].energy_after << ", changed "
+                                      << ma[k].changed << " vs " << mb[k].changed;
+        if(ra.is_success())
+          EXPECT_FALSE(has_forbidden(e, la));
+        std::size_t late_small = 0; // moves after the first cycle that changed few nodes
+        for(std::size_t k = L; k < ma.size(); ++k)
+          late_small += (ma[k].changed > 0 && 16 * ma[k].changed <= n);
+        incremental_useful += (late_small > 0);
+      }
+    }
+  }
+  EXPECT_GT(incremental_useful, 20); // the late moves did change a few labels (so the incremental path recomputed terms)
+}
+
+// The same on the PolyCut energy of the bunny's dual graph (28.6k faces): every move, bit for bit.
+TEST(Alpha_expansion, IncrementalMovesOnBunnyPolyCut)
+{
+  const std::string file = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/bunny.off";
+  Dual_mesh dm;
+  if(!std::ifstream(file) || !read_dual_mesh(file, dm))
+    GTEST_SKIP() << "mesh not found: " << file;
+  const std::size_t n = dm.normals.size(), L = 6;
+  Multilabel_energy e(n, L);
+  for(std::size_t f = 0; f < n; ++f)
+    for(std::size_t l = 0; l < L; ++l)
+      e.set_unary(f, l, fidelity(dm.normals[f], l));
+  const std::size_t te = e.add_pair_table(potts_table(L, true));
+  std::vector<double> only_forbidden(L * L, 0.);
+  for(std::size_t a = 0; a < L; ++a)
+    only_forbidden[a * L + (a ^ 1)] = INF;
+  const std::size_t tv = e.add_pair_table(only_forbidden);
+  for(std::size_t i = 0; i < dm.edge_pairs.size(); ++i)
+  {
+    const double x = (dm.edge_dot[i] - 1.) / 0.25;
+    e.add_pair(dm.edge_pairs[i][0], dm.edge_pairs[i][1], 3. * std::exp(-0.5 * x * x), te);
+  }
+  for(const auto& pq : dm.vertex_pairs)
+    e.add_pair(pq[0], pq[1], 0., tv);
+  Alpha_expansion ae(e);
+  typedef std::array<std::uint64_t, 4> Move_bits;
+  std::vector<Move_bits> moves[3];
+  std::vector<Move_bits>* record = nullptr;
+  ae.set_move_callback([&](const Alpha_expansion_move_info& info) {
+    Move_bits m;
+    std::memcpy(&m[0], &info.energy_after, 8);
+    std::memcpy(&m[1], &info.constant, 8);
+    std::memcpy(&m[2], &info.flow, 8);
+    m[3] = info.changed_nodes;
+    record->push_back(m);
+  });
+  Alpha_expansion_options scratch, always;
+  scratch.incremental_moves = false;
+  always.incremental_max_changed_fraction = 1.;
+  std::vector<std::size_t> labels[3];
+  const Alpha_expansion_options* opts[3] = {&scratch, &always, nullptr};
+  Alpha_expansion_options defaults;
+  opts[2] = &defaults;
+  for(int c = 0; c < 3; ++c)
+  {
+    labels[c].assign(n, 0);
+    record = &moves[c];
+    ASSERT_TRUE(ae.solve(labels[c], *opts[c]).is_success());
+  }
+  EXPECT_EQ(labels[0], labels[1]);
+  EXPECT_EQ(labels[0], labels[2]);
+  EXPECT_EQ(moves[0], moves[1]);
+  EXPECT_EQ(moves[0], moves[2]);
 }

@@ -48,6 +48,17 @@ struct Alpha_expansion_options
   /// the number of moves are the same either way (the minimum cuts do not depend on the initial flow); only the
   /// run time differs.
   bool reuse_flows = true;
+  /// if `true`, a move recomputes only the terms of the pairs with a node whose label changed since the last move
+  /// with the same label in the same solve (when there are few such nodes; solves over all nodes, or over a subset
+  /// without pairs to fixed nodes), and reuses the other terms of that move. The flow graph, and so the labels, the
+  /// energies and the number of moves, are the same either way, bit for bit; only the run time and the order of
+  /// the edges differ.
+  bool incremental_moves = true;
+  /// with `incremental_moves`: a move is built incrementally when the nodes whose label changed since the last move
+  /// with the same label are at most this fraction of the solved nodes (the work of an incremental move grows with
+  /// their number and their pairs; beyond about 1/16 of the nodes a construction from scratch is as fast). A
+  /// performance setting only: the result does not depend on it.
+  double incremental_max_changed_fraction = 1. / 16.;
 };
 
 /*!
@@ -152,7 +163,10 @@ struct Alpha_expansion_move_info
  * next to the nodes labelled with a label forbidden next to `alpha`), so the arcs are re-sorted per move, which
  * costs about 3 % of a solve. The max flow of a move starts from the flow of the previous move with the same
  * label (flow recycling, Kohli and Torr 2007; `Alpha_expansion_options::reuse_flows`): in the late cycles, where
- * few labels change, it leaves few augmentations to do. The cut and the flow value do not depend on it.
+ * few labels change, it leaves few augmentations to do. The cut and the flow value do not depend on it. The terms
+ * of a move (edges, terminal costs, ties, constant) are kept for the next move with the same label, which then
+ * recomputes only those of the pairs with a node whose label changed in between
+ * (`Alpha_expansion_options::incremental_moves`): the same flow graph, bit for bit, up to the order of its edges.
  *
  * The solver is deterministic: labels are expanded in the order `0, ..., L-1`, cycle after cycle, with no
  * threads. The unary costs and the pair weights of the energy may change between solves; its pairs may not.
@@ -235,6 +249,19 @@ private:
   struct Boundary_pair { std::uint32_t pair, i, fixed; bool active_is_first; };
   // an internal pair as a move reads it: local nodes, table offset, index in View::internal, weight
   struct Move_pair { std::uint32_t i, j, tab, k; double w; };
+  struct Terminal_costs { double s, t; }; // cost of taking alpha, of keeping the label
+  // the terms of a move kept for the next move with the same label (see build_incremental_move())
+  struct Tie { std::uint32_t i, j; };
+  struct Constant_entry { std::uint32_t i, j, k; double A, a, b; };     // a, b: the negative parts, else 0
+  struct Move_cache
+  {
+    bool valid = false;
+    std::size_t log_pos = 0;                  // the length of change_log_ when the move was built
+    std::vector<Terminal_costs> tc;           // the terminal costs of the move's nodes
+    std::vector<internal::Bk_max_flow::Edge> edges; // before contraction; tag: index in pairs_
+    std::vector<Tie> weighted_ties, zero_ties; // every tie, also those that were redundant
+    std::vector<Constant_entry> constants;    // the pairs with a nonzero contribution to the constant, in order
+  };
   struct View
   {
     std::vector<std::uint32_t> nodes;        // local -> global
@@ -344,6 +371,254 @@ private:
     double y = x * inv_quantum_;
     y = (y + magic) - magic;
     return y * quantum_;
+  }
+
+  // The binary energy of a pair in a move: E(x_p, x_q) = A + a x_p + b x_q + c1 (1 - x_p) x_q + c2 x_p (1 - x_q),
+  // c1 + c2 = S = B + C - A - D. Splitting the pairwise part over both directed edges keeps the hard cost H out
+  // of the terminal edges and of the constant, where it would cancel catastrophically. Returns false if the term
+  // is not submodular (S below -1e-10 times the largest of |A|, |B|, |C|, |D|); a slightly negative S is 0.
+  static bool move_coefficients(double A, double B, double C, double D, double& S, double& a, double& b, double& c1,
+                                double& c2)
+  {
+    S = B + C - A - D;
+    if(S < 0.)
+    {
+      const double scale = (std::max)((std::max)(std::abs(A), std::abs(B)), (std::max)(std::abs(C), std::abs(D)));
+      if(S < -1e-10 * scale)
+        return false;
+      S = 0.;
+    }
+    // c2 = clamp(C - A, 0, S); each coefficient is a difference of two terms (no long cancellations)
+    if(C - A <= 0.)     { c2 = 0.; c1 = S; a = C - A; b = D - C; }
+    else if(C - A >= S) { c2 = S; c1 = 0.; a = D - B; b = B - A; }
+    else                { c2 = C - A; c1 = B - D; a = 0.; b = D - A; }
+    return true;
+  }
+
+  std::string non_submodular_text(const View& v, std::size_t alpha, std::size_t k, std::size_t fp, std::size_t fq,
+                                  double S) const
+  {
+    const Internal_pair& ip = v.internal[pairs_[k].k];
+    std::ostringstream os;
+    os << "non-submodular move: expanding label " << alpha << " on pair " << ip.pair << " (nodes "
+       << v.nodes[ip.i] << ", " << v.nodes[ip.j] << ", labels " << fp << ", " << fq
+       << "): B + C - A - D = " << S << " < 0";
+    return os.str();
+  }
+
+  // Builds the flow graph of the move of label alpha (edges, terminal costs in tc_, ties in parent_, the pair part
+  // of the constant) from the terms of the last move with label alpha (cache) and the nodes whose label changed
+  // since (change_log_ from cache.log_pos): the same graph as a construction from scratch, bit for bit, up to the
+  // order of the edges. A pair's terms depend only on the labels of its nodes, so only the pairs with a changed
+  // node are recomputed; a node's terminal costs are recomputed, in the order of its pairs (the order in which the
+  // construction from scratch sums them), if it or a weighted neighbour changed; the constant is summed again
+  // over the pairs with a nonzero contribution, in the order of the pairs (the others add exact zeros). Sets
+  // `non_submodular` (and the message) instead if a recomputed pair is not submodular.
+  void build_incremental_move(const View& v, std::size_t alpha, bool all_zero_pairs, Move_cache& cache,
+                              double& constant, std::size_t& unions, bool& non_submodular, std::string& message,
+                              bool reuse)
+  {
+    const double inf = std::numeric_limits<double>::infinity();
+    const double* tables = energy_.table_data().data();
+    const std::size_t L = l_;
+    const double H = hard_;
+    const double* talpha = tables + alpha * L;
+    const std::uint32_t M = static_cast<std::uint32_t>(v.nodes.size());
+    if(++dirty_time_ == 0) // wrapped around
+    {
+      std::fill(dirty_stamp_.begin(), dirty_stamp_.end(), 0u);
+      std::fill(affected_stamp_.begin(), affected_stamp_.end(), 0u);
+      dirty_time_ = 1;
+    }
+    const std::uint32_t now = dirty_time_;
+    dirty_.clear();
+    for(std::size_t p = cache.log_pos; p < change_log_.size(); ++p)
+    {
+      const std::uint32_t i = change_log_[p];
+      if(dirty_stamp_[i] != now)
+      {
+        dirty_stamp_[i] = now;
+        dirty_.push_back(i);
+      }
+    }
+    auto clean = [&](std::uint32_t i) { return dirty_stamp_[i] != now; };
+    // the entries A, B, C, D of weighted pair k at the current labels (as in the construction from scratch)
+    auto weighted_entries = [&](std::size_t k, double& A, double& B, double& C, double& D, std::size_t& fp,
+                                std::size_t& fq) -> bool
+    {
+      const Move_pair& mp = pairs_[k];
+      fp = lab_[mp.i];
+      fq = lab_[mp.j];
+      const double tb = tables[mp.tab + fp * L + alpha], tc = talpha[mp.tab + fq], td = talpha[mp.tab + alpha];
+      const double ta = tables[mp.tab + fp * L + fq];
+      const double w = mp.w;
+      A = (ta == inf) ? H : w * ta;
+      B = (tb == inf) ? H : w * tb;
+      C = (tc == inf) ? H : w * tc;
+      D = (td == inf) ? H : w * td;
+      return tb == inf && tc == inf; // tie
+    };
+
+    // --- terminal costs (the cached ones are those of the last move; tc_ is swapped back by the caller)
+    tc_.swap(cache.tc);
+    affected_.clear();
+    for(std::uint32_t d : dirty_)
+    {
+      if(affected_stamp_[d] != now)
+      {
+        affected_stamp_[d] = now;
+        affected_.push_back(d);
+      }
+      for(std::uint32_t x = wfirst_[d]; x < wfirst_[d + 1]; ++x)
+      {
+        const Move_pair& mp = pairs_[wadj_[x]];
+        const std::uint32_t o = (mp.i == d) ? mp.j : mp.i;
+        if(affected_stamp_[o] != now)
+        {
+          affected_stamp_[o] = now;
+          affected_.push_back(o);
+        }
+      }
+    }
+    for(std::uint32_t u : affected_)
+    {
+      const double* du = energy_.unary_costs(v.nodes[u]);
+      const double da = du[alpha];
+      double cs = (da == inf) ? H : da, ct = du[lab_[u]];
+      for(std::uint32_t x = wfirst_[u]; x < wfirst_[u + 1]; ++x)
+      {
+        const std::uint32_t k = wadj_[x];
+        double A, B, C, D, S, a, b, c1, c2;
+        std::size_t fp, fq;
+        weighted_entries(k, A, B, C, D, fp, fq);
+        if(!move_coefficients(A, B, C, D, S, a, b, c1, c2))
+          continue; // a changed pair (a pair of unchanged nodes was submodular in the last move): reported below
+        if(pairs_[k].i == u) { if(a >= 0.) cs += a; else ct -= a; }
+        else                 { if(b >= 0.) cs += b; else ct -= b; }
+      }
+      tc_[u].s = cs;
+      tc_[u].t = ct;
+    }
+
+    // --- the terms of the pairs of unchanged nodes are kept; those of the other pairs are recomputed
+    auto keep_clean = [&](auto& list)
+    {
+      std::size_t out = 0;
+      for(std::size_t x = 0; x < list.size(); ++x)
+        if(clean(list[x].i) && clean(list[x].j))
+          list[out++] = list[x];
+      list.resize(out);
+    };
+    std::vector<internal::Bk_max_flow::Edge>& edges = cache.edges;
+    {
+      std::size_t out = 0;
+      for(std::size_t x = 0; x < edges.size(); ++x)
+        if(clean(edges[x].u) && clean(edges[x].v))
+          edges[out++] = edges[x];
+      edges.resize(out);
+    }
+    keep_clean(cache.weighted_ties);
+    keep_clean(cache.constants);
+    new_constants_.clear();
+    for(std::uint32_t d : dirty_)
+    {
+      for(std::uint32_t x = wfirst_[d]; x < wfirst_[d + 1]; ++x)
+      {
+        const std::uint32_t k = wadj_[x];
+        const Move_pair& mp = pairs_[k];
+        const std::uint32_t o = (mp.i == d) ? mp.j : mp.i;
+        if(!clean(o) && o < d)
+          continue; // done from o
+        double A, B, C, D, S, a, b, c1, c2;
+        std::size_t fp, fq;
+        const bool tie = weighted_entries(k, A, B, C, D, fp, fq);
+        if(!move_coefficients(A, B, C, D, S, a, b, c1, c2))
+        {
+          message = non_submodular_text(v, alpha, k, fp, fq, S);
+          non_submodular = true;
+          return;
+        }
+        if(A != 0. || a < 0. || b < 0.)
+          new_constants_.push_back(Constant_entry{mp.i, mp.j, k, A, (a >= 0.) ? 0. : a, (b >= 0.) ? 0. : b});
+        if(tie)
+          cache.weighted_ties.push_back(Tie{mp.i, mp.j});
+        else if(S > 0.)
+        {
+          const double q1 = quantize(c1), q2 = quantize(c2);
+          if(q1 > 0. || q2 > 0.)
+            edges.push_back(internal::Bk_max_flow::Edge{mp.i, mp.j, k, q1, q2, 0.});
+        }
+      }
+    }
+    // the constant: the contributions in the order of the pairs
+    auto by_pair = [](const Constant_entry& x, const Constant_entry& y) { return x.k < y.k; };
+    std::sort(new_constants_.begin(), new_constants_.end(), by_pair);
+    merged_constants_.resize(cache.constants.size() + new_constants_.size());
+    std::merge(cache.constants.begin(), cache.constants.end(), new_constants_.begin(), new_constants_.end(),
+               merged_constants_.begin(), by_pair);
+    cache.constants.swap(merged_constants_);
+    constant = 0.;
+    for(const Constant_entry& ce : cache.constants)
+    {
+      constant += ce.A;
+      constant += ce.a;
+      constant += ce.b;
+    }
+
+    // --- zero-weight pairs: a tie if both mixed entries are forbidden, a hard edge if one is
+    if(!all_zero_pairs)
+    {
+      keep_clean(cache.zero_ties);
+      CGAL_assertion_code(for(std::size_t t = 0; t < energy_.number_of_pair_tables(); ++t))
+        CGAL_assertion(tables[t * L * L + alpha * L + alpha] != inf);
+      for(std::uint32_t d : dirty_)
+      {
+        const std::size_t ld = lab_[d];
+        for(std::uint32_t z = zfirst_[d]; z < zfirst_[d + 1]; ++z)
+        {
+          const Zero_entry& ze = zadj_[z];
+          const std::uint32_t o = ze.other;
+          if(!clean(o) && o < d)
+            continue; // done from o
+          const bool first = (ze.tab_first & 1u) != 0;
+          const std::size_t lo = lab_[o];
+          const std::size_t fp = first ? ld : lo, fq = first ? lo : ld;
+          const double* tab = tables + (ze.tab_first >> 1);
+          const bool hb = tab[fp * L + alpha] == inf, hc = tab[alpha * L + fq] == inf;
+          if(!hb && !hc)
+            continue;
+          if(hb && hc)
+          {
+            cache.zero_ties.push_back(Tie{d, o});
+            continue;
+          }
+          double S, a, b, c1, c2;
+          move_coefficients(0., hb ? H : 0., hc ? H : 0., 0., S, a, b, c1, c2); // S = H > 0
+          const double q1 = quantize(c1), q2 = quantize(c2);
+          if(q1 > 0. || q2 > 0.)
+            edges.push_back(first ? internal::Bk_max_flow::Edge{d, o, zpair_[z], q1, q2, 0.}
+                                  : internal::Bk_max_flow::Edge{o, d, zpair_[z], q1, q2, 0.});
+        }
+      }
+    }
+
+    // --- the flow graph and the ties
+    flow_.reset(M, false); // every terminal capacity is set by the caller
+    if(reuse)
+      for(const Warm_flow& wf : warm_flows_[alpha])
+        warm_[wf.pair] = wf.flow;
+    flow_.set_edges(edges, reuse ? warm_.data() : nullptr); // the list is given back after the move
+    unions = 0;
+    if(!cache.weighted_ties.empty() || !cache.zero_ties.empty())
+      std::iota(parent_.begin(), parent_.begin() + M, std::uint32_t(0));
+    for(const Tie& t : cache.weighted_ties)
+      unions += unite(t.i, t.j);
+    if(unions > 0)
+      for(std::uint32_t i = 0; i < M; ++i)
+        parent_[i] = parent_[parent_[i]]; // as in the construction from scratch: one pass suffices
+    for(const Tie& t : cache.zero_ties)
+      if(parent_[t.i] != parent_[t.j])
+        unions += unite(t.i, t.j);
   }
 
   std::uint32_t find(std::uint32_t i)
@@ -555,6 +830,40 @@ private:
       if(warm_.size() < pairs_.size())
         warm_.resize(pairs_.size(), 0.); // all zero between moves
     }
+    // incremental moves: per label, the terms of its last move (see Move_cache), the nodes whose label changed since
+    // (change_log_), and node -> weighted pairs in the order of the pairs (CSR), to recompute a node's terminal costs
+    const bool caching = options.incremental_moves && v.boundary.empty();
+    if(caching)
+    {
+      caches_.resize(L);
+      for(Move_cache& c : caches_)
+      {
+        c.valid = false;
+        c.tc.resize(m);
+      }
+      change_log_.clear();
+      if(dirty_stamp_.size() != m)
+      {
+        dirty_stamp_.assign(m, 0);
+        affected_stamp_.assign(m, 0);
+        dirty_time_ = 0;
+      }
+      wfirst_.assign(m + 1, 0);
+      for(std::size_t k = 0; k < n_weighted; ++k)
+      {
+        ++wfirst_[pairs_[k].i + 1];
+        ++wfirst_[pairs_[k].j + 1];
+      }
+      for(std::size_t i = 0; i < m; ++i)
+        wfirst_[i + 1] += wfirst_[i];
+      wadj_.resize(2 * n_weighted);
+      zfill_.assign(wfirst_.begin(), wfirst_.end() - 1);
+      for(std::size_t k = 0; k < n_weighted; ++k)
+      {
+        wadj_[zfill_[pairs_[k].i]++] = static_cast<std::uint32_t>(k);
+        wadj_[zfill_[pairs_[k].j]++] = static_cast<std::uint32_t>(k);
+      }
+    }
 
     std::size_t failures = 0;
     bool converged = false;
@@ -596,9 +905,38 @@ private:
                 trigger_[l] = 1;
           }
         }
+        // a move is built incrementally from the last move with label alpha when few labels changed since;
+        // otherwise from scratch, and then recorded for the next move with label alpha
+        const bool cacheable = caching && (!all_zero_pairs || n_zero == 0);
+        Move_cache* cache = cacheable ? &caches_[alpha] : nullptr;
+        const bool incremental = cacheable && cache->valid
+                                 && double(change_log_.size() - cache->log_pos) <= options.incremental_max_changed_fraction * double(m);
+        const bool record = cacheable && !incremental;
+        double constant = 0.;
+        std::size_t unions = 0;
+        if(incremental)
+        {
+          build_incremental_move(v, alpha, all_zero_pairs, *cache, constant, unions, non_submodular,
+                                 non_submodular_message, reuse);
+          if(non_submodular)
+          {
+            tc_.swap(cache->tc);
+            if(reuse)
+              for(const Warm_flow& wf : warm_flows_[alpha])
+                warm_[wf.pair] = 0.;
+            break;
+          }
+        }
+        else
+        {
+        if(record)
+        {
+          cache->weighted_ties.clear();
+          cache->zero_ties.clear();
+          cache->constants.clear();
+        }
         // --- unary and boundary terms: cs = cost of taking alpha (x = 1), ct = cost of keeping the label;
         // the nodes with a trigger label are listed (without a branch: they are hard to predict)
-        double constant = 0.;
         std::size_t n_triggered = 0;
         if(!all_zero_pairs)
           triggered_.resize(m + 1);
@@ -630,7 +968,6 @@ private:
         if(reuse)
           for(const Warm_flow& wf : warm_flows_[alpha])
             warm_[wf.pair] = wf.flow;
-        std::size_t unions = 0;
         const double* talpha = tables + alpha * L;       // row alpha of table 0; add mp.tab
         // processes pair k of pairs_, whose fields (read from pairs_ or, for a zero-weight pair, from the
         // zero-weight adjacency) are passed; returns false if the move is not submodular
@@ -657,34 +994,19 @@ private:
             C = (tc == inf) ? H : 0.;
             D = (td == inf) ? H : 0.;
           }
-          // E(x_p, x_q) = A + a x_p + b x_q + c1 (1 - x_p) x_q + c2 x_p (1 - x_q), c1 + c2 = B + C - A - D.
-          // Splitting the pairwise part over both directed edges keeps the hard cost H out of the
-          // terminal edges and of the constant, where it would cancel catastrophically.
-          double S = B + C - A - D;
-          if(S < 0.)
+          double S, a, b, c1, c2;
+          if(!move_coefficients(A, B, C, D, S, a, b, c1, c2))
           {
-            const double scale = (std::max)((std::max)(std::abs(A), std::abs(B)), (std::max)(std::abs(C), std::abs(D)));
-            if(S < -1e-10 * scale)
-            {
-              const Internal_pair& ip = v.internal[pairs_[k].k];
-              std::ostringstream os;
-              os << "non-submodular move: expanding label " << alpha << " on pair " << ip.pair << " (nodes "
-                 << v.nodes[ip.i] << ", " << v.nodes[ip.j] << ", labels " << fp << ", " << fq
-                 << "): B + C - A - D = " << S << " < 0";
-              non_submodular_message = os.str();
-              non_submodular = true;
-              return false;
-            }
-            S = 0.;
+            non_submodular_message = non_submodular_text(v, alpha, k, fp, fq, S);
+            non_submodular = true;
+            return false;
           }
-          // c2 = clamp(C - A, 0, S); each coefficient is a difference of two terms (no long cancellations)
-          double a, b, c1, c2;
-          if(C - A <= 0.)     { c2 = 0.; c1 = S; a = C - A; b = D - C; }
-          else if(C - A >= S) { c2 = S; c1 = 0.; a = D - B; b = B - A; }
-          else                { c2 = C - A; c1 = B - D; a = 0.; b = D - A; }
           constant += A;
           if(a >= 0.) tc_[pi].s += a; else { constant += a; tc_[pi].t -= a; }
           if(b >= 0.) tc_[pj].s += b; else { constant += b; tc_[pj].t -= b; }
+          if(record && k < n_weighted && (A != 0. || a < 0. || b < 0.))
+            cache->constants.push_back(Constant_entry{pi, pj, static_cast<std::uint32_t>(k), A, (a >= 0.) ? 0. : a,
+                                                      (b >= 0.) ? 0. : b});
           if(tb == inf && tc == inf)        // p and q must end on the same side of the cut
           {
             // contracted into one node below: the edge would be dropped by the contraction (which keeps the
@@ -692,6 +1014,8 @@ private:
             if(unions == 0)
               std::iota(parent_.begin(), parent_.begin() + m, std::uint32_t(0));
             unions += unite(pi, pj);
+            if(record)
+              cache->weighted_ties.push_back(Tie{pi, pj});
           }
           else if(S > 0.)
           {
@@ -744,6 +1068,8 @@ private:
                   std::iota(parent_.begin(), parent_.begin() + m, std::uint32_t(0));
                 if(parent_[i] != parent_[ze.other])
                   unions += unite(i, ze.other);
+                if(record) // every tie: one that is redundant now may not be after a later change
+                  cache->zero_ties.push_back(Tie{i, ze.other});
                 continue;
               }
               if(!(first ? add_pair_term(i, ze.other, ze.tab_first >> 1, 0., zpair_[z])
@@ -758,6 +1084,12 @@ private:
             for(const Warm_flow& wf : warm_flows_[alpha])
               warm_[wf.pair] = 0.;
           break;
+        }
+        } // from scratch
+        if(cacheable)
+        {
+          cache->valid = true;
+          cache->log_pos = change_log_.size();
         }
         // --- cut. Pairs whose two mixed assignments are both forbidden (e.g. two neighbours labelled opposite
         // to alpha) force their nodes onto the same side; their components are contracted into single nodes
@@ -803,6 +1135,8 @@ private:
           }
           comp = comp_.data();
         }
+        if(cacheable)
+          cache->tc.swap(tc_); // the terminal costs of this move, for the next move with label alpha
         const double flow = flow_.max_flow();
         if(reuse)
         {
@@ -821,6 +1155,8 @@ private:
           }
           wfs.resize(nw);
         }
+        if(cacheable)
+          flow_.edges_before_contraction(cache->edges); // the edges of this move, for the next move with label alpha
         ++result.moves;
         const double e_new = constant + flow;
         changed_.clear();
@@ -845,6 +1181,8 @@ private:
 #endif
           e_cur = e_new;
           ++result.accepted_moves;
+          if(caching)
+            change_log_.insert(change_log_.end(), changed_.begin(), changed_.end());
           failures = 1;
           for(std::size_t k = 0; k < changed_.size(); ++k)
           {
@@ -894,8 +1232,12 @@ private:
   std::vector<std::uint32_t> parent_, comp_, root_id_;
   std::vector<double> scs_, sct_;
   std::vector<std::uint32_t> subset_nodes_, lab_;
-  struct Terminal_costs { double s, t; }; // cost of taking alpha, of keeping the label
   std::vector<Terminal_costs> tc_;
+  std::vector<Move_cache> caches_;
+  std::vector<std::uint32_t> change_log_;   // the nodes changed by the accepted moves of the solve, in order
+  std::vector<std::uint32_t> dirty_stamp_, affected_stamp_, dirty_, affected_, wfirst_, wadj_;
+  std::uint32_t dirty_time_ = 0;
+  std::vector<Constant_entry> new_constants_, merged_constants_;
   std::vector<Move_pair> pairs_, zero_pairs_;
   // the zero-weight pairs the zero-weight adjacency (zfirst_, zadj_, ...) was built for, with the number of
   // nodes and of weighted pairs of that solve

@@ -53,6 +53,12 @@ class Bk_max_flow
 {
 public:
   typedef std::uint32_t Index;
+  // an edge as given to add_edge() (see edges_before_contraction())
+  struct Edge
+  {
+    Index u, v, tag;
+    double cap_uv, cap_vu, flow0; // capacities; initial flow (u -> v)
+  };
 
   // --- building ---------------------------------------------------------------------------------------
   // starts a new problem with `n` nodes, no edge and zero terminal capacities (undefined ones if
@@ -67,6 +73,7 @@ public:
         v.tr = 0.;
     edges_.clear();
     has_initial_flow_ = false;
+    contracted_ = false;
   }
   Index number_of_nodes() const { return n_; }
   std::size_t number_of_edges() const { return edges_.size(); }
@@ -86,22 +93,27 @@ public:
   }
   // renames every node u to comp[u] (comp[u] < k for all u), merging the nodes of equal image, and drops the
   // edges whose two ends merge; the terminal capacities are reset to zero (set them afterwards; undefined if
-  // `zero_terminals` is false: the caller then sets every one of them); the order of the remaining edges is kept
+  // `zero_terminals` is false: the caller then sets every one of them); the order of the remaining edges is kept.
+  // The edges given before the contraction are kept (see edges_before_contraction()).
   void contract(const Index* comp, Index k, bool zero_terminals = true)
   {
+    CGAL_precondition(!contracted_);
     std::size_t out = 0;
+    contracted_edges_.resize(edges_.size());
     for(std::size_t e = 0; e < edges_.size(); ++e)
     {
       const Index u = comp[edges_[e].u], v = comp[edges_[e].v];
       CGAL_assertion(u < k && v < k);
       if(u == v)
         continue;
-      edges_[out] = edges_[e];
-      edges_[out].u = u;
-      edges_[out].v = v;
+      contracted_edges_[out] = edges_[e];
+      contracted_edges_[out].u = u;
+      contracted_edges_[out].v = v;
       ++out;
     }
-    edges_.resize(out);
+    contracted_edges_.resize(out);
+    edges_.swap(contracted_edges_);
+    contracted_ = true;
     n_ = k;
     nodes_.resize(k);
     if(zero_terminals)
@@ -124,6 +136,30 @@ public:
     if(f != 0.)
       has_initial_flow_ = true;
     return edges_.size() - 1;
+  }
+  // Sets the edges of a new problem (after reset(), before any add_edge()): those of `edges`, which is swapped with
+  // the solver's (empty) edge list, with the initial flow of each edge read from `initial_flows[tag]` (clipped as in
+  // add_edge()), or zero if `initial_flows` is null. For a list kept from a previous problem
+  // (edges_before_contraction()), without a copy.
+  void set_edges(std::vector<Edge>& edges, const double* initial_flows)
+  {
+    CGAL_precondition(edges_.empty() && !contracted_);
+    edges_.swap(edges);
+    bool nonzero = false;
+    for(Edge& ed : edges_)
+    {
+      CGAL_precondition(ed.u < n_ && ed.v < n_ && ed.u != ed.v && ed.cap_uv >= 0. && ed.cap_vu >= 0.);
+      const double f = initial_flows ? (std::min)((std::max)(initial_flows[ed.tag], -ed.cap_vu), ed.cap_uv) : 0.;
+      ed.flow0 = f;
+      nonzero |= (f != 0.);
+    }
+    has_initial_flow_ = nonzero;
+  }
+  // Swaps `edges` with the edge list of the problem as it was before contract() (or without contraction, the edge
+  // list itself, after which edge_flow() and edge_tag() must not be called until the next reset()).
+  void edges_before_contraction(std::vector<Edge>& edges)
+  {
+    (contracted_ ? contracted_edges_ : edges_).swap(edges);
   }
   // the tag given to edge k by add_edge()
   Index edge_tag(std::size_t k) const
@@ -310,26 +346,15 @@ private:
     }
   }
 
-  // Push-relabel works on the residual graph (`Reverse == false`: source excess pushed to the nodes with sink
-  // capacity) or on its reverse (`Reverse == true`: sink capacity pushed back to the nodes with source
-  // capacity, i.e. flow pulled from them); the "excess" of v is then -tr. These give its residual capacities.
-  template <bool Reverse>
-  double forward_rcap(const Arc& arc) const { return Reverse ? arcs_[arc.sister].rcap : arc.rcap; }
-  template <bool Reverse>
-  double backward_rcap(const Arc& arc) const { return Reverse ? arc.rcap : arcs_[arc.sister].rcap; }
-  template <bool Reverse>
-  static double excess(const Node& v) { return Reverse ? -v.tr : v.tr; }
-
-  // global relabelling: exact distances to the sink (to the source if `Reverse`) in the residual graph (nodes
-  // with sink capacity are at distance 1, unreachable nodes get `unreachable`)
-  template <bool Reverse>
+  // global relabelling: exact distances to the sink in the residual graph (nodes with sink capacity are at
+  // distance 1, unreachable nodes get `unreachable`)
   void global_relabel(Index unreachable)
   {
     order_.clear();
     for(Index v = 0; v < n_; ++v)
     {
       Node& nv = nodes_[v];
-      if(excess<Reverse>(nv) < 0.)
+      if(nv.tr < 0.)
       {
         nv.dist = 1;
         order_.push_back(v);
@@ -345,7 +370,7 @@ private:
       {
         const Arc& arc = arcs_[a];
         Node& nu = nodes_[arc.head];
-        if(nu.dist == unreachable && backward_rcap<Reverse>(arc) > 0.)
+        if(nu.dist == unreachable && arcs_[arc.sister].rcap > 0.)
         {
           nu.dist = d;
           order_.push_back(arc.head);
@@ -371,20 +396,39 @@ private:
       source_total += (v.tr > 0.) ? v.tr : 0.;
       sink_total -= (v.tr < 0.) ? v.tr : 0.;
     }
-    return (sink_total < source_total) ? push_relabel<true>() : push_relabel<false>();
+    if(!(sink_total < source_total))
+      return push_relabel_forward();
+    // Backward: forward on the reversed graph (each arc holding its sister's residual capacity, the terminal
+    // capacities negated: the sink capacity is pushed back to the nodes with source capacity, i.e. flow is pulled
+    // from them), which is restored afterwards. (Reversing the graph costs a pass over the arcs; the pushes then
+    // read the capacity of the arc they scan, not its sister's: about 5 % faster than a backward variant of the
+    // loops, with the same operations on the same numbers.)
+    reverse_graph();
+    const double f = push_relabel_forward();
+    reverse_graph();
+    return f;
   }
-  template <bool Reverse>
-  double push_relabel()
+  void reverse_graph()
+  {
+    for(Node& v : nodes_)
+      v.tr = -v.tr;
+    for(std::size_t k = 0; k < edge_arc_.size(); ++k)
+    {
+      Arc& a = arcs_[edge_arc_[k]];
+      std::swap(a.rcap, arcs_[a.sister].rcap);
+    }
+  }
+  double push_relabel_forward()
   {
     const Index unreachable = n_ + 1;
     double absorbed = 0.;
-    global_relabel<Reverse>(unreachable);
+    global_relabel(unreachable);
     queue_.clear();
     for(Index v = 0; v < n_; ++v)
     {
       Node& nv = nodes_[v];
       nv.next = arc_begin(v); // current arc
-      if(excess<Reverse>(nv) > 0. && nv.dist < unreachable)
+      if(nv.tr > 0. && nv.dist < unreachable)
         queue_.push_back(v);
     }
     const std::size_t relabel_period = 4 * std::size_t(n_) + arcs_.size();
@@ -395,7 +439,7 @@ private:
       if(work > relabel_period)
       {
         work = 0;
-        global_relabel<Reverse>(unreachable);
+        global_relabel(unreachable);
         std::size_t out = 0;
         for(std::size_t k = h; k < queue_.size(); ++k)
         {
@@ -411,7 +455,7 @@ private:
       const Index u = queue_[h++];
       Node& nu = nodes_[u];
       // discharge u
-      while(excess<Reverse>(nu) > 0. && nu.dist < unreachable)
+      while(nu.tr > 0. && nu.dist < unreachable)
       {
         const Index target = nu.dist - 1;
         Index a = nu.next;
@@ -419,37 +463,27 @@ private:
         for(; a < e; ++a)
         {
           Arc& arc = arcs_[a];
-          const double r = forward_rcap<Reverse>(arc);
+          const double r = arc.rcap;
           if(r <= 0.)
             continue;
           Node& nv = nodes_[arc.head];
           if(nv.dist != target)
             continue;
-          const double f = (std::min)(excess<Reverse>(nu), r);
-          const double before = excess<Reverse>(nv);
-          if(Reverse)
-          {
-            nu.tr += f;
-            nv.tr -= f;
-            arcs_[arc.sister].rcap -= f;
-            arc.rcap += f;
-          }
-          else
-          {
-            nu.tr -= f;
-            nv.tr += f;
-            arc.rcap -= f;
-            arcs_[arc.sister].rcap += f;
-          }
+          const double f = (std::min)(nu.tr, r);
+          const double before = nv.tr;
+          nu.tr -= f;
+          nv.tr += f;
+          arc.rcap -= f;
+          arcs_[arc.sister].rcap += f;
           if(before < 0.)
             absorbed += (std::min)(f, -before);
-          if(before <= 0. && excess<Reverse>(nv) > 0.)
+          if(before <= 0. && nv.tr > 0.)
             queue_.push_back(arc.head);
-          if(excess<Reverse>(nu) <= 0.)
+          if(nu.tr <= 0.)
             break;
         }
         nu.next = a;
-        if(excess<Reverse>(nu) <= 0.)
+        if(nu.tr <= 0.)
           break;
         // relabel
         Index dmin = unreachable;
@@ -457,7 +491,7 @@ private:
         for(Index b = arc_begin(u); b < e; ++b)
         {
           const Arc& arc = arcs_[b];
-          if(forward_rcap<Reverse>(arc) > 0. && nodes_[arc.head].dist < dmin)
+          if(arc.rcap > 0. && nodes_[arc.head].dist < dmin)
           {
             dmin = nodes_[arc.head].dist;
             amin = b;
@@ -836,13 +870,8 @@ private:
   std::vector<Node> nodes_;
   std::vector<Arc> arcs_;
   std::vector<Index> first_, edge_arc_; // first_: arcs of v are [first_[v], first_[v + 1])
-  struct Edge
-  {
-    Index u, v, tag;
-    double cap_uv, cap_vu, flow0; // capacities; initial flow (u -> v)
-  };
-  std::vector<Edge> edges_;
-  bool has_initial_flow_ = false;
+  std::vector<Edge> edges_, contracted_edges_; // after contract(): the contracted edges, the edges before
+  bool has_initial_flow_ = false, contracted_ = false;
   std::vector<Index> orphans_, order_, queue_;
   std::size_t work_ = 0;
   std::size_t work_budget_factor_ = 16;

@@ -833,6 +833,8 @@ private:
     // incremental moves: per label, the terms of its last move (see Move_cache), the nodes whose label changed since
     // (change_log_), and node -> weighted pairs in the order of the pairs (CSR), to recompute a node's terminal costs
     const bool caching = options.incremental_moves && v.boundary.empty();
+    // from a constant labeling, the first cycle changes most labels: its moves are not kept (never reused)
+    const bool constant_start = std::find(label_count_.begin(), label_count_.end(), m) != label_count_.end();
     if(caching)
     {
       caches_.resize(L);
@@ -848,20 +850,28 @@ private:
         affected_stamp_.assign(m, 0);
         dirty_time_ = 0;
       }
-      wfirst_.assign(m + 1, 0);
-      for(std::size_t k = 0; k < n_weighted; ++k)
+      // kept from the previous solve when its weighted pairs were the same
+      const bool same_weighted_pairs = wadj_nodes_ == m && wadj_pairs_.size() == n_weighted
+                                       && std::equal(pairs_.begin(), pairs_.begin() + n_weighted, wadj_pairs_.begin(), same_pair);
+      if(!same_weighted_pairs)
       {
-        ++wfirst_[pairs_[k].i + 1];
-        ++wfirst_[pairs_[k].j + 1];
-      }
-      for(std::size_t i = 0; i < m; ++i)
-        wfirst_[i + 1] += wfirst_[i];
-      wadj_.resize(2 * n_weighted);
-      zfill_.assign(wfirst_.begin(), wfirst_.end() - 1);
-      for(std::size_t k = 0; k < n_weighted; ++k)
-      {
-        wadj_[zfill_[pairs_[k].i]++] = static_cast<std::uint32_t>(k);
-        wadj_[zfill_[pairs_[k].j]++] = static_cast<std::uint32_t>(k);
+        wadj_nodes_ = m;
+        wadj_pairs_.assign(pairs_.begin(), pairs_.begin() + n_weighted);
+        wfirst_.assign(m + 1, 0);
+        for(std::size_t k = 0; k < n_weighted; ++k)
+        {
+          ++wfirst_[pairs_[k].i + 1];
+          ++wfirst_[pairs_[k].j + 1];
+        }
+        for(std::size_t i = 0; i < m; ++i)
+          wfirst_[i + 1] += wfirst_[i];
+        wadj_.resize(2 * n_weighted);
+        zfill_.assign(wfirst_.begin(), wfirst_.end() - 1);
+        for(std::size_t k = 0; k < n_weighted; ++k)
+        {
+          wadj_[zfill_[pairs_[k].i]++] = static_cast<std::uint32_t>(k);
+          wadj_[zfill_[pairs_[k].j]++] = static_cast<std::uint32_t>(k);
+        }
       }
     }
 
@@ -911,7 +921,7 @@ private:
         Move_cache* cache = cacheable ? &caches_[alpha] : nullptr;
         const bool incremental = cacheable && cache->valid
                                  && double(change_log_.size() - cache->log_pos) <= options.incremental_max_changed_fraction * double(m);
-        const bool record = cacheable && !incremental;
+        const bool record = cacheable && !incremental && !(constant_start && result.cycles == 1);
         double constant = 0.;
         std::size_t unions = 0;
         if(incremental)
@@ -1088,7 +1098,7 @@ private:
         } // from scratch
         if(cacheable)
         {
-          cache->valid = true;
+          cache->valid = incremental || record;
           cache->log_pos = change_log_.size();
         }
         // --- cut. Pairs whose two mixed assignments are both forbidden (e.g. two neighbours labelled opposite
@@ -1237,6 +1247,8 @@ private:
   std::vector<std::uint32_t> change_log_;   // the nodes changed by the accepted moves of the solve, in order
   std::vector<std::uint32_t> dirty_stamp_, affected_stamp_, dirty_, affected_, wfirst_, wadj_;
   std::uint32_t dirty_time_ = 0;
+  std::vector<Move_pair> wadj_pairs_; // the weighted pairs wfirst_, wadj_ were built for, and their number of nodes
+  std::size_t wadj_nodes_ = 0;
   std::vector<Constant_entry> new_constants_, merged_constants_;
   std::vector<Move_pair> pairs_, zero_pairs_;
   // the zero-weight pairs the zero-weight adjacency (zfirst_, zadj_, ...) was built for, with the number of

@@ -1203,11 +1203,15 @@ TEST(Alpha_expansion, IncrementalMovesGiveSameMoves)
         EXPECT_EQ(ra.accepted_moves, rb.accepted_moves);
         ASSERT_EQ(ma.size(), mb.size());
         for(std::size_t k = 0; k < ma.size(); ++k)
+        {
           ASSERT_TRUE(ma[k] == mb[k]) << "iteration " << it << ", round " << round << ", move " << k << ": "
                                       << ma[k].energy_after << " vs " << mb[k].energy_after << ", changed "
                                       << ma[k].changed << " vs " << mb[k].changed;
+        }
         if(ra.is_success())
+        {
           EXPECT_FALSE(has_forbidden(e, la));
+        }
         std::size_t late_small = 0; // moves after the first cycle that changed few nodes
         for(std::size_t k = L; k < ma.size(); ++k)
           late_small += (ma[k].changed > 0 && 16 * ma[k].changed <= n);

@@ -52,7 +52,8 @@ struct Alpha_expansion_options
   /// with the same label in the same solve (when there are few such nodes; solves over all nodes, or over a subset
   /// without pairs to fixed nodes), and reuses the other terms of that move. The flow graph, and so the labels, the
   /// energies and the number of moves, are the same either way, bit for bit; only the run time and the order of
-  /// the edges differ.
+  /// the edges differ. The solver then keeps, for each label, the terminal costs, edges and ties of its last move
+  /// (memory about `L` times that of one move).
   bool incremental_moves = true;
   /// with `incremental_moves`: a move is built incrementally when the nodes whose label changed since the last move
   /// with the same label are at most this fraction of the solved nodes (the work of an incremental move grows with
@@ -569,8 +570,10 @@ private:
     if(!all_zero_pairs)
     {
       keep_clean(cache.zero_ties);
-      CGAL_assertion_code(for(std::size_t t = 0; t < energy_.number_of_pair_tables(); ++t))
-        CGAL_assertion(tables[t * L * L + alpha * L + alpha] != inf);
+#ifndef CGAL_NO_ASSERTIONS
+      for(std::size_t t = 0; t < energy_.number_of_pair_tables(); ++t)
+        CGAL_assertion(tables[t * L * L + alpha * L + alpha] != inf); // D is finite (else all_zero_pairs)
+#endif
       for(std::uint32_t d : dirty_)
       {
         const std::size_t ld = lab_[d];

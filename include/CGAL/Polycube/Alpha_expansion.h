@@ -1045,7 +1045,10 @@ private:
           const Move_pair& mp = pairs_[k];
           add_pair_term(mp.i, mp.j, mp.tab, mp.w, k);
         }
-        if(!all_zero_pairs)
+        // (when the weighted pairs tie every node into one, the zero-weight pairs can add nothing that the
+        // contraction keeps: unless the move is recorded, they are not visited; e.g. the first move from a constant
+        // labeling, of the label forbidden next to it)
+        if(!all_zero_pairs && (record || unions + 1 < M))
         {
           // most tied zero-weight pairs join nodes already tied by the weighted pairs: with every node pointing
           // to its root, equal parents prove it without a find

@@ -146,7 +146,8 @@ struct Segmentation_face_order
  * the faces) whose PolyCube face is not a valid polygon are merged into a neighbour when the
  * segmentation stays valid (every chart with four or more neighbours, corners of valence 3, no
  * opposite labels at a vertex), and a face alone in its chart around a corner, which cannot span a
- * 270 degree corner, is relabeled to a neighbouring chart (the chart graph kept). The round with the
+ * 270 degree corner, is relabeled to a neighbouring chart (the chart graph kept; the inverted face
+ * first, one face per corner). The round with the
  * fewest inverted elements is kept; its labeling is `Polycube_result::labels`.
  *
  * \tparam TriangleMesh a model of `FaceListGraph`

@@ -521,6 +521,7 @@ private:
     keep_clean(cache.weighted_ties);
     keep_clean(cache.constants);
     new_constants_.clear();
+    new_edges_.clear();
     for(std::uint32_t d : dirty_)
     {
       for(std::uint32_t x = wfirst_[d]; x < wfirst_[d + 1]; ++x)
@@ -547,7 +548,7 @@ private:
         {
           const double q1 = quantize(c1), q2 = quantize(c2);
           if(q1 > 0. || q2 > 0.)
-            edges.push_back(internal::Bk_max_flow::Edge{mp.i, mp.j, k, q1, q2, 0.});
+            new_edges_.push_back(internal::Bk_max_flow::Edge{mp.i, mp.j, k, q1, q2, 0.});
         }
       }
     }
@@ -599,13 +600,29 @@ private:
           move_coefficients(0., hb ? H : 0., hc ? H : 0., 0., S, a, b, c1, c2); // S = H > 0
           const double q1 = quantize(c1), q2 = quantize(c2);
           if(q1 > 0. || q2 > 0.)
-            edges.push_back(first ? internal::Bk_max_flow::Edge{d, o, zpair_[z], q1, q2, 0.}
-                                  : internal::Bk_max_flow::Edge{o, d, zpair_[z], q1, q2, 0.});
+            new_edges_.push_back(first ? internal::Bk_max_flow::Edge{d, o, zpair_[z], q1, q2, 0.}
+                                       : internal::Bk_max_flow::Edge{o, d, zpair_[z], q1, q2, 0.});
         }
       }
     }
 
-    // --- the flow graph and the ties
+    // --- the flow graph and the ties. The edges are kept as a construction from scratch orders them (which
+    // changes the work of the search trees, not the cut): those of the weighted pairs in the order of the pairs,
+    // then those of the zero-weight pairs (in the order of the last move, the new ones at the end).
+    {
+      auto by_pair = [](const internal::Bk_max_flow::Edge& x, const internal::Bk_max_flow::Edge& y)
+      { return x.tag < y.tag; };
+      const std::uint32_t nw = static_cast<std::uint32_t>(weighted_pairs_);
+      auto weighted = [nw](const internal::Bk_max_flow::Edge& x) { return x.tag < nw; };
+      const auto split = std::partition_point(edges.begin(), edges.end(), weighted);
+      const auto new_split = std::stable_partition(new_edges_.begin(), new_edges_.end(), weighted);
+      std::sort(new_edges_.begin(), new_split, by_pair);
+      merged_edges_.resize(edges.size() + new_edges_.size());
+      auto out = std::merge(edges.begin(), split, new_edges_.begin(), new_split, merged_edges_.begin(), by_pair);
+      out = std::copy(split, edges.end(), out);
+      std::copy(new_split, new_edges_.end(), out);
+      edges.swap(merged_edges_);
+    }
     flow_.reset(M, false); // every terminal capacity is set by the caller
     if(reuse)
       for(const Warm_flow& wf : warm_flows_[alpha])
@@ -1256,6 +1273,7 @@ private:
   std::vector<Move_pair> wadj_pairs_; // the weighted pairs wfirst_, wadj_ were built for, and their number of nodes
   std::size_t wadj_nodes_ = 0;
   std::vector<Constant_entry> new_constants_, merged_constants_;
+  std::vector<internal::Bk_max_flow::Edge> new_edges_, merged_edges_;
   std::vector<Move_pair> pairs_, zero_pairs_;
   // the zero-weight pairs the zero-weight adjacency (zfirst_, zadj_, ...) was built for, with the number of
   // nodes and of weighted pairs of that solve

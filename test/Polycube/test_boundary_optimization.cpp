@@ -168,6 +168,41 @@ TEST(BoundaryOptimization, StraightensAJaggedBoundaryOfABox)
   EXPECT_GT(r.triplets_tried, 0u);
 }
 
+// with face and vertex index maps of the caller (here reversed), `labels` and the deformed points are
+// read and written through them: the same result as with the default indices
+TEST(BoundaryOptimization, HonoursTheIndexMapsOfTheCaller)
+{
+  std::vector<std::size_t> labels;
+  std::size_t flipped = 0;
+  Mesh m = jagged_box(labels, flipped);
+  ASSERT_GE(flipped, 4u);
+  const Points pts = mesh_points(m);
+  const std::size_t nf = num_faces(m), nv = num_vertices(m);
+  auto fim = m.add_property_map<Face, std::size_t>("f:reversed", 0).first;
+  auto vim = m.add_property_map<Vertex, std::size_t>("v:reversed", 0).first;
+  std::vector<std::size_t> reversed_labels(nf);
+  Points reversed_points(nv);
+  for(Face f : m.faces())
+  {
+    fim[f] = nf - 1 - std::size_t(f);
+    reversed_labels[fim[f]] = labels[std::size_t(f)];
+  }
+  for(Vertex v : m.vertices())
+  {
+    vim[v] = nv - 1 - std::size_t(v);
+    reversed_points[vim[v]] = pts[std::size_t(v)];
+  }
+  std::vector<std::size_t> own = labels;
+  const PC::Boundary_optimization_result r0 = PC::optimize_chart_boundaries(m, own, pts);
+  ASSERT_EQ(r0.faces_changed, flipped);
+  const PC::Boundary_optimization_result r = PC::optimize_chart_boundaries(
+    m, reversed_labels, reversed_points, CGAL::parameters::face_index_map(fim).vertex_index_map(vim));
+  EXPECT_EQ(r.faces_changed, r0.faces_changed);
+  EXPECT_NEAR(r.energy_after, r0.energy_after, 1e-9 * std::abs(r0.energy_after));
+  for(Face f : m.faces())
+    EXPECT_EQ(reversed_labels[fim[f]], own[std::size_t(f)]) << "face " << std::size_t(f);
+}
+
 TEST(BoundaryOptimization, KeepsTheChartGraphOfAStraightLabeling)
 {
   // the normal labelings of polycubes are already aligned: nothing to gain, nothing may change

@@ -15,6 +15,7 @@
 #include <CGAL/Polycube/Multilabel_energy.h>
 #include <CGAL/Polycube/Segmentation.h>
 #include <CGAL/Polycube/internal/boundary_optimizer.h>
+#include <CGAL/Polycube/internal/segmentation_face_order.h>
 #include <CGAL/Polycube/label.h>
 #include <CGAL/Polycube/parameters.h>
 #include <CGAL/Polycube/turning_points.h>
@@ -164,8 +165,7 @@ struct Boundary_optimization_result
  * \returns the counts (pairs and triplets tried, kept, rolled back), the faces changed, the energy
  *          and the alignment before and after, the final verdicts and the time
  * \pre `CGAL::is_triangle_mesh(tm)`, `CGAL::is_closed(tm)`, `labels.size() == num_faces(tm)`,
- *      `deformed_points.size() >= num_vertices(tm)`; the index maps agree with the internal ones of
- *      `Segmentation` (for `Surface_mesh`, no removed elements).
+ *      `deformed_points.size() >= num_vertices(tm)`.
  */
 template <typename TriangleMesh, typename NamedParameters = parameters::Default_named_parameters>
 Boundary_optimization_result optimize_chart_boundaries(const TriangleMesh& tm, std::vector<std::size_t>& labels,
@@ -186,22 +186,35 @@ Boundary_optimization_result optimize_chart_boundaries(const TriangleMesh& tm, s
   const double radius_fraction = choose_parameter(get_parameter(np, internal_np::corner_radius_fraction), 1. / 3.);
   CGAL_precondition(c >= 0. && sigma > 0. && radius_fraction > 0.);
 
-  // the fidelity (Eq. 2) and its weights on the deformed surface
-  auto vim = CGAL::get_initialized_vertex_index_map(tm, np);
-  typedef internal::Deformed_point_map<vertex_descriptor, decltype(vim)> Dmap;
-  const Dmap dmap{&deformed_points, vim};
-  const Labeling_energy deformed_energy(
-    tm, CGAL::Named_function_parameters<Dmap, CGAL::internal_np::vertex_point_t, NamedParameters>(dmap, np));
-
   auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point), get_const_property_map(CGAL::vertex_point, tm));
   typedef Segmentation<TriangleMesh, decltype(vpm)> Seg;
   Seg seg(tm, vpm);
+  // the optimizer works in the segmentation's face order; `labels` follows the face index map of `np`
+  auto fim = CGAL::get_initialized_face_index_map(tm, np);
+  const internal::Segmentation_face_order order(seg, fim);
+  std::vector<std::size_t> segmentation_index(order.index.size());
+  for(std::size_t i = 0; i < order.index.size(); ++i)
+    segmentation_index[order.index[i]] = i;
+  typedef typename boost::graph_traits<TriangleMesh>::face_descriptor face_descriptor;
+  typedef internal::Segmentation_face_index_map<face_descriptor, decltype(fim)> Seg_fim;
+  const Seg_fim seg_fim{&segmentation_index, fim};
+
+  // the fidelity (Eq. 2) and its weights on the deformed surface, indexed like the segmentation
+  auto vim = CGAL::get_initialized_vertex_index_map(tm, np);
+  typedef internal::Deformed_point_map<vertex_descriptor, decltype(vim)> Dmap;
+  const Dmap dmap{&deformed_points, vim};
+  typedef CGAL::Named_function_parameters<Dmap, CGAL::internal_np::vertex_point_t, NamedParameters> With_points;
+  const Labeling_energy deformed_energy(
+    tm, CGAL::Named_function_parameters<Seg_fim, CGAL::internal_np::face_index_t, With_points>(seg_fim, With_points(dmap, np)));
+
   std::vector<internal::Bo_vec> dpos(seg.number_of_vertices());
   for(std::size_t v = 0; v < dpos.size(); ++v)
     dpos[v] = deformed_points[static_cast<std::size_t>(get(vim, seg.vertex(v)))];
   internal::Boundary_optimizer<Seg, NamedParameters> opt(seg, deformed_energy, dpos, c, sigma, radius_fraction, np);
   Boundary_optimization_result res;
-  opt.run(labels, rounds, res);
+  std::vector<std::size_t> seg_labels = order.labels(labels);
+  opt.run(seg_labels, rounds, res);
+  order.unorder(seg_labels, labels);
   res.time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

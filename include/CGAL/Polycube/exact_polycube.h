@@ -17,6 +17,7 @@
 #include <CGAL/Polycube/internal/deformation_hard_planarity.h>
 #include <CGAL/Polycube/internal/deformation_straight_boundaries.h>
 #include <CGAL/Polycube/internal/realizability_repair.h>
+#include <CGAL/Polycube/internal/segmentation_face_order.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
@@ -78,35 +79,6 @@ struct Polycube_result
 };
 
 
-/// \cond SKIP_IN_MANUAL
-namespace internal {
-
-// the faces of a Segmentation (indexed by the mesh's default face indices) in the order of another
-// face index map: labels indexed by that map are reordered for the segmentation
-struct Segmentation_face_order
-{
-  template <class Seg, class FaceIndexMap>
-  Segmentation_face_order(const Seg& seg, const FaceIndexMap& fim) : index(seg.number_of_faces())
-  {
-    for(std::size_t i = 0; i < index.size(); ++i)
-      index[i] = static_cast<std::size_t>(get(fim, seg.face(i)));
-  }
-
-  // `l` indexed by the other map, reordered for the segmentation
-  const std::vector<std::size_t>& labels(const std::vector<std::size_t>& l) const
-  {
-    reordered.resize(index.size());
-    for(std::size_t i = 0; i < index.size(); ++i)
-      reordered[i] = l[index[i]];
-    return reordered;
-  }
-
-  std::vector<std::size_t> index;
-  mutable std::vector<std::size_t> reordered;
-};
-
-} // namespace internal
-/// \endcond
 
 /*!
  * \ingroup PkgPolycubeRef

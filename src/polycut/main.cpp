@@ -180,7 +180,8 @@ int run(const polycut::Options& opt)
     {
       approximate.reset(new PC::Polycube_deformation_result(PC::compute_polycube_deformation(mesh, labels)));
       const PC::Polycube_deformation_result& d = *approximate;
-      timing["approximate_deformation"] = d.time_tet_mesh + d.time_deformation;
+      // TetGen runs here (the exact PolyCube reuses its mesh): it is counted in tet_mesh below
+      timing["approximate_deformation"] = d.time_deformation;
       const std::vector<std::array<double, 3> > deformed(
         d.points.begin(), d.points.begin() + std::ptrdiff_t(mesh.number_of_vertices()));
       const PC::Boundary_optimization_result bo = PC::optimize_chart_boundaries(
@@ -273,7 +274,7 @@ int run(const polycut::Options& opt)
       write_or_throw(PC::write_turning_points_xyz((outdir / "final_turning_points.xyz").string(), final_mono),
                      outdir / "final_turning_points.xyz");
     }
-    timing["tet_mesh"] = pc.time_tet_mesh;
+    timing["tet_mesh"] = pc.time_tet_mesh + (approximate ? approximate->time_tet_mesh : 0.);
     timing["deformation"] = pc.time_deformation;
     std::vector<std::array<double, 3> > surface(pc.polycube_points.begin(),
                                                 pc.polycube_points.begin() + std::ptrdiff_t(mesh.number_of_vertices()));

@@ -410,6 +410,9 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   EXPECT_GE(rep["metrics"]["area_distortion"].number, 1.);
   EXPECT_TRUE(rep["timing_s"].has("tet_mesh"));
   EXPECT_TRUE(rep["timing_s"].has("deformation"));
+  // TetGen ran once (for the approximate PolyCube, whose mesh the exact one reuses): its time is
+  // in tet_mesh, not in approximate_deformation
+  EXPECT_GT(rep["timing_s"]["tet_mesh"].number, 0.);
   // boundary optimization (§3.2.2) ran before the exact PolyCube (default on)
   EXPECT_EQ(rep["parameters"]["boundary_optimization"].string, "on");
   ASSERT_TRUE(rep.has("boundary_optimization"));

@@ -399,8 +399,12 @@ TEST(Alpha_expansion, ActiveSubset)
     Alpha_expansion_result r = ae.solve(labels, active);
     ASSERT_TRUE(r.is_success()) << r.message;
     for(std::size_t p = 0; p < n; ++p)
+    {
       if(!is_active[p])
+      {
         EXPECT_EQ(labels[p], before[p]);
+      }
+    }
     EXPECT_FALSE(has_forbidden(e, labels));
     // active part of the energy
     double fixed_part = 0.;
@@ -780,9 +784,13 @@ double checked_max_flow(CGAL::Polycube::internal::Bk_max_flow& mf, const Flow_pr
     // push-relabel, a maximum "reverse preflow": a deficit (more flow out than cs brings) stays in the
     // residual sink capacity, and only nodes of the sink side have some
     if(std::max(tr, 0.) > fp.cs[v] + tol)
+    {
       EXPECT_TRUE(mf.is_source_side(static_cast<Index>(v))) << "excess on the sink side at " << v;
+    }
     if(std::max(-tr, 0.) > fp.ct[v] + tol)
+    {
       EXPECT_FALSE(mf.is_source_side(static_cast<Index>(v))) << "deficit on the source side at " << v;
+    }
     // sink flow of v: ct - (residual sink capacity), with the constant min(cs, ct) routed s -> v -> t; a
     // deficit counts negatively (the flow it sent on did not come from the source)
     into_sink += fp.ct[v] - std::max(-tr, 0.);

@@ -1001,14 +1001,14 @@ private:
         const double* talpha = tables + alpha * L;       // row alpha of table 0; add mp.tab
         // processes pair k of pairs_, whose fields (read from pairs_ or, for a zero-weight pair, from the
         // zero-weight adjacency) are passed; returns false if the move is not submodular
-        auto add_pair_term = [&](std::uint32_t pi, std::uint32_t pj, std::uint32_t ptab, double w, std::size_t k) -> bool
+        auto add_pair_term = [&](std::uint32_t pi, std::uint32_t pj, std::uint32_t table_offset, double w, std::size_t k) -> bool
         {
           const std::size_t fp = lab_[pi], fq = lab_[pj];
-          const double tb = tables[ptab + fp * L + alpha], tc = talpha[ptab + fq], td = talpha[ptab + alpha];
+          const double tb = tables[table_offset + fp * L + alpha], tc = talpha[table_offset + fq], td = talpha[table_offset + alpha];
           double A, B, C, D;
           if(k < n_weighted)
           {
-            const double ta = tables[ptab + fp * L + fq];
+            const double ta = tables[table_offset + fp * L + fq];
             A = (ta == inf) ? H : w * ta;
             B = (tb == inf) ? H : w * tb;
             C = (tc == inf) ? H : w * tc;

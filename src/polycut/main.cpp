@@ -258,6 +258,7 @@ int run(const polycut::Options& opt)
     j["enforced_side_orders"] = pc.enforced_side_orders;
     j["contradictory_chart_sides"] = pc.contradictory_chart_sides;
     j["realizability_moves"] = pc.realizability_moves;
+    j["local_moves"] = pc.local_moves;
     j["surface_self_intersects"] = pc.surface_self_intersects;
     j["untangling_time_limit_reached"] = pc.untangling_time_limit_reached;
     j["untangling_work_limit_reached"] = pc.untangling_work_limit_reached;

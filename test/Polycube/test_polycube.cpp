@@ -713,6 +713,68 @@ TEST(ExactPolycube, CornerSectorRepairRelabelsTheInvertedFace)
   EXPECT_EQ(PC::internal::chart_graph_size(tris, l), PC::internal::chart_graph_size(tris, labels));
 }
 
+// the greedy clean-up after the untangling: a vertex pushed out of its star (an interior vertex, and
+// a chart-interior surface vertex within its plane) goes back, the chart planes kept
+TEST(ExactPolycube, GreedyLocalMovesUntangleADisplacedVertex)
+{
+  const Mesh m = make_subdivided_cube(3);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, labels);
+  ASSERT_EQ(r.flipped_tetrahedra, 0u);
+  ASSERT_EQ(r.local_moves, 0u); // nothing inverted: the clean-up does not run
+  std::vector<V3> pts;
+  std::vector<PC::internal::Tri> tris;
+  surface_arrays(m, pts, tris);
+  const std::size_t ns = pts.size();
+  ASSERT_GT(r.polycube_points.size(), ns) << "the cube's tetrahedral mesh has no interior vertex";
+  // the interior vertex nearest to the centre, and a surface vertex inside the +Z face
+  std::size_t inner = ns, top = ns;
+  double best = 1e300, best_top = 1e300;
+  for(std::size_t v = 0; v < r.polycube_points.size(); ++v)
+  {
+    const V3& q = r.polycube_points[v];
+    const double dc = (q[0] - 0.5) * (q[0] - 0.5) + (q[1] - 0.5) * (q[1] - 0.5) + (q[2] - 0.5) * (q[2] - 0.5);
+    if(v >= ns && dc < best)
+    {
+      best = dc;
+      inner = v;
+    }
+    const double dt = (q[0] - 0.5) * (q[0] - 0.5) + (q[1] - 0.5) * (q[1] - 0.5);
+    if(v < ns && q[2] > 1. - 1e-9 && dt < best_top)
+    {
+      best_top = dt;
+      top = v;
+    }
+  }
+  ASSERT_LT(inner, r.polycube_points.size());
+  ASSERT_LT(top, ns);
+  for(int which = 0; which < 2; ++which)
+  {
+    std::vector<V3> h = r.polycube_points;
+    const std::size_t v = which == 0 ? inner : top;
+    // pushed along x out of its star: the interior vertex out of the cube, the surface vertex by 0.4
+    // (the cells of the +Z face have side 1/3)
+    if(which == 0)
+      h[v][0] = 1.25;
+    else
+      h[v][0] += 0.4;
+    const std::size_t inverted = PC::internal::count_inverted_tetrahedra(r.tets, h) +
+                                 PC::internal::count_flipped_triangles(tris, labels, h);
+    ASSERT_GT(inverted, 0u) << "vertex " << v;
+    const std::size_t moves = PC::internal::greedy_local_untangling(r.tets, tris, labels, ns, h);
+    EXPECT_GE(moves, 1u);
+    EXPECT_EQ(PC::internal::count_inverted_tetrahedra(r.tets, h), 0u) << "vertex " << v;
+    EXPECT_EQ(PC::internal::count_flipped_triangles(tris, labels, h), 0u) << "vertex " << v;
+    // every surface vertex keeps the planes of its charts
+    for(std::size_t f = 0; f < tris.size(); ++f)
+    {
+      const std::size_t a = PC::label_axis(labels[f]);
+      for(std::size_t u : tris[f])
+        EXPECT_EQ(h[u][a], r.polycube_points[u][a]);
+    }
+  }
+}
+
 // --- chart polygons, straight boundaries, small-chart merge (§4) ------------------------------
 
 namespace {

@@ -399,7 +399,7 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   ASSERT_TRUE(rep.has("polycube"));
   for(const char* k : {"tetrahedra", "flipped_tetrahedra", "flipped_triangles", "max_planarity_deviation", "iterations",
                        "relabeled_faces", "merged_charts", "invalid_chart_polygons", "straightened_boundary_vertices",
-                       "enforced_side_orders", "contradictory_chart_sides", "realizability_moves"})
+                       "enforced_side_orders", "contradictory_chart_sides", "realizability_moves", "local_moves"})
     EXPECT_TRUE(rep["polycube"].has(k)) << k;
   EXPECT_GT(rep["polycube"]["tetrahedra"].number, 0.);
   EXPECT_LE(rep["polycube"]["max_planarity_deviation"].number, 1e-9);

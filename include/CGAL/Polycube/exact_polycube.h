@@ -15,6 +15,7 @@
 #include <CGAL/Polycube/turning_points.h>
 #include <CGAL/Polycube/internal/deformation_corner_repair.h>
 #include <CGAL/Polycube/internal/deformation_hard_planarity.h>
+#include <CGAL/Polycube/internal/deformation_local_moves.h>
 #include <CGAL/Polycube/internal/deformation_straight_boundaries.h>
 #include <CGAL/Polycube/internal/realizability_repair.h>
 #include <CGAL/Polycube/internal/segmentation_face_order.h>
@@ -68,6 +69,7 @@ struct Polycube_result
   std::size_t straightened_boundary_vertices = 0;     ///< chart-boundary vertices placed on their PolyCube edge by arc length (0 when that step did not help)
   std::size_t enforced_side_orders = 0;              ///< plane orders required by the chart sides enforced after the first hard solve (0: not asked, not needed or not better; see `enforce_side_orders`)
   std::size_t realizability_moves = 0;               ///< relabelings made by `repair_unrealizable_labeling` (their faces count in `relabeled_faces`)
+  std::size_t local_moves = 0;                       ///< vertices moved by the last greedy clean-up of the inverted elements
   std::size_t contradictory_chart_sides = 0;         ///< chart sides whose required plane order contradicts others (a cycle of orders) after the first hard solve: the labeling cannot realize them
   bool untangling_time_limit_reached = false;         ///< the untangling stopped at `untangling_time_limit` (wall clock)
   bool untangling_work_limit_reached = false;         ///< the untangling stopped at `untangling_work_limit`
@@ -120,7 +122,10 @@ struct Polycube_result
  * opposite labels at a vertex), and a face alone in its chart around a corner, which cannot span a
  * 270 degree corner, is relabeled to a neighbouring chart (the chart graph kept; the inverted face
  * first, one face per corner). The round with the
- * fewest inverted elements is kept; its labeling is `Polycube_result::labels`.
+ * fewest inverted elements is kept; its labeling is `Polycube_result::labels`. When elements stay
+ * inverted, a greedy pass moves each free vertex of an inverted element toward the centroid of its
+ * neighbours, along its free axes (the chart planes stay), when that leaves fewer inverted elements
+ * around it (`Polycube_result::local_moves`).
  *
  * \tparam TriangleMesh a model of `FaceListGraph`
  * \tparam NamedParameters a sequence of \ref Polycube_namedparameters "Named Parameters"
@@ -479,6 +484,14 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
               << std::endl;
   h.swap(best_points);
   work_labels.swap(best_labels);
+  // the barrier energy can stop with single vertices on the wrong side of their star: greedy moves
+  // toward the centroid of their neighbours, kept when their star has fewer inverted elements
+  if(best_inverted > 0)
+  {
+    res.local_moves = internal::greedy_local_untangling(res.tets, tris, work_labels, points.size(), h);
+    if(verbose)
+      std::cerr << "polycube: " << res.local_moves << " greedy local moves" << std::endl;
+  }
   res.relabeled_faces = best_relabeled;
   res.merged_charts = best_merged;
   res.straightened_boundary_vertices = best_straightened;

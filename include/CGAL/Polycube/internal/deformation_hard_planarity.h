@@ -43,20 +43,25 @@ namespace internal {
 
 typedef CGAL::Exact_predicates_inexact_constructions_kernel Polycube_kernel;
 
-// tetrahedra not positively oriented (CGAL's filtered exact predicate)
+// whether tetrahedron T is not positively oriented at the points p (CGAL's filtered exact predicate)
+inline bool is_inverted_tetrahedron(const Tet& T, const std::vector<Vec3>& p)
+{
+  typedef Polycube_kernel::Point_3 P;
+  const P a(p[T[0]][0], p[T[0]][1], p[T[0]][2]), b(p[T[1]][0], p[T[1]][1], p[T[1]][2]),
+          c(p[T[2]][0], p[T[2]][1], p[T[2]][2]), d(p[T[3]][0], p[T[3]][1], p[T[3]][2]);
+  return CGAL::orientation(a, b, c, d) != CGAL::POSITIVE;
+}
+
+// tetrahedra not positively oriented
 inline std::size_t count_inverted_tetrahedra(const Tetrahedral_mesh& tm, const std::vector<Vec3>& p,
                                              std::vector<char>* inverted = nullptr)
 {
-  typedef Polycube_kernel::Point_3 P;
   std::size_t n = 0;
   if(inverted)
     inverted->assign(tm.tetrahedra.size(), 0);
   for(std::size_t t = 0; t < tm.tetrahedra.size(); ++t)
   {
-    const Tet& T = tm.tetrahedra[t];
-    const P a(p[T[0]][0], p[T[0]][1], p[T[0]][2]), b(p[T[1]][0], p[T[1]][1], p[T[1]][2]),
-            c(p[T[2]][0], p[T[2]][1], p[T[2]][2]), d(p[T[3]][0], p[T[3]][1], p[T[3]][2]);
-    if(CGAL::orientation(a, b, c, d) != CGAL::POSITIVE)
+    if(is_inverted_tetrahedron(tm.tetrahedra[t], p))
     {
       ++n;
       if(inverted)

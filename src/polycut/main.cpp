@@ -236,7 +236,8 @@ int run(const polycut::Options& opt)
       PC::compute_exact_polycube(mesh, labels,
                                  PC::parameters::approximate_polycube(
                                    approximate.get(),
-                                   PC::parameters::repair_unrealizable_labeling(opt.repair_realizability)));
+                                   PC::parameters::repair_unrealizable_labeling(
+                                     opt.repair_realizability, PC::parameters::verbose(opt.verbose))));
     polycut::Json& j = report["polycube"];
     j["tetrahedra"] = pc.tets.tetrahedra.size();
     j["points"] = pc.tets.points.size();

@@ -32,9 +32,10 @@ struct Options
   std::string energy_weighting = "area_length";
   bool boundary_optimization = true; // §3.2.2, stage polycube only
   bool absorb_slivers = true;        // hill climbing
-  bool repair_realizability = false; // exact PolyCube (stage polycube)
+  bool repair_realizability = true; // exact PolyCube (stage polycube)
   unsigned threads = 0; // 0: all cores
   bool quiet = false;
+  bool verbose = false; // detailed log of the exact PolyCube stage
 };
 
 enum class Parse_outcome { RUN, HELP, VERSION, ERROR };
@@ -45,7 +46,8 @@ inline const char* usage()
 "usage: polycut INPUT [-o OUTDIR] [--compactness C] [--stage graphcut|label|polycube]\n"
 "               [--hill-climbing fast|restartable|none] [--energy-weighting none|area_length|scale_free]\n"
 "               [--slivers absorb|keep] [--boundary-optimization on|off]\n"
-"               [--repair-realizability on|off] [--threads N] [--quiet] [--help] [--version]\n"
+"               [--repair-realizability on|off] [--threads N] [--quiet] [--verbose] [--help]\n"
+"               [--version]\n"
 "\n"
 "Computes a PolyCube labeling of the closed triangle mesh INPUT (OFF, OBJ, PLY or STL) with the\n"
 "PolyCut method (Livesu et al., SIGGRAPH Asia 2013): every triangle gets one of the six axis\n"
@@ -79,11 +81,14 @@ inline const char* usage()
 "                          align the boundaries with their axes (section 3.2.2, Eq. 5), keeping the\n"
 "                          charts, their adjacency and corners, validity and monotonicity (default on)\n"
 "  --repair-realizability on|off\n"
-"                          stage polycube: before the exact PolyCube, relabel around the chart sides\n"
-"                          that no chart planes can realize, keeping the labeling valid (boundaries\n"
-"                          may become non-monotone; default off)\n"
+"                          stage polycube: when PolyCube faces are not valid polygons after the hard\n"
+"                          solve, relabel around the chart sides that no chart planes can realize,\n"
+"                          keeping the labeling valid (boundaries may become non-monotone); undone\n"
+"                          unless the next hard solve has fewer invalid faces (default on)\n"
 "  --threads N             worker threads (default: all cores); results do not depend on it\n"
 "  -q, --quiet             no progress on stderr (errors are still printed)\n"
+"  -v, --verbose           stage polycube: a detailed log of the exact PolyCube on stderr (passes,\n"
+"                          hard solves, repairs, untangling)\n"
 "  -h, --help              print this help and exit\n"
 "  --version               print the version and exit\n"
 "\n"
@@ -149,6 +154,8 @@ inline Parse_outcome parse_options(const std::vector<std::string>& args, Options
       return Parse_outcome::VERSION;
     else if(a == "-q" || a == "--quiet")
       opt.quiet = true;
+    else if(a == "-v" || a == "--verbose")
+      opt.verbose = true;
     else if(a == "-o" || a == "--output")
     {
       if(!need_value(v)) return Parse_outcome::ERROR;

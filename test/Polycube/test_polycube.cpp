@@ -713,6 +713,46 @@ TEST(ExactPolycube, CornerSectorRepairRelabelsTheInvertedFace)
   EXPECT_EQ(PC::internal::chart_graph_size(tris, l), PC::internal::chart_graph_size(tris, labels));
 }
 
+// a labeling that comes with a collapsing triangle (all three vertices on the plane of another
+// chart, so degenerate in every exact PolyCube) is cleaned up before the solve
+TEST(ExactPolycube, CollapsingTrianglesAreRelabeledBeforeTheSolve)
+{
+  // on the +X side of a cube, the triangle of a top-row quad with one vertex on the top edge is
+  // relabeled +Z: the other triangle of the quad then has its three vertices on the +Z chart
+  const Mesh m = make_subdivided_cube(6);
+  std::vector<std::size_t> labels = normal_labeling(m);
+  std::size_t notch = std::size_t(-1);
+  for(Mesh::Face_index f : faces(m))
+  {
+    const auto c = face_centroid(m, f);
+    if(labels[std::size_t(f)] != PC::POSITIVE_X || c.z() < 5. / 6. || c.y() < 2. / 6. || c.y() > 3. / 6.)
+      continue;
+    std::size_t on_top = 0;
+    for(Mesh::Vertex_index v : CGAL::vertices_around_face(m.halfedge(f), m))
+      on_top += m.point(v).z() > 1. - 1e-9 ? 1 : 0;
+    if(on_top == 1)
+      notch = std::size_t(f);
+  }
+  ASSERT_NE(notch, std::size_t(-1));
+  labels[notch] = PC::POSITIVE_Z;
+  std::vector<V3> pts;
+  std::vector<PC::internal::Tri> tris;
+  surface_arrays(m, pts, tris);
+  ASSERT_FALSE(PC::internal::collapsing_triangles(tris, labels, pts.size()).empty());
+
+  // without repair rounds, so that only the clean-up before the solve can relabel
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, labels, PC::parameters::number_of_corner_repairs(0));
+  EXPECT_TRUE(PC::internal::collapsing_triangles(tris, r.labels, pts.size()).empty());
+  EXPECT_GT(r.relabeled_faces, 0u);
+  std::size_t differ = 0;
+  for(std::size_t f = 0; f < labels.size(); ++f)
+    differ += r.labels[f] != labels[f] ? 1 : 0;
+  EXPECT_EQ(r.relabeled_faces, differ);
+  EXPECT_EQ(r.flipped_tetrahedra, 0u);
+  EXPECT_EQ(r.flipped_triangles, 0u);
+  EXPECT_LE(r.max_planarity_deviation, 1e-9);
+}
+
 // the greedy clean-up after the untangling: a vertex pushed out of its star (an interior vertex, and
 // a chart-interior surface vertex within its plane) goes back, the chart planes kept
 TEST(ExactPolycube, GreedyLocalMovesUntangleADisplacedVertex)

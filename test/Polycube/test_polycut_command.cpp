@@ -237,10 +237,17 @@ TEST(PolycutOptions, DefaultsAndValues)
   polycut::Options k;
   ASSERT_EQ(polycut::parse_options({"m.off", "--slivers", "keep"}, k, err), polycut::Parse_outcome::RUN) << err;
   EXPECT_FALSE(k.absorb_slivers);
-  EXPECT_FALSE(k.repair_realizability);
+  EXPECT_TRUE(k.repair_realizability); // the default
   polycut::Options rr;
-  ASSERT_EQ(polycut::parse_options({"m.off", "--repair-realizability", "on"}, rr, err), polycut::Parse_outcome::RUN) << err;
-  EXPECT_TRUE(rr.repair_realizability);
+  ASSERT_EQ(polycut::parse_options({"m.off", "--repair-realizability", "off"}, rr, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_FALSE(rr.repair_realizability);
+  polycut::Options rr_on;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--repair-realizability", "on"}, rr_on, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_TRUE(rr_on.repair_realizability);
+  EXPECT_FALSE(rr_on.verbose);
+  polycut::Options v;
+  ASSERT_EQ(polycut::parse_options({"m.off", "-v"}, v, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_TRUE(v.verbose);
 }
 
 TEST(PolycutOptions, HelpVersionAndErrors)
@@ -286,7 +293,7 @@ TEST(PolycutOptions, HelpExplainsEveryOption)
 {
   const std::string u = polycut::usage();
   for(const char* opt : {"-o", "--compactness", "--stage", "graphcut", "label", "--hill-climbing", "--threads",
-                         "--quiet", "--help", "--version", "--energy-weighting", "labels.txt", "report.json",
+                         "--quiet", "--verbose", "--help", "--version", "--energy-weighting", "labels.txt", "report.json",
                          "--boundary-optimization", "--slivers", "--repair-realizability"})
     EXPECT_NE(u.find(opt), std::string::npos) << opt;
 }

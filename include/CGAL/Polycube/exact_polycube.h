@@ -13,6 +13,7 @@
 #include <CGAL/Polycube/Segmentation.h>
 #include <CGAL/Polycube/polycube_deformation.h>
 #include <CGAL/Polycube/turning_points.h>
+#include <CGAL/Polycube/internal/collapsed_triangles.h>
 #include <CGAL/Polycube/internal/deformation_corner_repair.h>
 #include <CGAL/Polycube/internal/deformation_hard_planarity.h>
 #include <CGAL/Polycube/internal/deformation_local_moves.h>
@@ -62,7 +63,7 @@ struct Polycube_result
   std::size_t order_violations = 0;                   ///< chart pairs whose order along their axis could not be kept
   std::size_t untangling_moves = 0;                   ///< outer iterations (decreases of the barrier parameter) of the untangling
   std::size_t fixed_flat_elements = 0;                ///< tetrahedra and triangles that the chart planes force flat (cannot be untangled)
-  std::size_t relabeled_faces = 0;                    ///< faces relabeled at chart corners so that they can be untangled
+  std::size_t relabeled_faces = 0;                    ///< faces whose label differs from the input's in `labels`: relabeled at chart corners, in merged charts, away from collapsing triangles or for realizability
   std::size_t merged_charts = 0;                      ///< small charts whose PolyCube face could not be embedded, merged into a neighbour (their faces count in `relabeled_faces`)
   bool surface_self_intersects = false;                ///< tested when inverted tetrahedra remain but no triangle is inverted: the PolyCube surface intersects itself
   std::size_t invalid_chart_polygons = 0;             ///< charts whose PolyCube face (the polygon through its corners) is not simple and counterclockwise after hard planarity and untangling
@@ -114,6 +115,15 @@ struct Polycube_result
  * inverted elements (the chart interiors in their planes and the volume). This is kept unless it
  * leaves more inverted elements (it also runs when none is inverted: the boundaries become straight
  * and nearly degenerate elements are spread out).
+ *
+ * Before any solve, triangles that collapse in every exact PolyCube of the labeling (their three
+ * vertices on the plane of one chart of another axis) are relabeled away, validity and monotonicity
+ * kept; this clean-up runs again after every repair of the labeling below. When, after the merges
+ * of small charts below, PolyCube faces are still not valid polygons and
+ * `repair_unrealizable_labeling` is on, the labeling is relabeled around the sides whose orders
+ * contradict each other and the charts whose loops do not turn as a polygon's (measured on the
+ * input): a small chart absorbed, one ring of faces moved across the side, or the side flipped.
+ * These moves are undone unless the next hard solve leaves fewer invalid PolyCube faces.
  *
  * When inverted triangles remain, the labeling is repaired and the hard solve and the untangling
  * run again (`number_of_corner_repairs` times at most): small charts (at most 50 faces, or 0.2 % of
@@ -181,14 +191,15 @@ struct Polycube_result
  *     \cgalParamDefault{`false`}
  *   \cgalParamNEnd
  *   \cgalParamNBegin{repair_unrealizable_labeling}
- *     \cgalParamDescription{whether, before anything else, the labeling is relabeled around the chart sides whose plane
- *                           orders contradict each other and the charts whose loops do not turn as a polygon's (measured
- *                           on the input): a small chart absorbed, one ring of faces moved across the side, or the side
- *                           flipped, each kept when the labeling stays valid and gets more realizable. Boundaries may
- *                           become non-monotone. Measured on the shared meshes: fewer inverted elements on most of the
- *                           meshes whose labeling is not realizable (see `bench/RESULTS.md`), none of them clean}
+ *     \cgalParamDescription{whether, when PolyCube faces are still not valid polygons after the hard solve and the
+ *                           merges of small charts, the labeling is relabeled around the chart sides whose plane orders
+ *                           contradict each other and the charts whose loops do not turn as a polygon's (measured on the
+ *                           input): a small chart (at most 1/40 of the faces) absorbed, one ring of faces moved across
+ *                           the side, or the side flipped, each kept when the labeling stays valid and gets more
+ *                           realizable. Boundaries may become non-monotone. The moves are undone unless the next hard
+ *                           solve leaves fewer invalid PolyCube faces (see `bench/RESULTS.md`)}
  *     \cgalParamType{bool}
- *     \cgalParamDefault{`false`}
+ *     \cgalParamDefault{`true`}
  *   \cgalParamNEnd
  *   \cgalParamNBegin{untangling_time_limit}
  *     \cgalParamDescription{seconds (wall clock) after which the untangling stops, over all its runs: a safety
@@ -249,7 +260,7 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   const double untangle_work = choose_parameter(get_parameter(np, internal_np::untangling_work_limit), 1.2e8);
   const bool enforce_orders = choose_parameter(get_parameter(np, internal_np::enforce_side_orders), false);
   const bool repair_realizability =
-    choose_parameter(get_parameter(np, internal_np::repair_unrealizable_labeling), false);
+    choose_parameter(get_parameter(np, internal_np::repair_unrealizable_labeling), true);
 
   Polycube_result res;
   std::vector<internal::Vec3> points;
@@ -326,7 +337,7 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   std::vector<internal::Vec3> h;
   const auto t_untangle = Clock::now();
   double work_done = 0.;
-  std::size_t best_inverted = std::size_t(-1), best_relabeled = 0, best_merged = 0, best_straightened = 0;
+  std::size_t best_inverted = std::size_t(-1), best_merged = 0, best_straightened = 0;
   const std::size_t small_chart_faces = std::max<std::size_t>(50, tris.size() / 500);
   // repairs of the labeling must not make it less valid or less monotone (paper's rules, on the
   // input geometry of `tm`: the vertex points and face indices of `np`)
@@ -339,23 +350,22 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     const Monotonicity_analysis mono = compute_turning_points(seg);
     return (seg.is_valid() ? 0 : std::size_t(1) << 32) + mono.number_of_non_monotone_boundaries;
   };
-  std::size_t input_defects = labeling_defects(labels);
-  if(repair_realizability)
-  {
-    // moves around the sides the chart planes cannot realize, kept when the labeling stays valid
-    // (its boundaries may become non-monotone); the later repairs compare with the result
-    const internal::Labeling_acceptance valid = [&seg, &seg_order](const std::vector<std::size_t>& l) {
-      seg.update(seg_order.labels(l));
-      return seg.is_valid();
-    };
-    res.realizability_moves = internal::repair_unrealizable_labeling(tris, points, work_labels, valid);
-    for(std::size_t f = 0; f < tris.size(); ++f)
-      res.relabeled_faces += work_labels[f] != labels[f] ? 1 : 0;
-    input_defects = labeling_defects(work_labels);
-    if(verbose)
-      std::cerr << "polycube: " << res.realizability_moves << " relabelings for realizability, " << res.relabeled_faces
-                << " faces" << std::endl;
-  }
+  // relabels the triangles that collapse in any exact PolyCube of `l` (all three vertices on one
+  // plane group of another axis, internal/collapsed_triangles.h), validity and monotonicity kept;
+  // returns the number of faces changed
+  auto remove_collapsing = [&](std::vector<std::size_t>& l) -> std::size_t {
+    std::vector<std::size_t> sl = seg_order.labels(l);
+    const internal::Collapse_cleanup_result c = internal::remove_collapsing_triangles(seg, sl, np);
+    if(verbose && c.before > 0)
+      std::cerr << "polycube: collapsing triangles " << c.before << " -> " << c.after << ", " << c.relabeled_faces
+                << " faces relabeled" << std::endl;
+    if(c.relabeled_faces > 0)
+      seg_order.unorder(sl, l);
+    return c.relabeled_faces;
+  };
+  // the labeling may come with collapsing triangles (e.g. from the boundary optimization)
+  remove_collapsing(work_labels);
+  std::size_t input_defects = labeling_defects(work_labels);
   const internal::Labeling_acceptance no_new_defects = [&](const std::vector<std::size_t>& l) {
     return labeling_defects(l) <= input_defects;
   };
@@ -363,24 +373,62 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   std::vector<std::size_t> best_labels;
   // small charts whose PolyCube face is not a valid polygon right after the hard solve are merged
   // into a neighbour before any untangling (each merge is followed by a new hard solve)
-  for(unsigned int pre = 0; pre < n_repairs; ++pre)
+  bool realizability_tried = false;
+  unsigned int realizability_round = 0;
+  std::size_t invalid_before_realizability = 0, defects_before_realizability = 0;
+  std::vector<std::size_t> labels_before_realizability;
+  for(unsigned int pre = 0; pre < n_repairs + (realizability_tried ? 1u : 0u); ++pre)
   {
     const internal::Chart_decomposition wcd = internal::compute_charts(tris, work_labels);
     const internal::Planar_untangled hard =
       internal::planar_untangled(res.tets, def, wcd, tris, points, work_labels, u, diag, 0u, 0., 0., false, nullptr,
                                  false, enforce_orders);
     const std::vector<std::size_t> invalid = internal::invalid_chart_polygons(wcd, tris, hard.points, points.size(), 1e-9 * diag);
-    const std::vector<std::size_t> before = work_labels;
+    if(realizability_tried && res.realizability_moves > 0 && pre == realizability_round && invalid.size() >= invalid_before_realizability)
+    {
+      // the measure of realizability can be wrong (e.g. bumps on a face): the moves are undone
+      // unless the hard solve has fewer invalid PolyCube faces after them
+      if(verbose)
+        std::cerr << "polycube: hard solve: " << invalid.size() << " chart polygons invalid after the relabelings for realizability: undone" << std::endl;
+      work_labels.swap(labels_before_realizability);
+      input_defects = defects_before_realizability;
+      res.realizability_moves = 0;
+      break;
+    }
     const std::size_t merged = internal::merge_small_charts(tris, work_labels, invalid, small_chart_faces, points.size(), no_new_defects);
+    if(merged > 0)
+      remove_collapsing(work_labels);
     if(verbose)
       std::cerr << "polycube: hard solve: " << invalid.size() << " chart polygons invalid, " << merged
                 << " small charts merged, " << std::chrono::duration<double>(Clock::now() - t1).count() << " s"
                 << std::endl;
+    if(merged == 0 && !realizability_tried && repair_realizability && !invalid.empty())
+    {
+      // PolyCube faces that are not valid polygons remain: moves around the sides the chart planes
+      // cannot realize, kept when the labeling stays valid (its boundaries may become
+      // non-monotone), then a new hard solve; the later repairs compare with the result
+      realizability_tried = true;
+      realizability_round = pre + 1;
+      invalid_before_realizability = invalid.size();
+      labels_before_realizability = work_labels;
+      defects_before_realizability = input_defects;
+      const internal::Labeling_acceptance valid = [&seg, &seg_order](const std::vector<std::size_t>& l) {
+        seg.update(seg_order.labels(l));
+        return seg.is_valid();
+      };
+      res.realizability_moves = internal::repair_unrealizable_labeling(tris, points, work_labels, valid);
+      if(verbose)
+        std::cerr << "polycube: " << res.realizability_moves << " relabelings for realizability" << std::endl;
+      if(res.realizability_moves > 0)
+      {
+        remove_collapsing(work_labels);
+        input_defects = labeling_defects(work_labels);
+        continue;
+      }
+    }
     if(merged == 0)
       break;
     res.merged_charts += merged;
-    for(std::size_t f = 0; f < tris.size(); ++f)
-      res.relabeled_faces += work_labels[f] != before[f] ? 1 : 0;
   }
   for(unsigned int round = 0;; ++round)
   {
@@ -454,7 +502,6 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
       best_inverted = inverted;
       best_points = h;
       best_labels = work_labels;
-      best_relabeled = res.relabeled_faces;
       best_merged = res.merged_charts;
       best_straightened = straightened;
     }
@@ -470,14 +517,16 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     for(std::size_t f = 0; f < tris.size(); ++f)
       changed += work_labels[f] != before_merge[f] ? 1 : 0;
     res.merged_charts += merged;
-    changed += internal::repair_corner_sectors(tris, work_labels, pu.inverted_triangles, points.size(), no_new_defects);
+    const std::size_t corner_changed = internal::repair_corner_sectors(tris, work_labels, pu.inverted_triangles, points.size(), no_new_defects);
+    changed += corner_changed;
+    if(merged + corner_changed > 0)
+      changed += remove_collapsing(work_labels);
     if(verbose)
       std::cerr << "polycube: " << pu.inverted_triangles.size() << " triangles left inverted, " << invalid.size()
                 << " chart polygons invalid, " << merged << " small charts merged, " << changed << " faces relabeled"
                 << std::endl;
     if(changed == 0)
       break;
-    res.relabeled_faces += changed;
   }
   if(verbose && best_labels != work_labels)
     std::cerr << "polycube: the last repair round ended worse (" << best_inverted << " inverted elements before it): undone"
@@ -492,7 +541,8 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     if(verbose)
       std::cerr << "polycube: " << res.local_moves << " greedy local moves" << std::endl;
   }
-  res.relabeled_faces = best_relabeled;
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    res.relabeled_faces += work_labels[f] != labels[f] ? 1 : 0;
   res.merged_charts = best_merged;
   res.straightened_boundary_vertices = best_straightened;
   res.invalid_chart_polygons =
@@ -506,7 +556,7 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   if(res.untangling_work_limit_reached)
     warn("the untangling stopped at its work limit (untangling_work_limit)");
   if(res.relabeled_faces > 0)
-    warn(std::to_string(res.relabeled_faces) + " faces relabeled at chart corners (see Polycube_result::labels)");
+    warn(std::to_string(res.relabeled_faces) + " faces relabeled (see Polycube_result::labels)");
   const internal::Chart_decomposition cd_final = internal::compute_charts(tris, work_labels);
   res.flipped_tetrahedra = internal::count_inverted_tetrahedra(res.tets, h);
   res.flipped_triangles = internal::count_flipped_triangles(tris, work_labels, h);

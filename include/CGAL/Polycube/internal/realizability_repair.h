@@ -5,10 +5,10 @@
 //
 // Greedy relabelings that make a labeling realizable by chart planes (polycube_plane_order.h):
 // around each side whose plane order lies on a cycle, or each chart whose loops do not turn as a
-// polygon's, a small chart is absorbed by its neighbour, one ring of faces is moved across the
-// side, or the side is flipped (the faces of both charts along it take the label of the third
-// charts at its two corners). A move is kept when the caller accepts the labeling and the number
-// of unrealizable sides and charts drops.
+// polygon's, a small chart (at most 1/40 of the faces) is absorbed by its neighbour, one ring of
+// faces is moved across the side, or the side is flipped (the faces of both charts along it take
+// the label of the third charts at its two corners). A move is kept when the number of
+// unrealizable sides and charts drops and the caller accepts the labeling.
 
 #ifndef CGAL_POLYCUBE_INTERNAL_REALIZABILITY_REPAIR_H
 #define CGAL_POLYCUBE_INTERNAL_REALIZABILITY_REPAIR_H
@@ -65,12 +65,12 @@ inline std::size_t repair_unrealizable_labeling(const std::vector<Tri>& tris, co
             r.push_back(f);
         return r;
       };
-      if(u.chart_faces[A] <= tris.size() / 20)
+      if(u.chart_faces[A] <= tris.size() / 40)
       {
         faces.push_back(chart_faces(A));
         to.push_back(lN);
       }
-      if(u.chart_faces[N] <= tris.size() / 20)
+      if(u.chart_faces[N] <= tris.size() / 40)
       {
         faces.push_back(chart_faces(N));
         to.push_back(lA);
@@ -116,10 +116,9 @@ inline std::size_t repair_unrealizable_labeling(const std::vector<Tri>& tris, co
         std::vector<std::size_t> candidate = labels;
         for(std::size_t f : faces[k])
           candidate[f] = to[k];
-        if(accept && !accept(candidate))
-          continue;
+        // the score first: the caller's acceptance (e.g. a validity analysis) is the dearer test
         Unrealizable_labeling v = unrealizable_labeling(tris, points, candidate);
-        if(unrealizable_score(v) < unrealizable_score(u))
+        if(unrealizable_score(v) < unrealizable_score(u) && (!accept || accept(candidate)))
         {
           labels.swap(candidate);
           u = std::move(v);

@@ -358,7 +358,7 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     const internal::Collapse_cleanup_result c = internal::remove_collapsing_triangles(seg, sl, np);
     if(verbose && c.before > 0)
       std::cerr << "polycube: collapsing triangles " << c.before << " -> " << c.after << ", " << c.relabeled_faces
-                << " faces relabeled" << std::endl;
+                << " faces relabeled, " << std::chrono::duration<double>(Clock::now() - t1).count() << " s" << std::endl;
     if(c.relabeled_faces > 0)
       seg_order.unorder(sl, l);
     return c.relabeled_faces;
@@ -377,12 +377,15 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   unsigned int realizability_round = 0;
   std::size_t invalid_before_realizability = 0, defects_before_realizability = 0;
   std::vector<std::size_t> labels_before_realizability;
+  // the last hard solve and its labels: the first round below starts from it when the labels did
+  // not change since
+  internal::Planar_untangled hard;
+  std::vector<std::size_t> hard_labels;
   for(unsigned int pre = 0; pre < n_repairs + (realizability_tried ? 1u : 0u); ++pre)
   {
     const internal::Chart_decomposition wcd = internal::compute_charts(tris, work_labels);
-    const internal::Planar_untangled hard =
-      internal::planar_untangled(res.tets, def, wcd, tris, points, work_labels, u, diag, 0u, 0., 0., false, nullptr,
-                                 false, enforce_orders);
+    hard = internal::hard_planar_solve(res.tets, def, wcd, tris, points, work_labels, u, diag, nullptr, enforce_orders);
+    hard_labels = work_labels;
     const std::vector<std::size_t> invalid = internal::invalid_chart_polygons(wcd, tris, hard.points, points.size(), 1e-9 * diag);
     if(realizability_tried && res.realizability_moves > 0 && pre == realizability_round && invalid.size() >= invalid_before_realizability)
     {
@@ -418,7 +421,8 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
       };
       res.realizability_moves = internal::repair_unrealizable_labeling(tris, points, work_labels, valid);
       if(verbose)
-        std::cerr << "polycube: " << res.realizability_moves << " relabelings for realizability" << std::endl;
+        std::cerr << "polycube: " << res.realizability_moves << " relabelings for realizability, "
+                  << std::chrono::duration<double>(Clock::now() - t1).count() << " s" << std::endl;
       if(res.realizability_moves > 0)
       {
         remove_collapsing(work_labels);
@@ -435,10 +439,17 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     const internal::Chart_decomposition wcd = internal::compute_charts(tris, work_labels);
     // after a repair, from the previous untangled configuration (only the repaired corners move much)
     const double left = untangle_seconds - std::chrono::duration<double>(Clock::now() - t_untangle).count();
-    internal::Planar_untangled pu = internal::planar_untangled(res.tets, def, wcd, tris, points, work_labels, u, diag,
-                                                               round == 0 ? n_untangle : 0u, 0.5 * untangle_work,
-                                                               left, verbose, round == 0 ? nullptr : &h, true,
-                                                               enforce_orders);
+    internal::Planar_untangled pu;
+    if(round == 0 && !hard_labels.empty() && hard_labels == work_labels)
+    {
+      pu = std::move(hard);
+      internal::untangle_planar(pu, res.tets, wcd, tris, work_labels, n_untangle, 0.5 * untangle_work,
+                                left, verbose, false, true);
+    }
+    else
+      pu = internal::planar_untangled(res.tets, def, wcd, tris, points, work_labels, u, diag,
+                                      round == 0 ? n_untangle : 0u, 0.5 * untangle_work, left, verbose,
+                                      round == 0 ? nullptr : &h, true, enforce_orders);
     work_done += pu.untangling.work;
     res.untangling_time_limit_reached = res.untangling_time_limit_reached || pu.untangling.time_cap_reached;
     res.untangling_work_limit_reached = res.untangling_work_limit_reached || pu.untangling.work_cap_reached;

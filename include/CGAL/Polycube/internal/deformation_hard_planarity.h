@@ -374,15 +374,13 @@ std::size_t enforce_side_orders(Deformation& def, const Chart_decomposition& cd,
 }
 
 // hard planarity by variable elimination from the soft solution u (the rest points and identity
-// rotations of `def` must be set to u), chart order kept, then the untangling of foldover_free.h
+// rotations of `def` must be set to u), chart order kept, or from the planes of a previous planar
+// configuration `start`; the untangling is left to `untangle_planar()`
 template <class Deformation>
-Planar_untangled planar_untangled(const Tetrahedral_mesh& tets, Deformation& def, const Chart_decomposition& cd,
-                                  const std::vector<Tri>& tris, const std::vector<Vec3>& points,
-                                  const std::vector<std::size_t>& labels, const std::vector<Vec3>& u, double diag,
-                                  unsigned int max_untangling_iterations, double max_untangling_work,
-                                  double max_untangling_seconds, bool verbose,
-                                  const std::vector<Vec3>* start = nullptr, bool skip_when_polygons_valid = false,
-                                  bool enforce_orders = false)
+Planar_untangled hard_planar_solve(const Tetrahedral_mesh& tets, Deformation& def, const Chart_decomposition& cd,
+                                   const std::vector<Tri>& tris, const std::vector<Vec3>& points,
+                                   const std::vector<std::size_t>& labels, const std::vector<Vec3>& u, double diag,
+                                   const std::vector<Vec3>* start = nullptr, bool enforce_orders = false)
 {
   Planar_untangled pu;
   std::vector<Vec3>& h = pu.points;
@@ -390,7 +388,6 @@ Planar_untangled planar_untangled(const Tetrahedral_mesh& tets, Deformation& def
   const std::array<Axis_variables, 3> avs = all_axis_variables(cd, tris, h.size());
   for(const Axis_variables& av : avs)
     pu.merged_opposite_labels = pu.merged_opposite_labels || av.merged_opposite_labels;
-  const Reduced_coordinates rc = reduced_coordinates(avs);
   const std::array<std::vector<Order_pair>, 3> required = boundary_order_pairs(cd, tris, points, avs);
   for(int a = 0; a < 3; ++a)
   {
@@ -466,6 +463,18 @@ Planar_untangled planar_untangled(const Tetrahedral_mesh& tets, Deformation& def
   // when every PolyCube face is a valid polygon, the planes can stay: the straight-boundary step
   // of the caller untangles with them fixed
   pu.polygons_valid = invalid_chart_polygons(cd, tris, h, points.size(), 1e-9 * diag).empty();
+  return pu;
+}
+
+// the untangling of foldover_free.h of the result `pu` of `hard_planar_solve()` (called with the
+// same `start`), then the triangles left inverted
+inline void untangle_planar(Planar_untangled& pu, const Tetrahedral_mesh& tets, const Chart_decomposition& cd,
+                            const std::vector<Tri>& tris, const std::vector<std::size_t>& labels,
+                            unsigned int max_untangling_iterations,
+                            double max_untangling_work, double max_untangling_seconds, bool verbose,
+                            bool from_start, bool skip_when_polygons_valid = false)
+{
+  std::vector<Vec3>& h = pu.points;
   if((pu.flipped_tetrahedra_before_untangling > 0 || pu.flipped_triangles_before_untangling > 0) &&
      max_untangling_iterations > 0 && max_untangling_seconds > 0. && max_untangling_work > 0. &&
      !(skip_when_polygons_valid && pu.polygons_valid))
@@ -476,9 +485,10 @@ Planar_untangled planar_untangled(const Tetrahedral_mesh& tets, Deformation& def
     fs.max_work = max_untangling_work;
     // from the hard solve, the planes move too (the lowest and highest of each axis fixed); from a
     // previous untangled configuration, they stay and only the region around the inverted elements moves
-    fs.fixed_planes = start != nullptr;
+    fs.fixed_planes = from_start;
     if(verbose)
       fs.log = &std::cerr;
+    const Reduced_coordinates rc = reduced_coordinates(all_axis_variables(cd, tris, h.size()));
     Foldover_free_untangler untangler(tets, tris, labels, rc, fs);
     std::vector<double> x(rc.size, 0.);
     for(std::size_t v = 0; v < h.size(); ++v)
@@ -495,9 +505,25 @@ Planar_untangled planar_untangled(const Tetrahedral_mesh& tets, Deformation& def
                 << " tetrahedra and " << pu.untangling.fixed_flat_triangles << " triangles flat by the chart planes"
                 << std::endl;
   }
+  pu.inverted_triangles.clear();
   for(std::size_t f = 0; f < tris.size(); ++f)
     if(is_flipped_triangle(tris[f], labels[f], h))
       pu.inverted_triangles.push_back(f);
+}
+
+// hard planarity (`hard_planar_solve()`), then the untangling (`untangle_planar()`)
+template <class Deformation>
+Planar_untangled planar_untangled(const Tetrahedral_mesh& tets, Deformation& def, const Chart_decomposition& cd,
+                                  const std::vector<Tri>& tris, const std::vector<Vec3>& points,
+                                  const std::vector<std::size_t>& labels, const std::vector<Vec3>& u, double diag,
+                                  unsigned int max_untangling_iterations, double max_untangling_work,
+                                  double max_untangling_seconds, bool verbose,
+                                  const std::vector<Vec3>* start = nullptr, bool skip_when_polygons_valid = false,
+                                  bool enforce_orders = false)
+{
+  Planar_untangled pu = hard_planar_solve(tets, def, cd, tris, points, labels, u, diag, start, enforce_orders);
+  untangle_planar(pu, tets, cd, tris, labels, max_untangling_iterations, max_untangling_work,
+                  max_untangling_seconds, verbose, start != nullptr, skip_when_polygons_valid);
   return pu;
 }
 

@@ -186,6 +186,30 @@ inline std::vector<std::pair<std::size_t, std::size_t> > tetrahedral_mesh_edges(
 }
 
 
+// the edge adjacency of a closed triangle soup: `twin[f][k]` is the face across the directed edge
+// tris[f][k] -> tris[f][(k + 1) % 3] (the face holding the edge in the other direction), or -1. Built
+// once for the many labelings of one mesh (the functions below build it when not given).
+struct Triangle_adjacency
+{
+  std::vector<std::array<std::size_t, 3> > twin;
+
+  Triangle_adjacency() = default;
+  explicit Triangle_adjacency(const std::vector<Tri>& tris) : twin(tris.size())
+  {
+    std::unordered_map<std::uint64_t, std::size_t> edge_face; // directed edge -> face
+    edge_face.reserve(3 * tris.size());
+    for(std::size_t f = 0; f < tris.size(); ++f)
+      for(int k = 0; k < 3; ++k)
+        edge_face.emplace((std::uint64_t(tris[f][k]) << 32) | std::uint64_t(tris[f][(k + 1) % 3]), f);
+    for(std::size_t f = 0; f < tris.size(); ++f)
+      for(int k = 0; k < 3; ++k)
+      {
+        const auto it = edge_face.find((std::uint64_t(tris[f][(k + 1) % 3]) << 32) | std::uint64_t(tris[f][k]));
+        twin[f][std::size_t(k)] = it == edge_face.end() ? std::size_t(-1) : it->second;
+      }
+  }
+};
+
 // charts (connected components of faces with equal labels across edges) of a triangle soup
 struct Chart_decomposition
 {
@@ -195,29 +219,48 @@ struct Chart_decomposition
   std::vector<std::vector<std::size_t> > chart_neighbors; // charts sharing an edge, sorted, unique
 };
 
-inline Chart_decomposition compute_charts(const std::vector<Tri>& triangles, const std::vector<std::size_t>& labels)
+inline Chart_decomposition compute_charts(const std::vector<Tri>& triangles, const std::vector<std::size_t>& labels,
+                                          const Triangle_adjacency* adjacency = nullptr)
 {
   Chart_decomposition cd;
   const std::size_t nf = triangles.size();
   Union_find uf(nf);
-  std::unordered_map<std::uint64_t, std::size_t> first_face;
-  first_face.reserve(2 * nf);
   std::vector<std::pair<std::size_t, std::size_t> > adjacent;
-  for(std::size_t f = 0; f < nf; ++f)
-    for(int k = 0; k < 3; ++k)
-    {
-      const std::uint64_t key = edge_key(triangles[f][k], triangles[f][(k + 1) % 3]);
-      auto it = first_face.find(key);
-      if(it == first_face.end())
-        first_face.emplace(key, f);
-      else
+  if(adjacency)
+  {
+    // each edge once, from the face of larger index (as the first-seen face below)
+    for(std::size_t f = 0; f < nf; ++f)
+      for(std::size_t k = 0; k < 3; ++k)
       {
-        if(labels[it->second] == labels[f])
-          uf.unite(it->second, f);
+        const std::size_t g = adjacency->twin[f][k];
+        if(g == std::size_t(-1) || g >= f)
+          continue;
+        if(labels[g] == labels[f])
+          uf.unite(g, f);
         else
-          adjacent.emplace_back(it->second, f);
+          adjacent.emplace_back(g, f);
       }
-    }
+  }
+  else
+  {
+    std::unordered_map<std::uint64_t, std::size_t> first_face;
+    first_face.reserve(2 * nf);
+    for(std::size_t f = 0; f < nf; ++f)
+      for(int k = 0; k < 3; ++k)
+      {
+        const std::uint64_t key = edge_key(triangles[f][k], triangles[f][(k + 1) % 3]);
+        auto it = first_face.find(key);
+        if(it == first_face.end())
+          first_face.emplace(key, f);
+        else
+        {
+          if(labels[it->second] == labels[f])
+            uf.unite(it->second, f);
+          else
+            adjacent.emplace_back(it->second, f);
+        }
+      }
+  }
   std::vector<std::size_t> root_chart(nf, std::size_t(-1));
   cd.face_chart.resize(nf);
   for(std::size_t f = 0; f < nf; ++f)

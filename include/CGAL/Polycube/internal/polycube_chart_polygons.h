@@ -54,7 +54,8 @@ inline std::pair<int, int> in_plane_axes(std::size_t l)
   return std::make_pair(i, j);
 }
 
-inline Chart_loops chart_loops(const Chart_decomposition& cd, const std::vector<Tri>& tris, std::size_t number_of_vertices)
+inline Chart_loops chart_loops(const Chart_decomposition& cd, const std::vector<Tri>& tris, std::size_t number_of_vertices,
+                               const Triangle_adjacency* adjacency = nullptr)
 {
   Chart_loops cl;
   const std::size_t nc = cd.chart_label.size();
@@ -63,19 +64,15 @@ inline Chart_loops chart_loops(const Chart_decomposition& cd, const std::vector<
   for(const auto& cv : cd.chart_vertices)
     for(std::size_t v : cv)
       ++cl.charts_at[v];
-  std::unordered_map<std::uint64_t, std::size_t> edge_face; // directed edge -> face
-  edge_face.reserve(3 * tris.size());
-  for(std::size_t f = 0; f < tris.size(); ++f)
-    for(int k = 0; k < 3; ++k)
-      edge_face.emplace((std::uint64_t(tris[f][k]) << 32) | std::uint64_t(tris[f][(k + 1) % 3]), f);
+  const Triangle_adjacency own = adjacency ? Triangle_adjacency() : Triangle_adjacency(tris);
+  const Triangle_adjacency& adj = adjacency ? *adjacency : own;
   // per chart, the boundary half-edges u -> v (chart on the left), by source vertex
   std::vector<std::vector<std::pair<std::size_t, std::size_t> > > half_edges(nc);
   for(std::size_t f = 0; f < tris.size(); ++f)
-    for(int k = 0; k < 3; ++k)
+    for(std::size_t k = 0; k < 3; ++k)
     {
-      const std::size_t u = tris[f][k], v = tris[f][(k + 1) % 3];
-      const auto it = edge_face.find((std::uint64_t(v) << 32) | std::uint64_t(u));
-      if(it != edge_face.end() && cd.face_chart[it->second] != cd.face_chart[f])
+      const std::size_t u = tris[f][k], v = tris[f][(k + 1) % 3], g = adj.twin[f][k];
+      if(g != std::size_t(-1) && cd.face_chart[g] != cd.face_chart[f])
         half_edges[cd.face_chart[f]].emplace_back(u, v);
     }
   for(std::size_t c = 0; c < nc; ++c)

@@ -136,13 +136,22 @@ inline Vec3 axis_vector(int axis, int sign)
 // signed heights of the opposite vertices of the two incident triangles over the plane of the
 // other chart (measured along that chart's label): both are negative on a convex edge.
 inline std::vector<Chart_side> chart_sides(const Chart_loops& cl, const Chart_decomposition& cd, const std::vector<Tri>& tris,
-                                           const std::vector<Vec3>& ref)
+                                           const std::vector<Vec3>& ref, const Triangle_adjacency* adjacency = nullptr)
 {
-  std::unordered_map<std::uint64_t, std::size_t> edge_face; // directed edge -> face
-  edge_face.reserve(3 * tris.size());
+  // directed edge -> face; only the edges between two charts are looked up, so with the adjacency
+  // only those are stored
+  std::unordered_map<std::uint64_t, std::size_t> edge_face;
   for(std::size_t f = 0; f < tris.size(); ++f)
-    for(int k = 0; k < 3; ++k)
+    for(std::size_t k = 0; k < 3; ++k)
+    {
+      if(adjacency)
+      {
+        const std::size_t g = adjacency->twin[f][k];
+        if(g == std::size_t(-1) || cd.face_chart[g] == cd.face_chart[f])
+          continue;
+      }
       edge_face.emplace((std::uint64_t(tris[f][k]) << 32) | std::uint64_t(tris[f][(k + 1) % 3]), f);
+    }
   auto face_of = [&edge_face](std::size_t u, std::size_t v) {
     const auto it = edge_face.find((std::uint64_t(u) << 32) | std::uint64_t(v));
     return it == edge_face.end() ? std::size_t(-1) : it->second;
@@ -437,12 +446,13 @@ struct Unrealizable_labeling
 };
 
 inline Unrealizable_labeling unrealizable_labeling(const std::vector<Tri>& tris, const std::vector<Vec3>& points,
-                                                   const std::vector<std::size_t>& labels)
+                                                   const std::vector<std::size_t>& labels,
+                                                   const Triangle_adjacency* adjacency = nullptr)
 {
   Unrealizable_labeling u;
-  const Chart_decomposition cd = compute_charts(tris, labels);
-  const Chart_loops cl = chart_loops(cd, tris, points.size());
-  u.sides = chart_sides(cl, cd, tris, points);
+  const Chart_decomposition cd = compute_charts(tris, labels, adjacency);
+  const Chart_loops cl = chart_loops(cd, tris, points.size(), adjacency);
+  u.sides = chart_sides(cl, cd, tris, points, adjacency);
   correct_side_directions(cl, cd, u.sides);
   const std::array<Axis_variables, 3> avs = all_axis_variables(cd, tris, points.size());
   const std::array<std::vector<Plane_order>, 3> orders = plane_orders(u.sides, avs);

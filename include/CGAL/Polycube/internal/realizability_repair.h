@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <set>
 #include <vector>
 
 namespace CGAL {
@@ -37,11 +38,12 @@ inline std::size_t repair_unrealizable_labeling(const std::vector<Tri>& tris, co
   for(std::size_t f = 0; f < tris.size(); ++f)
     for(std::size_t v : tris[f])
       vertex_faces[v].push_back(f);
-  Unrealizable_labeling u = unrealizable_labeling(tris, points, labels);
+  const Triangle_adjacency adjacency(tris);
+  Unrealizable_labeling u = unrealizable_labeling(tris, points, labels, &adjacency);
   std::size_t moves = 0;
   while(moves < max_moves && u.size() > 0)
   {
-    const Chart_decomposition cd = compute_charts(tris, labels);
+    const Chart_decomposition cd = compute_charts(tris, labels, &adjacency);
     // the sides to work on: those on a cycle of orders and those of the charts that miscount,
     // around the smallest charts first
     std::vector<std::size_t> bad = u.cyclic_sides;
@@ -52,6 +54,9 @@ inline std::size_t repair_unrealizable_labeling(const std::vector<Tri>& tris, co
     auto smaller = [&](std::size_t s) { return std::min(u.chart_faces[u.sides[s].chart], u.chart_faces[u.sides[s].neighbor]); };
     std::stable_sort(bad.begin(), bad.end(), [&](std::size_t a, std::size_t b) { return smaller(a) < smaller(b); });
     bool kept = false;
+    // the sides of one pair of charts give the same candidates (and each side is listed from both
+    // of its charts): each candidate is scored once per labeling
+    std::set<std::vector<std::size_t> > tried;
     for(std::size_t s : bad)
     {
       const Chart_side& sd = u.sides[s];
@@ -113,11 +118,16 @@ inline std::size_t repair_unrealizable_labeling(const std::vector<Tri>& tris, co
       {
         if(faces[k].empty())
           continue;
+        std::vector<std::size_t> key = faces[k];
+        std::sort(key.begin(), key.end());
+        key.push_back(to[k]);
+        if(!tried.insert(std::move(key)).second)
+          continue;
         std::vector<std::size_t> candidate = labels;
         for(std::size_t f : faces[k])
           candidate[f] = to[k];
         // the score first: the caller's acceptance (e.g. a validity analysis) is the dearer test
-        Unrealizable_labeling v = unrealizable_labeling(tris, points, candidate);
+        Unrealizable_labeling v = unrealizable_labeling(tris, points, candidate, &adjacency);
         if(unrealizable_score(v) < unrealizable_score(u) && (!accept || accept(candidate)))
         {
           labels.swap(candidate);

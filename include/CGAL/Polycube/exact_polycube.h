@@ -402,8 +402,9 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     if(merged > 0)
       remove_collapsing(work_labels);
     if(verbose)
-      std::cerr << "polycube: hard solve: " << invalid.size() << " chart polygons invalid, " << merged
-                << " small charts merged, " << std::chrono::duration<double>(Clock::now() - t1).count() << " s"
+      std::cerr << "polycube: hard solve: " << invalid.size() << " chart polygons invalid, "
+                << hard.flipped_tetrahedra_before_untangling << " tetrahedra and " << hard.flipped_triangles_before_untangling
+                << " triangles inverted, " << merged << " small charts merged, " << std::chrono::duration<double>(Clock::now() - t1).count() << " s"
                 << std::endl;
     if(merged == 0 && !realizability_tried && repair_realizability && !invalid.empty())
     {

@@ -177,17 +177,13 @@ struct Soup_adjacency
 
   Soup_adjacency(const std::vector<Tri>& tris, std::size_t number_of_vertices)
   {
-    std::unordered_map<std::uint64_t, std::size_t> edge_face;
-    edge_face.reserve(3 * tris.size());
+    const Triangle_adjacency adjacency(tris);
     for(std::size_t f = 0; f < tris.size(); ++f)
-      for(int k = 0; k < 3; ++k)
-        edge_face.emplace((std::uint64_t(tris[f][k]) << 32) | std::uint64_t(tris[f][(k + 1) % 3]), f);
-    for(std::size_t f = 0; f < tris.size(); ++f)
-      for(int k = 0; k < 3; ++k)
+      for(std::size_t k = 0; k < 3; ++k)
       {
-        const auto it = edge_face.find((std::uint64_t(tris[f][(k + 1) % 3]) << 32) | std::uint64_t(tris[f][k]));
-        if(it != edge_face.end() && f < it->second)
-          edge_pairs.emplace_back(f, it->second);
+        const std::size_t g = adjacency.twin[f][k];
+        if(g != std::size_t(-1) && f < g)
+          edge_pairs.emplace_back(f, g);
       }
     vertex_offsets.assign(number_of_vertices + 1, 0);
     for(const Tri& t : tris)

@@ -445,12 +445,12 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     {
       pu = std::move(hard);
       internal::untangle_planar(pu, res.tets, wcd, tris, work_labels, n_untangle, 0.5 * untangle_work,
-                                left, verbose, false, true);
+                                left, verbose, false);
     }
     else
       pu = internal::planar_untangled(res.tets, def, wcd, tris, points, work_labels, u, diag,
                                       round == 0 ? n_untangle : 0u, 0.5 * untangle_work, left, verbose,
-                                      round == 0 ? nullptr : &h, true, enforce_orders);
+                                      round == 0 ? nullptr : &h, false, enforce_orders);
     work_done += pu.untangling.work;
     res.untangling_time_limit_reached = res.untangling_time_limit_reached || pu.untangling.time_cap_reached;
     res.untangling_work_limit_reached = res.untangling_work_limit_reached || pu.untangling.work_cap_reached;

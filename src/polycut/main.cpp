@@ -99,6 +99,7 @@ int run(const polycut::Options& opt)
   parameters["threads"] = opt.threads;
   parameters["boundary_optimization"] = opt.boundary_optimization ? "on" : "off";
   parameters["slivers"] = opt.absorb_slivers ? "absorb" : "keep";
+  parameters["realizability_iterations"] = opt.realizability_iterations;
   parameters["repair_realizability"] = opt.repair_realizability ? "on" : "off";
 
   // --- graph cut (§3.1) ----------------------------------------------------------------
@@ -147,7 +148,9 @@ int run(const polycut::Options& opt)
       PC::hill_climb(mesh, energy, labels,
                      PC::parameters::hill_climbing_mode(
                        mode, PC::parameters::hill_climbing_callback(
-                               on_iteration, PC::parameters::absorb_sliver_charts(opt.absorb_slivers, np))));
+                               on_iteration, PC::parameters::absorb_sliver_charts(
+                                               opt.absorb_slivers, PC::parameters::max_realizability_iterations(
+                                                                     std::size_t(opt.realizability_iterations), np)))));
     polycut::Json& h = labeling["hill_climbing"];
     h["mode"] = PC::hill_climbing_mode_name(hc.mode);
     h["iterations"] = hc.iterations;
@@ -160,6 +163,8 @@ int run(const polycut::Options& opt)
     h["collapsing_triangles"] = hc.collapsing_triangles;
     h["collapse_relabeled_faces"] = hc.collapse_relabeled_faces;
     h["cap_reached"] = hc.cap_reached;
+    h["realizability_iterations"] = hc.realizability_iterations;
+    h["unrealizable_score"] = hc.unrealizable_score;
     h["stop_reason"] = hc.stop_reason;
     timing["hill_climbing"] = progress.end("hill climbing", std::to_string(hc.iterations) + " iterations, " +
                                                               hc.stop_reason + "; collapsing triangles " +
@@ -260,6 +265,7 @@ int run(const polycut::Options& opt)
     j["contradictory_chart_sides"] = pc.contradictory_chart_sides;
     j["realizability_moves"] = pc.realizability_moves;
     j["local_moves"] = pc.local_moves;
+    j["unfolded_sides"] = pc.unfolded_sides;
     j["surface_self_intersects"] = pc.surface_self_intersects;
     j["untangling_time_limit_reached"] = pc.untangling_time_limit_reached;
     j["untangling_work_limit_reached"] = pc.untangling_work_limit_reached;

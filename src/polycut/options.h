@@ -32,6 +32,7 @@ struct Options
   std::string energy_weighting = "area_length";
   bool boundary_optimization = true; // §3.2.2, stage polycube only
   bool absorb_slivers = true;        // hill climbing
+  unsigned realizability_iterations = 30; // hill climbing: more iterations for a realizable labeling
   bool repair_realizability = true; // exact PolyCube (stage polycube)
   unsigned threads = 0; // 0: all cores
   bool quiet = false;
@@ -45,7 +46,7 @@ inline const char* usage()
   return
 "usage: polycut INPUT [-o OUTDIR] [--compactness C] [--stage graphcut|label|polycube]\n"
 "               [--hill-climbing fast|restartable|none] [--energy-weighting none|area_length|scale_free]\n"
-"               [--slivers absorb|keep] [--boundary-optimization on|off]\n"
+"               [--slivers absorb|keep] [--realizability-iterations N] [--boundary-optimization on|off]\n"
 "               [--repair-realizability on|off] [--threads N] [--quiet] [--verbose] [--help]\n"
 "               [--version]\n"
 "\n"
@@ -75,6 +76,11 @@ inline const char* usage()
 "  --slivers absorb|keep   hill climbing: absorb slivers (charts of a few faces, valid by the rules but\n"
 "                          squeezed in the exact PolyCube) into their neighbours, or keep them like\n"
 "                          any chart (default absorb; searched again with keep when absorb fails)\n"
+"  --realizability-iterations N\n"
+"                          hill climbing: when the first valid, all-monotone labeling has chart sides\n"
+"                          that no chart planes can realize, search on for at most N iterations for\n"
+"                          one that they can, and keep the most realizable (default 30; 0: stop at the\n"
+"                          first valid, all-monotone labeling, as in the paper)\n"
 "  --boundary-optimization on|off\n"
 "                          stage polycube: before the exact PolyCube, deform the labeling into an\n"
 "                          approximate PolyCube and relabel pairs of charts and corner triplets to\n"
@@ -212,6 +218,12 @@ inline Parse_outcome parse_options(const std::vector<std::string>& args, Options
       if(v != "on" && v != "off")
       { error = "--repair-realizability expects on or off, got '" + v + "'"; return Parse_outcome::ERROR; }
       opt.repair_realizability = v == "on";
+    }
+    else if(a == "--realizability-iterations")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      if(!detail::parse_unsigned(v, opt.realizability_iterations))
+      { error = "--realizability-iterations expects a non-negative integer, got '" + v + "'"; return Parse_outcome::ERROR; }
     }
     else if(a == "--threads")
     {

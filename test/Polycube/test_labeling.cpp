@@ -512,8 +512,47 @@ TEST(HillClimbing, SliversAreAbsorbed)
   EXPECT_EQ(opposite_pairs_by_vertex(m, absorbed), 0u);
 }
 
-// The hill-climbing labeling of fertility is valid and all-monotone but its chart planes cannot
-// realize it; the realizability moves make it more realizable and keep it valid.
+// the realizability score (polycube_plane_order.h) of a labeling of m, on its input points
+static std::size_t realizability_score(const Mesh& m, const std::vector<std::size_t>& labels)
+{
+  PC::Segmentation<Mesh> seg(m);
+  const std::vector<std::array<std::size_t, 3> > tris = PC::internal::segmentation_triangles(seg);
+  std::vector<std::array<double, 3> > points(seg.number_of_vertices());
+  for(std::size_t v = 0; v < points.size(); ++v)
+    points[v] = seg.point(v);
+  return PC::internal::unrealizable_labeling(tris, points, labels).score();
+}
+
+// The first valid, all-monotone labeling the search meets on fertility cannot be realized by chart
+// planes; by default the search goes on until it finds one that is (or for
+// max_realizability_iterations more iterations), and the result is still valid and all-monotone.
+TEST(HillClimbing, SearchGoesOnForARealizableLabelingOnFertility)
+{
+  const std::string path = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/fertility.off";
+  if(!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " is absent (the shared data folder is not next to the project)";
+  Mesh m;
+  PC::Input_report rep;
+  PC::read_input_mesh(path, m, rep);
+  const std::vector<std::size_t> start = run_label_faces(m, 3.);
+  const PC::Labeling_energy E(m, PC::parameters::compactness(3.));
+  std::vector<std::size_t> first = start, searched = start;
+  const PC::Hill_climbing_result r0 = PC::hill_climb(m, E, first, PC::parameters::max_realizability_iterations(0));
+  const PC::Hill_climbing_result r = PC::hill_climb(m, E, searched);
+  ASSERT_TRUE(r0.valid && r0.all_monotone) << r0.stop_reason;
+  ASSERT_TRUE(r.valid && r.all_monotone) << r.stop_reason;
+  EXPECT_EQ(r0.realizability_iterations, 0u);
+  EXPECT_EQ(r0.unrealizable_score, 0u); // not checked
+  const std::size_t s0 = realizability_score(m, first), s = realizability_score(m, searched);
+  ASSERT_GT(s0, 0u);
+  EXPECT_GT(r.realizability_iterations, 0u);
+  EXPECT_LT(s, s0);
+  EXPECT_EQ(opposite_pairs_by_vertex(m, searched), 0u);
+}
+
+// The hill-climbing labeling of fertility (without the realizability search) is valid and
+// all-monotone but its chart planes cannot realize it; the realizability moves make it more
+// realizable and keep it valid.
 TEST(HillClimbing, RealizabilityRepairOnFertility)
 {
   const std::string path = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/fertility.off";
@@ -524,14 +563,14 @@ TEST(HillClimbing, RealizabilityRepairOnFertility)
   PC::read_input_mesh(path, m, rep);
   std::vector<std::size_t> labels = run_label_faces(m, 3.);
   const PC::Labeling_energy E(m, PC::parameters::compactness(3.));
-  const PC::Hill_climbing_result r = PC::hill_climb(m, E, labels);
+  const PC::Hill_climbing_result r = PC::hill_climb(m, E, labels, PC::parameters::max_realizability_iterations(0));
   ASSERT_TRUE(r.valid && r.all_monotone) << r.stop_reason;
   PC::Segmentation<Mesh> seg(m);
   const std::vector<std::array<std::size_t, 3> > tris = PC::internal::segmentation_triangles(seg);
   std::vector<std::array<double, 3> > points(seg.number_of_vertices());
   for(std::size_t v = 0; v < points.size(); ++v)
     points[v] = seg.point(v);
-  const std::size_t before = PC::internal::unrealizable_score(PC::internal::unrealizable_labeling(tris, points, labels));
+  const std::size_t before = PC::internal::unrealizable_labeling(tris, points, labels).score();
   ASSERT_GT(before, 0u);
   const PC::internal::Labeling_acceptance valid = [&seg](const std::vector<std::size_t>& l) {
     seg.update(l);
@@ -539,7 +578,7 @@ TEST(HillClimbing, RealizabilityRepairOnFertility)
   };
   const std::size_t moves = PC::internal::repair_unrealizable_labeling(tris, points, labels, valid);
   EXPECT_GT(moves, 0u);
-  EXPECT_LT(PC::internal::unrealizable_score(PC::internal::unrealizable_labeling(tris, points, labels)), before);
+  EXPECT_LT(PC::internal::unrealizable_labeling(tris, points, labels).score(), before);
   seg.update(labels);
   EXPECT_TRUE(seg.is_valid());
   EXPECT_EQ(opposite_pairs_by_vertex(m, labels), 0u);

@@ -940,6 +940,48 @@ TEST(ChartPolygons, LoopsOfAnExactPolycubeAndArcLengthPlacement)
   }
 }
 
+// A side whose vertices are out of order along its PolyCube edge (here two of them swapped)
+// inverts the triangles along it; unfold_chart_sides() places it again by arc length, once for
+// its two charts, and leaves ordered sides alone.
+TEST(ChartPolygons, UnfoldingAChartSide)
+{
+  const Mesh m = make_l_shape(3);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, labels);
+  ASSERT_EQ(r.flipped_triangles, 0u);
+  std::vector<V3> pts;
+  std::vector<PC::internal::Tri> tris;
+  surface_arrays(m, pts, tris);
+  const PC::internal::Chart_decomposition cd = PC::internal::compute_charts(tris, labels);
+  const PC::internal::Chart_loops cl = PC::internal::chart_loops(cd, tris, pts.size());
+  const double tol = 1e-9 * r.bbox_diagonal;
+  std::vector<V3> q = r.polycube_points;
+  EXPECT_EQ(PC::internal::unfold_chart_sides(cd, tris, pts, q, tol), 0u);
+  EXPECT_EQ(q, r.polycube_points);
+  // the first side with two vertices between its corners: swap them
+  const PC::internal::Chart_loop* loop = nullptr;
+  std::size_t side = 0;
+  for(std::size_t c = 0; c < cd.chart_label.size() && loop == nullptr; ++c)
+  {
+    const PC::internal::Chart_loop& l = cl.loops[c][0];
+    for(std::size_t s = 0; s + 1 < l.corners.size() && loop == nullptr; ++s)
+      if(l.corners[s + 1] - l.corners[s] >= 3)
+      {
+        loop = &l;
+        side = s;
+      }
+  }
+  ASSERT_NE(loop, nullptr);
+  const std::size_t v1 = loop->vertices[loop->corners[side] + 1], v2 = loop->vertices[loop->corners[side] + 2];
+  std::swap(q[v1], q[v2]);
+  EXPECT_FALSE(PC::internal::side_is_ordered(*loop, side, q, tol));
+  EXPECT_GT(PC::internal::count_flipped_triangles(tris, labels, q), 0u);
+  EXPECT_EQ(PC::internal::unfold_chart_sides(cd, tris, pts, q, tol), 1u);
+  EXPECT_TRUE(PC::internal::side_is_ordered(*loop, side, q, tol));
+  EXPECT_EQ(PC::internal::count_flipped_triangles(tris, labels, q), 0u);
+  EXPECT_EQ(PC::internal::unfold_chart_sides(cd, tris, pts, q, tol), 0u);
+}
+
 TEST(ChartPolygons, StraightBoundariesOnTheSphere)
 {
   // the sphere's normal labeling has curved chart boundaries: after the exact PolyCube, the

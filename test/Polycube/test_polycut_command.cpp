@@ -248,6 +248,13 @@ TEST(PolycutOptions, DefaultsAndValues)
   polycut::Options v;
   ASSERT_EQ(polycut::parse_options({"m.off", "-v"}, v, err), polycut::Parse_outcome::RUN) << err;
   EXPECT_TRUE(v.verbose);
+  EXPECT_EQ(v.realizability_iterations, 30u); // the default
+  polycut::Options ri;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--realizability-iterations", "0"}, ri, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_EQ(ri.realizability_iterations, 0u);
+  polycut::Options ri12;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--realizability-iterations=12"}, ri12, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_EQ(ri12.realizability_iterations, 12u);
 }
 
 TEST(PolycutOptions, HelpVersionAndErrors)
@@ -278,6 +285,8 @@ TEST(PolycutOptions, HelpVersionAndErrors)
     {"a.off", "--boundary-optimization"},          // missing value
     {"a.off", "--slivers", "merge"},               // not absorb/keep
     {"a.off", "--repair-realizability", "yes"},    // not on/off
+    {"a.off", "--realizability-iterations", "-1"}, // not a non-negative integer
+    {"a.off", "--realizability-iterations"},       // missing value
   };
   for(const auto& args : bad)
   {
@@ -294,7 +303,8 @@ TEST(PolycutOptions, HelpExplainsEveryOption)
   const std::string u = polycut::usage();
   for(const char* opt : {"-o", "--compactness", "--stage", "graphcut", "label", "--hill-climbing", "--threads",
                          "--quiet", "--verbose", "--help", "--version", "--energy-weighting", "labels.txt", "report.json",
-                         "--boundary-optimization", "--slivers", "--repair-realizability"})
+                         "--boundary-optimization", "--slivers", "--repair-realizability",
+                         "--realizability-iterations"})
     EXPECT_NE(u.find(opt), std::string::npos) << opt;
 }
 
@@ -346,6 +356,13 @@ void check_run(const std::string& mesh, const fs::path& out, const std::string& 
                          "charts_not_turning_as_polygons"})
       EXPECT_TRUE(lab["final"].has(k)) << k;
     EXPECT_EQ(lab["final"]["opposite_adjacencies"].number, 0.);
+    if(extra.find("graphcut") == std::string::npos)
+    {
+      ASSERT_TRUE(lab.has("hill_climbing"));
+      for(const char* k : {"iterations", "stop_reason", "realizability_iterations", "unrealizable_score"})
+        EXPECT_TRUE(lab["hill_climbing"].has(k)) << k;
+      EXPECT_TRUE(rep["parameters"].has("realizability_iterations"));
+    }
   }
   for(const char* k : {"load", "graphcut", "total"})
     EXPECT_TRUE(rep["timing_s"].has(k)) << k;
@@ -406,7 +423,8 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   ASSERT_TRUE(rep.has("polycube"));
   for(const char* k : {"tetrahedra", "flipped_tetrahedra", "flipped_triangles", "max_planarity_deviation", "iterations",
                        "relabeled_faces", "merged_charts", "invalid_chart_polygons", "straightened_boundary_vertices",
-                       "enforced_side_orders", "contradictory_chart_sides", "realizability_moves", "local_moves"})
+                       "enforced_side_orders", "contradictory_chart_sides", "realizability_moves", "local_moves",
+                       "unfolded_sides"})
     EXPECT_TRUE(rep["polycube"].has(k)) << k;
   EXPECT_GT(rep["polycube"]["tetrahedra"].number, 0.);
   EXPECT_LE(rep["polycube"]["max_planarity_deviation"].number, 1e-9);

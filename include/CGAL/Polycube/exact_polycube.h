@@ -17,6 +17,7 @@
 #include <CGAL/Polycube/internal/deformation_corner_repair.h>
 #include <CGAL/Polycube/internal/deformation_hard_planarity.h>
 #include <CGAL/Polycube/internal/deformation_local_moves.h>
+#include <CGAL/Polycube/internal/deformation_unfold_sides.h>
 #include <CGAL/Polycube/internal/deformation_straight_boundaries.h>
 #include <CGAL/Polycube/internal/realizability_repair.h>
 #include <CGAL/Polycube/internal/segmentation_face_order.h>
@@ -71,6 +72,7 @@ struct Polycube_result
   std::size_t enforced_side_orders = 0;              ///< plane orders required by the chart sides enforced after the first hard solve (0: not asked, not needed or not better; see `enforce_side_orders`)
   std::size_t realizability_moves = 0;               ///< relabelings made by `repair_unrealizable_labeling` (their faces count in `relabeled_faces`)
   std::size_t local_moves = 0;                       ///< vertices moved by the last greedy clean-up of the inverted elements
+  std::size_t unfolded_sides = 0;                    ///< chart sides whose vertices were out of order along their PolyCube edge after the untangling, placed again by arc length
   std::size_t contradictory_chart_sides = 0;         ///< chart sides whose required plane order contradicts others (a cycle of orders) after the first hard solve: the labeling cannot realize them
   bool untangling_time_limit_reached = false;         ///< the untangling stopped at `untangling_time_limit` (wall clock)
   bool untangling_work_limit_reached = false;         ///< the untangling stopped at `untangling_work_limit`
@@ -135,7 +137,11 @@ struct Polycube_result
  * fewest inverted elements is kept; its labeling is `Polycube_result::labels`. When elements stay
  * inverted, a greedy pass moves each free vertex of an inverted element toward the centroid of its
  * neighbours, along its free axes (the chart planes stay), when that leaves fewer inverted elements
- * around it (`Polycube_result::local_moves`).
+ * around it (`Polycube_result::local_moves`). A chart side whose vertices were left out of order
+ * along its PolyCube edge (folded back past a corner: the triangles on both sides of it are then
+ * inverted together, which no single vertex move repairs) is also placed again on its edge by arc
+ * length before the greedy pass; this is kept when it ends with fewer inverted elements than the
+ * greedy pass alone (`Polycube_result::unfolded_sides`).
  *
  * \tparam TriangleMesh a model of `FaceListGraph`
  * \tparam NamedParameters a sequence of \ref Polycube_namedparameters "Named Parameters"
@@ -549,8 +555,32 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   // toward the centroid of their neighbours, kept when their star has fewer inverted elements
   if(best_inverted > 0)
   {
+    // a side whose vertices are folded back past a corner (or out of order along its edge) inverts
+    // the triangles on both of its sides together: placed again by arc length, then the greedy
+    // moves; kept when that ends with fewer inverted elements than the greedy moves alone
+    std::vector<internal::Vec3> g = h;
     res.local_moves = internal::greedy_local_untangling(res.tets, tris, work_labels, points.size(), h);
-    if(verbose)
+    const std::size_t unfolded =
+      internal::unfold_chart_sides(internal::compute_charts(tris, work_labels), tris, points, g, 1e-9 * diag);
+    if(unfolded > 0)
+    {
+      const std::size_t moves = internal::greedy_local_untangling(res.tets, tris, work_labels, points.size(), g);
+      const std::size_t with = internal::count_inverted_tetrahedra(res.tets, g) +
+                               internal::count_flipped_triangles(tris, work_labels, g);
+      const std::size_t without = internal::count_inverted_tetrahedra(res.tets, h) +
+                                  internal::count_flipped_triangles(tris, work_labels, h);
+      if(verbose)
+        std::cerr << "polycube: " << unfolded << " chart sides placed again by arc length and " << moves
+                  << " greedy local moves: " << with << " inverted elements, against " << without << " with "
+                  << res.local_moves << " greedy local moves alone" << std::endl;
+      if(with < without)
+      {
+        h.swap(g);
+        res.unfolded_sides = unfolded;
+        res.local_moves = moves;
+      }
+    }
+    else if(verbose)
       std::cerr << "polycube: " << res.local_moves << " greedy local moves" << std::endl;
   }
   for(std::size_t f = 0; f < tris.size(); ++f)

@@ -97,6 +97,13 @@ struct Hill_climbing_result
   std::size_t collapsing_triangles_before_cleanup = 0;
   std::size_t collapsing_triangles = 0;      ///< the collapsing triangles of the returned labeling
   std::size_t collapse_relabeled_faces = 0;  ///< faces relabeled by the clean-up of collapsing triangles
+  /// iterations searched after the first valid, all-monotone labeling because it was not realizable
+  /// (see `max_realizability_iterations`)
+  std::size_t realizability_iterations = 0;
+  /// the realizability score of the searched labeling when it is valid and all-monotone: its chart sides whose
+  /// plane orders contradict each other plus four per chart that does not turn as a polygon, measured on the
+  /// input (0: realizable); 0 also when not checked
+  std::size_t unrealizable_score = 0;
 };
 
 /// \cond SKIP_IN_MANUAL
@@ -104,11 +111,13 @@ namespace internal_np {
 enum hill_climbing_callback_t { hill_climbing_callback };
 enum remove_collapsing_triangles_t { remove_collapsing_triangles };
 enum absorb_sliver_charts_t { absorb_sliver_charts };
+enum max_realizability_iterations_t { max_realizability_iterations };
 }
 namespace parameters {
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(hill_climbing_callback_t, hill_climbing_callback)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(remove_collapsing_triangles_t, remove_collapsing_triangles)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(absorb_sliver_charts_t, absorb_sliver_charts)
+CGAL_POLYCUBE_ADD_NAMED_PARAMETER(max_realizability_iterations_t, max_realizability_iterations)
 } // namespace parameters
 /// \endcond
 
@@ -139,6 +148,8 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
     choose_parameter(get_parameter(np, internal_np::max_hill_climbing_iterations), std::size_t(500));
   const double time_limit = choose_parameter(get_parameter(np, internal_np::time_limit), 300.);
   const bool remove_collapsing = choose_parameter(get_parameter(np, internal_np::remove_collapsing_triangles), true);
+  const std::size_t max_realizability =
+    choose_parameter(get_parameter(np, internal_np::max_realizability_iterations), std::size_t(30));
   const std::function<void(const Hill_climbing_progress&)> callback = choose_parameter(
     get_parameter(np, internal_np::hill_climbing_callback), std::function<void(const Hill_climbing_progress&)>());
   CGAL_precondition(delta > 0. && radius_fraction > 0.);
@@ -149,6 +160,8 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
   {
     Seg probe(tm);
     shared.init_geometry(probe, radius_fraction);
+    if(max_realizability > 0 && result.mode != Hill_climbing_mode::NONE)
+      shared.init_realizability(probe);
   }
 
   // The start labeling, analysed once: done already?
@@ -169,10 +182,56 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
     result.all_monotone = br.mono.all_monotone();
     result.stop_reason = reason;
     result.branch = br.direction;
+    result.unrealizable_score = br.unrealizable == std::size_t(-1) ? 0 : br.unrealizable;
+  };
+
+  // Realizability: a valid, all-monotone labeling whose chart sides no choice of chart planes can
+  // realize does not end the search; its charts on those sides are unfrozen and its corners there
+  // become defects, for at most `max_realizability` more iterations. The best valid, all-monotone
+  // labeling met (lowest realizability score, then lowest energy) is returned if none is realizable.
+  struct Best_valid_monotone
+  {
+    std::vector<std::size_t> labels;
+    std::size_t score = std::size_t(-1), branch = 0;
+    double energy = std::numeric_limits<double>::infinity();
+  } best_vm;
+  const auto record = [&](Branch& br) {
+    if(!br.is_valid_monotone() || br.unrealizable == std::size_t(-1))
+      return;
+    const double e = energy.evaluate(br.labels);
+    if(br.unrealizable < best_vm.score || (br.unrealizable == best_vm.score && e < best_vm.energy))
+    {
+      best_vm.labels = br.labels;
+      best_vm.score = br.unrealizable;
+      best_vm.energy = e;
+      best_vm.branch = br.direction;
+    }
+  };
+  const auto unfreeze_unrealizable = [&]() {
+    std::vector<std::size_t> faces;
+    for(auto& br : branches)
+      if(br->unrealizable != std::size_t(-1) && br->unrealizable > 0)
+        for(std::size_t c : br->unrealizable_charts)
+          faces.insert(faces.end(), br->seg.chart_faces(c).begin(), br->seg.chart_faces(c).end());
+    if(faces.empty() || shared.unfreeze(faces) == 0)
+      return;
+    for(auto& br : branches)
+      for(std::size_t f = 0; f < br->labels.size(); ++f)
+        br->refresh_unary(shared, f);
+  };
+  bool finished_best_vm = false;
+  const auto finish_best_valid_monotone = [&](const std::string& reason) {
+    finished_best_vm = true;
+    labels = best_vm.labels;
+    result.valid = result.all_monotone = true;
+    result.stop_reason = reason;
+    result.branch = best_vm.branch;
+    result.unrealizable_score = best_vm.score;
   };
 
   const std::vector<std::size_t> start_labels = labels;
   const std::size_t start_score = branches[0]->score;
+  record(*branches[0]);
   if(branches[0]->is_done())
   {
     finish(*branches[0], "the start labeling is valid and all-monotone");
@@ -225,6 +284,7 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
           }
         }
       }
+      record(*branches[0]);
       if(branches[0]->is_done())
       {
         finish(*branches[0], "the labeling at compactness " + std::to_string(result.start_compactness) +
@@ -278,8 +338,11 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
     std::cerr << "\n";
 #endif
     result.graph_cuts += branches.size();
+    for(auto& br : branches)
+      record(*br);
+    unfreeze_unrealizable();
 
-    // a branch that reached a valid, all-monotone labeling ends the search
+    // a branch that reached a valid, all-monotone (and realizable) labeling ends the search
     double best_energy = std::numeric_limits<double>::infinity();
     for(auto& br : branches)
       if(br->is_done())
@@ -293,7 +356,15 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
       }
     if(winner != nullptr)
     {
-      finish(*winner, "valid and all-monotone");
+      finish(*winner, best_vm.score == std::size_t(-1) || result.realizability_iterations == 0
+                        ? "valid and all-monotone" : "valid, all-monotone and realizable");
+      break;
+    }
+    if(best_vm.score != std::size_t(-1) && ++result.realizability_iterations > max_realizability)
+    {
+      --result.realizability_iterations;
+      finish_best_valid_monotone("valid and all-monotone; " + std::to_string(max_realizability) +
+                                 " more iterations did not make it realizable");
       break;
     }
 
@@ -311,6 +382,7 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
         iterations_without_progress = 0;
         const std::vector<std::size_t> saved = best.labels;
         const std::size_t merged = best.merge_small_charts(shared, np);
+        record(best);
         if(merged > 0 && best.is_done())
         {
           result.merged_charts = merged;
@@ -329,6 +401,7 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
           if(c.relabeled_faces > 0)
           {
             best.analyse(shared, np);
+            record(best);
             if(best.is_done())
             {
               winner = &best;
@@ -390,7 +463,12 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
     }
   }
 
-  if(winner == nullptr)
+  if(winner == nullptr && !finished_best_vm && best_vm.score != std::size_t(-1))
+  {
+    // a cap stopped the search after a valid, all-monotone labeling was met
+    finish_best_valid_monotone("valid and all-monotone; " + result.stop_reason + " before it was realizable");
+  }
+  else if(winner == nullptr && !finished_best_vm)
   {
     Branch& best = *shared.best_branch(branches);
     result.merged_charts = best.merge_small_charts(shared, np);
@@ -456,6 +534,22 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
  * returned, with `valid` / `all_monotone` saying what it is — never silently. At the end, charts
  * with fewer than four neighbours are merged into the neighbour they share the longest boundary
  * with, when that keeps the labeling free of opposite labels.
+ *
+ * <b>Realizability</b> (not in the paper). A valid, all-monotone labeling can still be impossible to
+ * realize by chart planes: the sides of its charts can require plane orders that contradict each
+ * other (a chart of axis \f$a\f$ both above and below another one, when a slanted chart meets
+ * charts at several heights), or a chart's sides can fail to turn as a polygon's. This is measured
+ * on the input, as in `compute_exact_polycube()` (`Polycube_result::contradictory_chart_sides`),
+ * and scored as the contradictory sides plus four per chart that does not turn as a polygon. When
+ * the first valid, all-monotone labeling met has a positive score, the search does not stop: the
+ * charts on those sides and at their end corners are unfrozen (and never frozen again), the corners
+ * become defects, perturbed like turning points, and those of the charts that are small (under 2 %
+ * of the area, not the only chart of their label) have their label penalized like a chart with fewer
+ * than four neighbours, for at most `max_realizability_iterations` more iterations. It stops at the first realizable valid, all-monotone labeling, or else returns the
+ * valid, all-monotone labeling met with the lowest score (then the lowest energy)
+ * (`Hill_climbing_result::realizability_iterations`, `Hill_climbing_result::unrealizable_score`). With
+ * `max_realizability_iterations` = 0 the search stops at the first valid, all-monotone labeling, as
+ * in the paper.
  *
  * <b>Collapsing triangles.</b> In the exact PolyCube (`compute_exact_polycube()`), the charts of an
  * axis \f$b\f$ that share a vertex form one <em>plane group</em>, whose vertices all get the same
@@ -525,6 +619,12 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
  *                           does not reach a valid, all-monotone labeling this way, it is run again without}
  *     \cgalParamType{bool}
  *     \cgalParamDefault{`true`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{max_realizability_iterations}
+ *     \cgalParamDescription{the iterations searched on after the first valid, all-monotone labeling when it is not
+ *                           realizable by chart planes (see above); 0: stop at the first valid, all-monotone labeling}
+ *     \cgalParamType{std::size_t}
+ *     \cgalParamDefault{`30`}
  *   \cgalParamNEnd
  *   \cgalParamNBegin{hill_climbing_callback}
  *     \cgalParamDescription{called after each iteration with the progress of the search}

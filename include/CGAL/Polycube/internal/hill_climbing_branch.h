@@ -13,6 +13,7 @@
 #include <CGAL/Polycube/Labeling_energy.h>
 #include <CGAL/Polycube/Multilabel_energy.h>
 #include <CGAL/Polycube/internal/labeling_feasibility.h>
+#include <CGAL/Polycube/internal/polycube_plane_order.h>
 #include <CGAL/Polycube/label.h>
 #include <CGAL/Polycube/chart_validity.h>
 #include <CGAL/Polycube/turning_points.h>
@@ -33,7 +34,9 @@ namespace internal {
 // Something the search must remove, and where.
 struct Hill_climbing_defect
 {
-  enum Kind { TURNING_POINT, HIGH_VALENCE_CORNER, CORNER_FREE_LOOP, SMALL_CHART, MISSING_LABEL };
+  // UNREALIZABLE_CORNER: a corner at the end of a chart side that no choice of chart planes can
+  // realize (polycube_plane_order.h), only looked for in valid, all-monotone labelings
+  enum Kind { TURNING_POINT, HIGH_VALENCE_CORNER, CORNER_FREE_LOOP, SMALL_CHART, MISSING_LABEL, UNREALIZABLE_CORNER };
   Kind kind;
   std::array<double, 3> position; // unused for SMALL_CHART and MISSING_LABEL
   std::size_t chart;              // SMALL_CHART: the chart whose label is penalized; MISSING_LABEL: the label
@@ -80,6 +83,55 @@ struct Hill_climbing_shared
       total_area += E.area(f);
   }
 
+  // the geometry of the realizability check (polycube_plane_order.h), on the input points
+  template <typename Seg>
+  void init_realizability(const Seg& seg)
+  {
+    check_realizability = true;
+    triangles.assign(seg.number_of_faces(), Tri{{0, 0, 0}});
+    for(std::size_t f = 0; f < triangles.size(); ++f)
+      for(std::size_t k = 0; k < 3; ++k)
+        triangles[f][k] = seg.halfedge_target(3 * f + k);
+    points.resize(seg.number_of_vertices());
+    for(std::size_t v = 0; v < points.size(); ++v)
+    {
+      const auto& p = seg.point(v);
+      points[v] = Vec3{{p[0], p[1], p[2]}};
+    }
+    adjacency = Triangle_adjacency(triangles);
+    never_freeze.assign(E.number_of_faces(), 0);
+    vertex_faces.assign(points.size(), {});
+    for(std::size_t f = 0; f < triangles.size(); ++f)
+      for(std::size_t v : triangles[f])
+        vertex_faces[v].push_back(f);
+  }
+
+  // the faces of `faces` are no longer frozen and are never frozen again; the labels forbidden
+  // next to frozen charts are recomputed. Returns the number of faces unfrozen.
+  std::size_t unfreeze(const std::vector<std::size_t>& faces)
+  {
+    std::size_t n = 0;
+    for(std::size_t f : faces)
+    {
+      never_freeze[f] = 1;
+      if(frozen[f])
+      {
+        frozen[f] = 0;
+        --number_of_frozen_faces;
+        ++n;
+      }
+    }
+    if(n == 0)
+      return 0;
+    std::fill(forbidden.begin(), forbidden.end(), std::uint8_t(0));
+    for(std::size_t f = 0; f < frozen.size(); ++f)
+      if(frozen[f])
+        for(std::size_t g : neighbors[f])
+          if(!frozen[g])
+            forbidden[g] |= static_cast<std::uint8_t>((1u << frozen_labels[f]) | (1u << opposite_label(frozen_labels[f])));
+    return n;
+  }
+
   double squared_distance(std::size_t f, const std::array<double, 3>& p) const
   {
     const auto& c = centroids[f];
@@ -102,7 +154,7 @@ struct Hill_climbing_shared
     const std::size_t L = br.seg.chart_label(c);
     for(std::size_t f : br.seg.chart_faces(c))
     {
-      if(frozen[f] || (forbidden[f] & (1u << L)))
+      if(frozen[f] || (forbidden[f] & (1u << L)) || (!never_freeze.empty() && never_freeze[f]))
         return false;
       for(std::size_t g : neighbors[f])
         if(br.labels[g] == L && br.seg.face_chart(g) != c)
@@ -199,6 +251,13 @@ struct Hill_climbing_shared
   std::size_t sliver_faces = 10;
   bool absorb_slivers = true;
   std::size_t max_cycles = 4;
+  // realizability (init_realizability())
+  bool check_realizability = false;
+  std::vector<Tri> triangles;
+  std::vector<Vec3> points;
+  Triangle_adjacency adjacency;
+  std::vector<char> never_freeze; // faces unfrozen for realizability
+  std::vector<std::vector<std::size_t> > vertex_faces;
 };
 
 template <typename Seg>
@@ -211,7 +270,10 @@ struct Hill_climbing_branch
       seg(tm), step(shared.delta)
   {}
 
-  bool is_done() const { return seg.is_valid() && mono.all_monotone(); }
+  // valid and all-monotone (the paper's goal)
+  bool is_valid_monotone() const { return seg.is_valid() && mono.all_monotone(); }
+  // and realizable, when the search checks it
+  bool is_done() const { return is_valid_monotone() && (unrealizable == 0 || unrealizable == std::size_t(-1)); }
 
   template <typename NP>
   void analyse(const Hill_climbing_shared& shared, const NP& np)
@@ -290,6 +352,59 @@ struct Hill_climbing_branch
       else
         defects.push_back(Hill_climbing_defect{Hill_climbing_defect::MISSING_LABEL, {{0., 0., 0.}}, l});
     }
+    // a valid, all-monotone labeling that no choice of chart planes realizes: the corners of its
+    // contradictory sides and of its charts that do not turn as polygons are defects, and the
+    // charts of those sides and at those corners are not good (not frozen)
+    unrealizable = std::size_t(-1);
+    unrealizable_charts.clear();
+    if(shared.check_realizability && seg.is_valid() && mono.all_monotone())
+    {
+      const Unrealizable_labeling u = unrealizable_labeling(shared.triangles, shared.points, labels, &shared.adjacency);
+      unrealizable = u.score();
+      if(unrealizable > 0)
+      {
+        std::vector<std::size_t> seg_chart(u.chart_faces.size(), 0);
+        for(std::size_t f = 0; f < labels.size(); ++f)
+          seg_chart[u.face_chart[f]] = seg.face_chart(f);
+        std::vector<std::size_t> corners;
+        const auto add_side = [&](const Chart_side& sd) {
+          corners.push_back(sd.first);
+          corners.push_back(sd.last);
+          unrealizable_charts.push_back(seg_chart[sd.chart]);
+          unrealizable_charts.push_back(seg_chart[sd.neighbor]);
+        };
+        for(std::size_t s : u.cyclic_sides)
+          add_side(u.sides[s]);
+        for(std::size_t c : u.bad_charts)
+          for(const Chart_side& sd : u.sides)
+            if(sd.chart == c)
+              add_side(sd);
+        std::sort(corners.begin(), corners.end());
+        corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+        // the charts at those corners too: the plane groups whose order is contradictory
+        for(std::size_t v : corners)
+        {
+          defects.push_back(Hill_climbing_defect{Hill_climbing_defect::UNREALIZABLE_CORNER, seg.point(v), 0});
+          for(std::size_t f : shared.vertex_faces[v])
+            unrealizable_charts.push_back(seg.face_chart(f));
+        }
+        std::sort(unrealizable_charts.begin(), unrealizable_charts.end());
+        unrealizable_charts.erase(std::unique(unrealizable_charts.begin(), unrealizable_charts.end()), unrealizable_charts.end());
+        // a small chart among them (under 2 % of the area, not the only one of its label) is
+        // penalized like a chart with few neighbours, so that the search may absorb it
+        std::vector<char> penalized(nc, 0);
+        for(const Hill_climbing_defect& d : defects)
+          if(d.kind == Hill_climbing_defect::SMALL_CHART)
+            penalized[d.chart] = 1;
+        for(std::size_t c : unrealizable_charts)
+        {
+          good_chart[c] = 0;
+          if(!penalized[c] && seg.chart_area(c) < 0.02 * shared.total_area && charts_of_label[seg.chart_label(c)] > 1)
+            defects.push_back(Hill_climbing_defect{Hill_climbing_defect::SMALL_CHART, {{0., 0., 0.}}, c});
+        }
+      }
+    }
+
     score = defects.size();
     for(std::size_t c = 0; c < nc; ++c)
       score += good_chart[c] ? 0 : 1;
@@ -538,6 +653,10 @@ struct Hill_climbing_branch
   double step;
   bool stalled = false, chart_split = false, needs_analysis = false;
   std::size_t previous_charts = 0, frozen_here = 0, score = 0;
+  // the realizability score of a valid, all-monotone labeling (contradictory sides + 4 x charts not
+  // turning as polygons, 0: realizable), -1 when not checked; the charts involved
+  std::size_t unrealizable = std::size_t(-1);
+  std::vector<std::size_t> unrealizable_charts;
   std::array<std::size_t, NUMBER_OF_LABELS> missing_steps{}; // iterations each label has been missing
 };
 

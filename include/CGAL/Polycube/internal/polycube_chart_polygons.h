@@ -238,32 +238,37 @@ inline std::vector<std::size_t> invalid_chart_polygons(const Chart_decomposition
   return invalid;
 }
 
-// places the vertices of each side of `loop` (between two consecutive corners) on the segment
-// between the positions of its corners in p, by arc length of the side measured in `ref`; the
-// corners keep their positions. A loop without corners is left as it is. Returns the number of
-// vertices placed.
-inline std::size_t place_loop_by_arc_length(const Chart_loop& loop, const std::vector<Vec3>& ref, std::vector<Vec3>& p)
+// places the vertices of side s of `loop` (between its corners s and s + 1) on the segment between
+// the positions of its corners in p, by arc length of the side measured in `ref`; the corners keep
+// their positions. Returns the number of vertices placed.
+inline std::size_t place_side_by_arc_length(const Chart_loop& loop, std::size_t s, const std::vector<Vec3>& ref,
+                                            std::vector<Vec3>& p)
 {
   const std::size_t k = loop.corners.size(), n = loop.vertices.size();
-  std::size_t placed = 0;
-  for(std::size_t s = 0; s < k; ++s)
+  const std::size_t b = loop.corners[s], e = s + 1 < k ? loop.corners[s + 1] : loop.corners[0] + n;
+  double total = 0.;
+  for(std::size_t i = b; i < e; ++i)
+    total += norm3(sub3(ref[loop.vertices[(i + 1) % n]], ref[loop.vertices[i % n]]));
+  const Vec3 A = p[loop.vertices[b]], B = p[loop.vertices[e % n]];
+  double run = 0.;
+  for(std::size_t i = b + 1; i < e; ++i)
   {
-    const std::size_t b = loop.corners[s], e = s + 1 < k ? loop.corners[s + 1] : loop.corners[0] + n;
-    double total = 0.;
-    for(std::size_t i = b; i < e; ++i)
-      total += norm3(sub3(ref[loop.vertices[(i + 1) % n]], ref[loop.vertices[i % n]]));
-    const Vec3 A = p[loop.vertices[b]], B = p[loop.vertices[e % n]];
-    double run = 0.;
-    for(std::size_t i = b + 1; i < e; ++i)
-    {
-      run += norm3(sub3(ref[loop.vertices[i % n]], ref[loop.vertices[(i - 1) % n]]));
-      const double t = total > 0. ? run / total : double(i - b) / double(e - b);
-      Vec3& x = p[loop.vertices[i % n]];
-      for(int a = 0; a < 3; ++a)
-        x[a] = A[a] + t * (B[a] - A[a]);
-      ++placed;
-    }
+    run += norm3(sub3(ref[loop.vertices[i % n]], ref[loop.vertices[(i - 1) % n]]));
+    const double t = total > 0. ? run / total : double(i - b) / double(e - b);
+    Vec3& x = p[loop.vertices[i % n]];
+    for(int a = 0; a < 3; ++a)
+      x[a] = A[a] + t * (B[a] - A[a]);
   }
+  return e - b - 1;
+}
+
+// places the vertices of every side of `loop` by arc length (place_side_by_arc_length()). A loop
+// without corners is left as it is. Returns the number of vertices placed.
+inline std::size_t place_loop_by_arc_length(const Chart_loop& loop, const std::vector<Vec3>& ref, std::vector<Vec3>& p)
+{
+  std::size_t placed = 0;
+  for(std::size_t s = 0; s < loop.corners.size(); ++s)
+    placed += place_side_by_arc_length(loop, s, ref, p);
   return placed;
 }
 

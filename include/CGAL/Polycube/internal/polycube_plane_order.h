@@ -442,7 +442,10 @@ struct Unrealizable_labeling
   std::vector<std::size_t> cyclic_sides;  // indices in `sides`
   std::vector<std::size_t> bad_charts;    // charts whose loops miscount
   std::vector<std::size_t> chart_faces;   // per chart, its number of faces
+  std::vector<std::size_t> face_chart;    // per face, its chart (the charts of `sides`)
   std::size_t size() const { return cyclic_sides.size() + bad_charts.size(); }
+  // how far from realizable: a chart that does not turn as a polygon weighs four sides
+  std::size_t score() const { return cyclic_sides.size() + 4 * bad_charts.size(); }
 };
 
 inline Unrealizable_labeling unrealizable_labeling(const std::vector<Tri>& tris, const std::vector<Vec3>& points,
@@ -479,6 +482,7 @@ inline Unrealizable_labeling unrealizable_labeling(const std::vector<Tri>& tris,
   u.chart_faces.assign(cd.chart_label.size(), 0);
   for(std::size_t c : cd.face_chart)
     ++u.chart_faces[c];
+  u.face_chart = cd.face_chart;
   return u;
 }
 

@@ -25,8 +25,6 @@ namespace CGAL {
 namespace Polycube {
 namespace internal {
 
-inline std::size_t unrealizable_score(const Unrealizable_labeling& u) { return u.cyclic_sides.size() + 4 * u.bad_charts.size(); }
-
 // Returns the number of moves kept; `labels` is relabeled in place. `points` are the input
 // positions, `accept` decides whether a labeling may be kept (e.g. valid).
 inline std::size_t repair_unrealizable_labeling(const std::vector<Tri>& tris, const std::vector<Vec3>& points,
@@ -128,7 +126,7 @@ inline std::size_t repair_unrealizable_labeling(const std::vector<Tri>& tris, co
           candidate[f] = to[k];
         // the score first: the caller's acceptance (e.g. a validity analysis) is the dearer test
         Unrealizable_labeling v = unrealizable_labeling(tris, points, candidate, &adjacency);
-        if(unrealizable_score(v) < unrealizable_score(u) && (!accept || accept(candidate)))
+        if(v.score() < u.score() && (!accept || accept(candidate)))
         {
           labels.swap(candidate);
           u = std::move(v);

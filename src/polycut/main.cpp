@@ -131,6 +131,8 @@ int run(const polycut::Options& opt)
   labeling["corner_split"]["remaining_high_valence_corners"] = lr.remaining_high_valence_corners;
 
   // --- hill climbing (§3.2) -------------------------------------------------------------
+  // when the search went on for realizability: the first valid, all-monotone labeling it met
+  std::vector<std::size_t> first_valid_monotone_labels;
   if(opt.stage != polycut::Stage::GRAPHCUT)
   {
     progress.begin("hill climbing");
@@ -165,6 +167,7 @@ int run(const polycut::Options& opt)
     h["cap_reached"] = hc.cap_reached;
     h["realizability_iterations"] = hc.realizability_iterations;
     h["unrealizable_score"] = hc.unrealizable_score;
+    first_valid_monotone_labels = hc.first_valid_monotone_labels;
     h["stop_reason"] = hc.stop_reason;
     timing["hill_climbing"] = progress.end("hill climbing", std::to_string(hc.iterations) + " iterations, " +
                                                               hc.stop_reason + "; collapsing triangles " +
@@ -172,28 +175,38 @@ int run(const polycut::Options& opt)
                                                               " -> " + std::to_string(hc.collapsing_triangles));
   }
 
-  // --- boundary optimization (§3.2.2) on an approximate PolyCube ----------------------------
-  // (its tetrahedral mesh is reused by the exact PolyCube)
-  std::unique_ptr<PC::Polycube_deformation_result> approximate;
-  if(opt.stage == polycut::Stage::POLYCUBE && opt.boundary_optimization)
+  // --- boundary optimization (§3.2.2) on an approximate PolyCube, and the exact PolyCube (§4) --
+  // of the labeling of the search; when that PolyCube keeps inverted elements and the search went
+  // on for realizability, also of the first valid, all-monotone labeling (where the paper's search
+  // stops): the one with fewer inverted elements is kept
+  struct Candidate
   {
+    std::string source;
+    std::vector<std::size_t> labels;
+    std::unique_ptr<PC::Polycube_deformation_result> approximate; // its tetrahedral mesh is reused
+    polycut::Json boundary_optimization = polycut::Json::object();
+    double time_approximate = 0., time_boundary_optimization = 0.;
+    std::unique_ptr<PC::Polycube_result> polycube;
+    std::size_t inverted() const { return polycube->flipped_tetrahedra + polycube->flipped_triangles; }
+  };
+  const auto optimize_boundaries = [&](Candidate& c) {
     progress.begin("boundary optimization");
     const double sigma = 0.25;
     parameters["boundary_alignment_sigma"] = sigma;
-    polycut::Json& b = report["boundary_optimization"];
+    polycut::Json& b = c.boundary_optimization;
     try
     {
-      approximate.reset(new PC::Polycube_deformation_result(PC::compute_polycube_deformation(mesh, labels)));
-      const PC::Polycube_deformation_result& d = *approximate;
+      c.approximate.reset(new PC::Polycube_deformation_result(PC::compute_polycube_deformation(mesh, c.labels)));
+      const PC::Polycube_deformation_result& d = *c.approximate;
       // TetGen runs here (the exact PolyCube reuses its mesh): it is counted in tet_mesh below
-      timing["approximate_deformation"] = d.time_deformation;
+      c.time_approximate = d.time_deformation;
       const std::vector<std::array<double, 3> > deformed(
         d.points.begin(), d.points.begin() + std::ptrdiff_t(mesh.number_of_vertices()));
       const PC::Boundary_optimization_result bo = PC::optimize_chart_boundaries(
-        mesh, labels, deformed, PC::parameters::boundary_alignment_sigma(sigma, np));
+        mesh, c.labels, deformed, PC::parameters::boundary_alignment_sigma(sigma, np));
       b = polycut::boundary_optimization_section(bo);
       b["deformation_misalignment"] = d.misalignment;
-      timing["boundary_optimization"] = bo.time;
+      c.time_boundary_optimization = bo.time;
       progress.end("boundary optimization",
                    std::to_string(bo.faces_changed) + " faces changed, alignment " + std::to_string(bo.alignment_before) +
                      " -> " + std::to_string(bo.alignment_after));
@@ -201,12 +214,70 @@ int run(const polycut::Options& opt)
     catch(const std::exception& e)
     {
       // the exact PolyCube below meets the same problem and reports it
-      approximate.reset();
+      c.approximate.reset();
       b = polycut::Json::object();
       b["ran"] = false;
       b["reason"] = std::string(e.what());
       progress.end("boundary optimization", "skipped");
       progress.warning(std::string("boundary optimization skipped: ") + e.what());
+    }
+  };
+  const auto exact_polycube = [&](Candidate& c) {
+    progress.begin("polycube");
+    c.polycube.reset(new PC::Polycube_result(PC::compute_exact_polycube(
+      mesh, c.labels,
+      PC::parameters::approximate_polycube(
+        c.approximate.get(), PC::parameters::repair_unrealizable_labeling(opt.repair_realizability,
+                                                                          PC::parameters::verbose(opt.verbose))))));
+    const PC::Polycube_result& pc = *c.polycube;
+    progress.end("polycube", std::to_string(pc.tets.tetrahedra.size()) + " tetrahedra, " +
+                               std::to_string(pc.flipped_tetrahedra) + " inverted, " +
+                               std::to_string(pc.flipped_triangles) + " flipped triangles (" + c.source + ")");
+  };
+  std::unique_ptr<Candidate> kept;
+  polycut::Json candidates = polycut::Json::array();
+  std::size_t candidates_tried = 0;
+  if(opt.stage == polycut::Stage::POLYCUBE)
+  {
+    kept.reset(new Candidate);
+    kept->source = "search";
+    kept->labels = labels;
+    if(opt.boundary_optimization)
+      optimize_boundaries(*kept);
+    exact_polycube(*kept);
+    const auto describe = [](const Candidate& c) {
+      polycut::Json e = polycut::Json::object();
+      e["labeling"] = c.source;
+      e["flipped_tetrahedra"] = c.polycube->flipped_tetrahedra;
+      e["flipped_triangles"] = c.polycube->flipped_triangles;
+      e["time_s"] = c.time_approximate + c.time_boundary_optimization + c.polycube->time_tet_mesh +
+                    c.polycube->time_deformation;
+      return e;
+    };
+    candidates.push_back(describe(*kept));
+    ++candidates_tried;
+    if(kept->inverted() > 0 && !first_valid_monotone_labels.empty())
+    {
+      std::unique_ptr<Candidate> other(new Candidate);
+      other->source = "first_valid_monotone";
+      other->labels = first_valid_monotone_labels;
+      if(opt.boundary_optimization)
+        optimize_boundaries(*other);
+      exact_polycube(*other);
+      candidates.push_back(describe(*other));
+      ++candidates_tried;
+      if(other->inverted() < kept->inverted())
+        kept.swap(other);
+    }
+    labels = kept->labels;
+    if(opt.boundary_optimization)
+    {
+      report["boundary_optimization"] = kept->boundary_optimization;
+      if(kept->approximate)
+      {
+        timing["approximate_deformation"] = kept->time_approximate;
+        timing["boundary_optimization"] = kept->time_boundary_optimization;
+      }
     }
   }
 
@@ -233,17 +304,13 @@ int run(const polycut::Options& opt)
     progress.warning(std::string("the final labeling is ") + (valid ? "valid" : "not valid") + " and " +
                      (monotone ? "all-monotone" : "not all-monotone") + " (see report.json labeling.final)");
 
-  // --- exact PolyCube (§4) ---------------------------------------------------------------
-  if(opt.stage == polycut::Stage::POLYCUBE)
+  // --- exact PolyCube (§4): the kept candidate ------------------------------------------
+  if(kept)
   {
-    progress.begin("polycube");
-    const PC::Polycube_result pc =
-      PC::compute_exact_polycube(mesh, labels,
-                                 PC::parameters::approximate_polycube(
-                                   approximate.get(),
-                                   PC::parameters::repair_unrealizable_labeling(
-                                     opt.repair_realizability, PC::parameters::verbose(opt.verbose))));
+    const PC::Polycube_result& pc = *kept->polycube;
     polycut::Json& j = report["polycube"];
+    j["labeling"] = kept->source;
+    j["candidates"] = candidates;
     j["tetrahedra"] = pc.tets.tetrahedra.size();
     j["points"] = pc.tets.points.size();
     j["flipped_tetrahedra"] = pc.flipped_tetrahedra;
@@ -282,7 +349,7 @@ int run(const polycut::Options& opt)
       write_or_throw(PC::write_turning_points_xyz((outdir / "final_turning_points.xyz").string(), final_mono),
                      outdir / "final_turning_points.xyz");
     }
-    timing["tet_mesh"] = pc.time_tet_mesh + (approximate ? approximate->time_tet_mesh : 0.);
+    timing["tet_mesh"] = pc.time_tet_mesh + (kept->approximate ? kept->approximate->time_tet_mesh : 0.);
     timing["deformation"] = pc.time_deformation;
     std::vector<std::array<double, 3> > surface(pc.polycube_points.begin(),
                                                 pc.polycube_points.begin() + std::ptrdiff_t(mesh.number_of_vertices()));
@@ -299,9 +366,11 @@ int run(const polycut::Options& opt)
     write_or_throw(PC::write_medit((outdir / "tets.mesh").string(), pc.tets), outdir / "tets.mesh");
     write_or_throw(PC::write_medit((outdir / "polycube_tets.mesh").string(), pc.tets, pc.polycube_points),
                    outdir / "polycube_tets.mesh");
-    progress.end("polycube", std::to_string(pc.tets.tetrahedra.size()) + " tetrahedra, " +
-                               std::to_string(pc.flipped_tetrahedra) + " inverted, " +
-                               std::to_string(pc.flipped_triangles) + " flipped triangles");
+    if(candidates_tried > 1)
+      progress.message("kept the exact PolyCube of the " +
+                       std::string(kept->source == "search" ? "labeling of the search"
+                                                            : "first valid, all-monotone labeling") +
+                       " (fewer inverted elements)");
     for(const std::string& w : pc.warnings)
       progress.warning(w);
   }

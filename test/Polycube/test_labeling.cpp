@@ -548,6 +548,10 @@ TEST(HillClimbing, SearchGoesOnForARealizableLabelingOnFertility)
   EXPECT_GT(r.realizability_iterations, 0u);
   EXPECT_LT(s, s0);
   EXPECT_EQ(opposite_pairs_by_vertex(m, searched), 0u);
+  // the first valid, all-monotone labeling of the search is the one the paper's stop returns
+  ASSERT_FALSE(r.first_valid_monotone_labels.empty());
+  EXPECT_EQ(r.first_valid_monotone_labels, first);
+  EXPECT_TRUE(r0.first_valid_monotone_labels.empty());
 }
 
 // The hill-climbing labeling of fertility (without the realizability search) is valid and

@@ -424,8 +424,17 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   for(const char* k : {"tetrahedra", "flipped_tetrahedra", "flipped_triangles", "max_planarity_deviation", "iterations",
                        "relabeled_faces", "merged_charts", "invalid_chart_polygons", "straightened_boundary_vertices",
                        "enforced_side_orders", "contradictory_chart_sides", "realizability_moves", "local_moves",
-                       "unfolded_sides"})
+                       "unfolded_sides", "labeling", "candidates"})
     EXPECT_TRUE(rep["polycube"].has(k)) << k;
+  // the labeling of the search first; the first valid, all-monotone one only when that leaves inverted elements
+  const std::string kept = rep["polycube"]["labeling"].string;
+  EXPECT_TRUE(kept == "search" || kept == "first_valid_monotone") << kept;
+  const Value& cands = rep["polycube"]["candidates"];
+  ASSERT_EQ(cands.kind, Value::ARRAY);
+  ASSERT_GE(cands.array.size(), 1u);
+  EXPECT_EQ(cands.array[0]["labeling"].string, "search");
+  if(cands.array[0]["flipped_tetrahedra"].number + cands.array[0]["flipped_triangles"].number == 0.)
+    EXPECT_EQ(cands.array.size(), 1u); // a clean first candidate is kept without trying another
   EXPECT_GT(rep["polycube"]["tetrahedra"].number, 0.);
   EXPECT_LE(rep["polycube"]["max_planarity_deviation"].number, 1e-9);
   ASSERT_TRUE(rep.has("metrics"));

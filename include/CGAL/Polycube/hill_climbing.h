@@ -104,6 +104,11 @@ struct Hill_climbing_result
   /// plane orders contradict each other plus four per chart that does not turn as a polygon, measured on the
   /// input (0: realizable); 0 also when not checked
   std::size_t unrealizable_score = 0;
+  /// when the search went on for realizability and returns another labeling: the first valid, all-monotone
+  /// labeling it met, where the paper's search stops (as `max_realizability_iterations` = 0 returns it, collapsing
+  /// triangles removed likewise); empty otherwise. Which of the two gives the better exact PolyCube varies
+  /// from mesh to mesh: `polycut --stage polycube` tries this one when the other leaves inverted elements.
+  std::vector<std::size_t> first_valid_monotone_labels;
 };
 
 /// \cond SKIP_IN_MANUAL
@@ -195,10 +200,20 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
     std::size_t score = std::size_t(-1), branch = 0;
     double energy = std::numeric_limits<double>::infinity();
   } best_vm;
+  // the first valid, all-monotone labeling met (where the paper's search stops: the lowest energy among
+  // the branches that get there at the same iteration)
+  std::vector<std::size_t> first_vm;
+  double first_vm_energy = std::numeric_limits<double>::infinity();
+  bool first_vm_closed = false;
   const auto record = [&](Branch& br) {
     if(!br.is_valid_monotone() || br.unrealizable == std::size_t(-1))
       return;
     const double e = energy.evaluate(br.labels);
+    if(!first_vm_closed && e < first_vm_energy)
+    {
+      first_vm = br.labels;
+      first_vm_energy = e;
+    }
     if(br.unrealizable < best_vm.score || (br.unrealizable == best_vm.score && e < best_vm.energy))
     {
       best_vm.labels = br.labels;
@@ -206,6 +221,16 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
       best_vm.energy = e;
       best_vm.branch = br.direction;
     }
+  };
+  // once the first valid, all-monotone labeling is met (where the paper's search stops), the
+  // realizability defects come into play (before, the search is the paper's, step for step)
+  const auto close_first_valid_monotone = [&]() {
+    if(first_vm.empty() || first_vm_closed)
+      return;
+    first_vm_closed = true;
+    shared.realizability_active = true;
+    for(auto& br : branches)
+      br->analyse(shared, np);
   };
   const auto unfreeze_unrealizable = [&]() {
     std::vector<std::size_t> faces;
@@ -230,8 +255,9 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
   };
 
   const std::vector<std::size_t> start_labels = labels;
-  const std::size_t start_score = branches[0]->score;
+  const std::size_t start_score = branches[0]->paper_score();
   record(*branches[0]);
+  close_first_valid_monotone();
   if(branches[0]->is_done())
   {
     finish(*branches[0], "the start labeling is valid and all-monotone");
@@ -285,6 +311,7 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
         }
       }
       record(*branches[0]);
+      close_first_valid_monotone();
       if(branches[0]->is_done())
       {
         finish(*branches[0], "the labeling at compactness " + std::to_string(result.start_compactness) +
@@ -340,6 +367,7 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
     result.graph_cuts += branches.size();
     for(auto& br : branches)
       record(*br);
+    close_first_valid_monotone();
     unfreeze_unrealizable();
 
     // a branch that reached a valid, all-monotone (and realizable) labeling ends the search
@@ -383,6 +411,7 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
         const std::vector<std::size_t> saved = best.labels;
         const std::size_t merged = best.merge_small_charts(shared, np);
         record(best);
+        close_first_valid_monotone();
         if(merged > 0 && best.is_done())
         {
           result.merged_charts = merged;
@@ -402,6 +431,7 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
           {
             best.analyse(shared, np);
             record(best);
+            close_first_valid_monotone();
             if(best.is_done())
             {
               winner = &best;
@@ -472,7 +502,7 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
   {
     Branch& best = *shared.best_branch(branches);
     result.merged_charts = best.merge_small_charts(shared, np);
-    if(best.score > start_score)
+    if(best.paper_score() > start_score)
     {
       // the search made things worse: return the start labeling, analysed
       best.labels = start_labels;
@@ -484,6 +514,8 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
     if(result.valid && result.all_monotone)
       result.stop_reason += "; valid and all-monotone after merging small charts";
   }
+  if(!first_vm.empty() && first_vm != labels)
+    result.first_valid_monotone_labels.swap(first_vm);
   result.energy = energy.evaluate(labels);
   return result;
 }
@@ -547,9 +579,11 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
  * of the area, not the only chart of their label) have their label penalized like a chart with fewer
  * than four neighbours, for at most `max_realizability_iterations` more iterations. It stops at the first realizable valid, all-monotone labeling, or else returns the
  * valid, all-monotone labeling met with the lowest score (then the lowest energy)
- * (`Hill_climbing_result::realizability_iterations`, `Hill_climbing_result::unrealizable_score`). With
- * `max_realizability_iterations` = 0 the search stops at the first valid, all-monotone labeling, as
- * in the paper.
+ * (`Hill_climbing_result::realizability_iterations`, `Hill_climbing_result::unrealizable_score`). Up to
+ * the first valid, all-monotone labeling the search is the paper's, step for step: that labeling is
+ * the one `max_realizability_iterations` = 0 returns (the search then stops there, as in the paper),
+ * and it is also returned in `Hill_climbing_result::first_valid_monotone_labels` when the search
+ * returns another one.
  *
  * <b>Collapsing triangles.</b> In the exact PolyCube (`compute_exact_polycube()`), the charts of an
  * axis \f$b\f$ that share a vertex form one <em>plane group</em>, whose vertices all get the same
@@ -660,6 +694,12 @@ Hill_climbing_result hill_climb(const TriangleMesh& tm, const Labeling_energy& e
   if(choose_parameter(get_parameter(np, internal_np::remove_collapsing_triangles), true))
   {
     Segmentation<TriangleMesh> seg(tm);
+    if(!result.first_valid_monotone_labels.empty())
+    {
+      internal::remove_collapsing_triangles(seg, result.first_valid_monotone_labels, np);
+      if(result.first_valid_monotone_labels == labels)
+        result.first_valid_monotone_labels.clear();
+    }
     const internal::Collapse_cleanup_result c = internal::remove_collapsing_triangles(seg, labels, np);
     result.collapsing_triangles_before_cleanup = c.before;
     result.collapsing_triangles = c.after;

@@ -253,6 +253,7 @@ struct Hill_climbing_shared
   std::size_t max_cycles = 4;
   // realizability (init_realizability())
   bool check_realizability = false;
+  bool realizability_active = false; // the realizability defects are used (after the first valid, all-monotone labeling)
   std::vector<Tri> triangles;
   std::vector<Vec3> points;
   Triangle_adjacency adjacency;
@@ -357,11 +358,13 @@ struct Hill_climbing_branch
     // charts of those sides and at those corners are not good (not frozen)
     unrealizable = std::size_t(-1);
     unrealizable_charts.clear();
+    const std::size_t defects_before_realizability = defects.size();
+    std::size_t charts_made_not_good = 0;
     if(shared.check_realizability && seg.is_valid() && mono.all_monotone())
     {
       const Unrealizable_labeling u = unrealizable_labeling(shared.triangles, shared.points, labels, &shared.adjacency);
       unrealizable = u.score();
-      if(unrealizable > 0)
+      if(unrealizable > 0 && shared.realizability_active)
       {
         std::vector<std::size_t> seg_chart(u.chart_faces.size(), 0);
         for(std::size_t f = 0; f < labels.size(); ++f)
@@ -398,6 +401,7 @@ struct Hill_climbing_branch
             penalized[d.chart] = 1;
         for(std::size_t c : unrealizable_charts)
         {
+          charts_made_not_good += good_chart[c] ? 1 : 0;
           good_chart[c] = 0;
           if(!penalized[c] && seg.chart_area(c) < 0.02 * shared.total_area && charts_of_label[seg.chart_label(c)] > 1)
             defects.push_back(Hill_climbing_defect{Hill_climbing_defect::SMALL_CHART, {{0., 0., 0.}}, c});
@@ -408,6 +412,7 @@ struct Hill_climbing_branch
     score = defects.size();
     for(std::size_t c = 0; c < nc; ++c)
       score += good_chart[c] ? 0 : 1;
+    realizability_penalty = defects.size() - defects_before_realizability + charts_made_not_good;
     for(bool u : used)
       score += u ? 0 : 100;
   }
@@ -607,7 +612,7 @@ struct Hill_climbing_branch
             order.push_back(l);
         std::sort(order.begin(), order.end(),
                   [&](std::size_t a, std::size_t b) { return shared_length[a] > shared_length[b]; });
-        const std::size_t before = score + seg.validity().opposite_adjacencies;
+        const std::size_t before = paper_score() + seg.validity().opposite_adjacencies;
         const std::vector<std::size_t> saved = labels;
         bool done = false;
         for(std::size_t L : order)
@@ -623,7 +628,7 @@ struct Hill_climbing_branch
           for(std::size_t f : faces)
             labels[f] = L;
           analyse(shared, np);
-          if(score + seg.validity().opposite_adjacencies < before)
+          if(paper_score() + seg.validity().opposite_adjacencies < before)
           {
             ++merged;
             any = done = true;
@@ -657,6 +662,11 @@ struct Hill_climbing_branch
   // turning as polygons, 0: realizable), -1 when not checked; the charts involved
   std::size_t unrealizable = std::size_t(-1);
   std::vector<std::size_t> unrealizable_charts;
+  // the part of `score` due to realizability (its defects and the charts it made not good): the
+  // search's decisions that the paper makes (merges, the fallback to the start) ignore it, so that
+  // the first valid, all-monotone labeling is the one the paper's search reaches
+  std::size_t realizability_penalty = 0;
+  std::size_t paper_score() const { return score - realizability_penalty; }
   std::array<std::size_t, NUMBER_OF_LABELS> missing_steps{}; // iterations each label has been missing
 };
 

@@ -512,15 +512,37 @@ TEST(HillClimbing, SliversAreAbsorbed)
   EXPECT_EQ(opposite_pairs_by_vertex(m, absorbed), 0u);
 }
 
+// the triangles and points of m, in the segmentation's order
+static void triangles_and_points(const PC::Segmentation<Mesh>& seg, std::vector<std::array<std::size_t, 3> >& tris,
+                                 std::vector<std::array<double, 3> >& points)
+{
+  tris = PC::internal::segmentation_triangles(seg);
+  points.resize(seg.number_of_vertices());
+  for(std::size_t v = 0; v < points.size(); ++v)
+    points[v] = seg.point(v);
+}
+
 // the realizability score (polycube_plane_order.h) of a labeling of m, on its input points
 static std::size_t realizability_score(const Mesh& m, const std::vector<std::size_t>& labels)
 {
-  PC::Segmentation<Mesh> seg(m);
-  const std::vector<std::array<std::size_t, 3> > tris = PC::internal::segmentation_triangles(seg);
-  std::vector<std::array<double, 3> > points(seg.number_of_vertices());
-  for(std::size_t v = 0; v < points.size(); ++v)
-    points[v] = seg.point(v);
+  const PC::Segmentation<Mesh> seg(m);
+  std::vector<std::array<std::size_t, 3> > tris;
+  std::vector<std::array<double, 3> > points;
+  triangles_and_points(seg, tris, points);
   return PC::internal::unrealizable_labeling(tris, points, labels).score();
+}
+
+// reads fertility.off of the shared data into m and returns its §3.1 labeling at c = 3 in
+// `start`; false when the shared data is absent
+static bool fertility_and_start(Mesh& m, std::vector<std::size_t>& start, std::string& path)
+{
+  path = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/fertility.off";
+  if(!std::filesystem::exists(path))
+    return false;
+  PC::Input_report rep;
+  PC::read_input_mesh(path, m, rep);
+  start = run_label_faces(m, 3.);
+  return true;
 }
 
 // The first valid, all-monotone labeling the search meets on fertility cannot be realized by chart
@@ -528,13 +550,11 @@ static std::size_t realizability_score(const Mesh& m, const std::vector<std::siz
 // max_realizability_iterations more iterations), and the result is still valid and all-monotone.
 TEST(HillClimbing, SearchGoesOnForARealizableLabelingOnFertility)
 {
-  const std::string path = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/fertility.off";
-  if(!std::filesystem::exists(path))
-    GTEST_SKIP() << path << " is absent (the shared data folder is not next to the project)";
   Mesh m;
-  PC::Input_report rep;
-  PC::read_input_mesh(path, m, rep);
-  const std::vector<std::size_t> start = run_label_faces(m, 3.);
+  std::vector<std::size_t> start;
+  std::string path;
+  if(!fertility_and_start(m, start, path))
+    GTEST_SKIP() << path << " is absent (the shared data folder is not next to the project)";
   const PC::Labeling_energy E(m, PC::parameters::compactness(3.));
   std::vector<std::size_t> first = start, searched = start;
   const PC::Hill_climbing_result r0 = PC::hill_climb(m, E, first, PC::parameters::max_realizability_iterations(0));
@@ -559,21 +579,18 @@ TEST(HillClimbing, SearchGoesOnForARealizableLabelingOnFertility)
 // realizable and keep it valid.
 TEST(HillClimbing, RealizabilityRepairOnFertility)
 {
-  const std::string path = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/fertility.off";
-  if(!std::filesystem::exists(path))
-    GTEST_SKIP() << path << " is absent (the shared data folder is not next to the project)";
   Mesh m;
-  PC::Input_report rep;
-  PC::read_input_mesh(path, m, rep);
-  std::vector<std::size_t> labels = run_label_faces(m, 3.);
+  std::vector<std::size_t> labels;
+  std::string path;
+  if(!fertility_and_start(m, labels, path))
+    GTEST_SKIP() << path << " is absent (the shared data folder is not next to the project)";
   const PC::Labeling_energy E(m, PC::parameters::compactness(3.));
   const PC::Hill_climbing_result r = PC::hill_climb(m, E, labels, PC::parameters::max_realizability_iterations(0));
   ASSERT_TRUE(r.valid && r.all_monotone) << r.stop_reason;
   PC::Segmentation<Mesh> seg(m);
-  const std::vector<std::array<std::size_t, 3> > tris = PC::internal::segmentation_triangles(seg);
-  std::vector<std::array<double, 3> > points(seg.number_of_vertices());
-  for(std::size_t v = 0; v < points.size(); ++v)
-    points[v] = seg.point(v);
+  std::vector<std::array<std::size_t, 3> > tris;
+  std::vector<std::array<double, 3> > points;
+  triangles_and_points(seg, tris, points);
   const std::size_t before = PC::internal::unrealizable_labeling(tris, points, labels).score();
   ASSERT_GT(before, 0u);
   const PC::internal::Labeling_acceptance valid = [&seg](const std::vector<std::size_t>& l) {

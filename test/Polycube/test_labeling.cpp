@@ -576,7 +576,7 @@ TEST(HillClimbing, SearchGoesOnForARealizableLabelingOnFertility)
 
 // The hill-climbing labeling of fertility (without the realizability search) is valid and
 // all-monotone but its chart planes cannot realize it; the realizability moves make it more
-// realizable and keep it valid.
+// realizable and keep it valid, by the better of the two greedy paths.
 TEST(HillClimbing, RealizabilityRepairOnFertility)
 {
   Mesh m;
@@ -597,9 +597,36 @@ TEST(HillClimbing, RealizabilityRepairOnFertility)
     seg.update(l);
     return seg.is_valid();
   };
+  // the two greedy paths: accepted moves only, and through labelings the acceptance refuses
+  std::vector<std::vector<std::size_t> > vertex_faces(points.size());
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    for(std::size_t v : tris[f])
+      vertex_faces[v].push_back(f);
+  const PC::internal::Triangle_adjacency adjacency(tris);
+  std::vector<std::size_t> each = labels, through = labels;
+  std::size_t each_score = 0, through_score = 0;
+  PC::internal::realizability_path(tris, points, vertex_faces, adjacency, each, valid, true, 32, each_score);
+  const std::size_t through_moves =
+    PC::internal::realizability_path(tris, points, vertex_faces, adjacency, through, valid, false, 32, through_score);
+  EXPECT_EQ(each_score, PC::internal::unrealizable_labeling(tris, points, each).score());
+  if(through_moves > 0)
+  {
+    EXPECT_TRUE(valid(through)); // the path's result is an accepted labeling
+    EXPECT_EQ(through_score, PC::internal::unrealizable_labeling(tris, points, through).score());
+    EXPECT_LT(through_score, before);
+  }
+  // an acceptance that refuses every other labeling: nothing is kept
+  const std::vector<std::size_t> start = labels;
+  std::vector<std::size_t> unchanged = labels;
+  const PC::internal::Labeling_acceptance only_start = [&start](const std::vector<std::size_t>& l) { return l == start; };
+  EXPECT_EQ(PC::internal::repair_unrealizable_labeling(tris, points, unchanged, only_start), 0u);
+  EXPECT_EQ(unchanged, start);
+
   const std::size_t moves = PC::internal::repair_unrealizable_labeling(tris, points, labels, valid);
   EXPECT_GT(moves, 0u);
-  EXPECT_LT(PC::internal::unrealizable_labeling(tris, points, labels).score(), before);
+  const std::size_t after = PC::internal::unrealizable_labeling(tris, points, labels).score();
+  EXPECT_LT(after, before);
+  EXPECT_EQ(after, std::min(each_score, through_moves > 0 ? through_score : each_score));
   seg.update(labels);
   EXPECT_TRUE(seg.is_valid());
   EXPECT_EQ(opposite_pairs_by_vertex(m, labels), 0u);

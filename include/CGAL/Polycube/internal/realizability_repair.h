@@ -8,7 +8,8 @@
 // polygon's, a small chart (at most 1/40 of the faces) is absorbed by its neighbour, one ring of
 // faces is moved across the side, or the side is flipped (the faces of both charts along it take
 // the label of the third charts at its two corners). A move is kept when the number of
-// unrealizable sides and charts drops and the caller accepts the labeling.
+// unrealizable sides and charts drops; the result is a labeling the caller accepts, reached either
+// by accepted moves only or by a path that passes through refused labelings.
 
 #ifndef CGAL_POLYCUBE_INTERNAL_REALIZABILITY_REPAIR_H
 #define CGAL_POLYCUBE_INTERNAL_REALIZABILITY_REPAIR_H
@@ -25,19 +26,21 @@ namespace CGAL {
 namespace Polycube {
 namespace internal {
 
-// Returns the number of moves kept; `labels` is relabeled in place. `points` are the input
-// positions, `accept` decides whether a labeling may be kept (e.g. valid).
-inline std::size_t repair_unrealizable_labeling(const std::vector<Tri>& tris, const std::vector<Vec3>& points,
-                                                std::vector<std::size_t>& labels, const Labeling_acceptance& accept,
-                                                std::size_t max_moves = 32)
+// One greedy path of moves, each lowering the score, from `labels` (relabeled in place). With
+// `accept_each_move`, every move must satisfy `accept`; otherwise the path goes through labelings
+// `accept` refuses (e.g. a move that leaves a chart with three neighbours, which the next move
+// completes), and `labels` ends as the accepted labeling of lowest score met on it (the start when
+// none is better). Returns the moves up to that labeling and its score through `score`.
+inline std::size_t realizability_path(const std::vector<Tri>& tris, const std::vector<Vec3>& points,
+                                      const std::vector<std::vector<std::size_t> >& vertex_faces,
+                                      const Triangle_adjacency& adjacency, std::vector<std::size_t>& labels,
+                                      const Labeling_acceptance& accept, bool accept_each_move, std::size_t max_moves,
+                                      std::size_t& score)
 {
   const std::size_t none = std::size_t(-1);
-  std::vector<std::vector<std::size_t> > vertex_faces(points.size());
-  for(std::size_t f = 0; f < tris.size(); ++f)
-    for(std::size_t v : tris[f])
-      vertex_faces[v].push_back(f);
-  const Triangle_adjacency adjacency(tris);
   Unrealizable_labeling u = unrealizable_labeling(tris, points, labels, &adjacency);
+  std::vector<std::size_t> best_labels;
+  std::size_t best_moves = 0, best_score = u.score();
   std::size_t moves = 0;
   while(moves < max_moves && u.size() > 0)
   {
@@ -126,7 +129,7 @@ inline std::size_t repair_unrealizable_labeling(const std::vector<Tri>& tris, co
           candidate[f] = to[k];
         // the score first: the caller's acceptance (e.g. a validity analysis) is the dearer test
         Unrealizable_labeling v = unrealizable_labeling(tris, points, candidate, &adjacency);
-        if(v.score() < u.score() && (!accept || accept(candidate)))
+        if(v.score() < u.score() && (!accept_each_move || !accept || accept(candidate)))
         {
           labels.swap(candidate);
           u = std::move(v);
@@ -139,8 +142,59 @@ inline std::size_t repair_unrealizable_labeling(const std::vector<Tri>& tris, co
     if(!kept)
       break;
     ++moves;
+    if(!accept_each_move && u.score() < best_score && (!accept || accept(labels)))
+    {
+      best_labels = labels;
+      best_moves = moves;
+      best_score = u.score();
+    }
   }
-  return moves;
+  if(accept_each_move)
+  {
+    score = u.score();
+    return moves;
+  }
+  if(best_moves > 0)
+    labels.swap(best_labels);
+  else
+    labels.clear(); // no accepted labeling better than the start
+  score = best_score;
+  return best_moves;
+}
+
+// Returns the number of moves kept; `labels` is relabeled in place. `points` are the input
+// positions, `accept` decides whether a labeling may be kept (e.g. valid). Two greedy paths are
+// walked: one where every move is accepted, and one that may pass through refused labelings (a
+// single move can break what the next one restores); the accepted labeling of lowest score wins.
+inline std::size_t repair_unrealizable_labeling(const std::vector<Tri>& tris, const std::vector<Vec3>& points,
+                                                std::vector<std::size_t>& labels, const Labeling_acceptance& accept,
+                                                std::size_t max_moves = 32)
+{
+  std::vector<std::vector<std::size_t> > vertex_faces(points.size());
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    for(std::size_t v : tris[f])
+      vertex_faces[v].push_back(f);
+  const Triangle_adjacency adjacency(tris);
+  std::vector<std::size_t> each = labels;
+  std::size_t each_score = 0;
+  const std::size_t each_moves =
+    realizability_path(tris, points, vertex_faces, adjacency, each, accept, true, max_moves, each_score);
+  if(!accept || each_score == 0)
+  {
+    labels.swap(each);
+    return each_moves;
+  }
+  std::vector<std::size_t> through = labels;
+  std::size_t through_score = 0;
+  const std::size_t through_moves =
+    realizability_path(tris, points, vertex_faces, adjacency, through, accept, false, max_moves, through_score);
+  if(through_moves > 0 && through_score < each_score)
+  {
+    labels.swap(through);
+    return through_moves;
+  }
+  labels.swap(each);
+  return each_moves;
 }
 
 } // namespace internal

@@ -618,6 +618,38 @@ TEST(ExactPolycube, BoundaryOrderPairsHoldOnPolycubeInputs)
   }
 }
 
+namespace {
+
+// the faces around vertex v, their labels, and those of them alone in their label around v
+struct Faces_at_vertex
+{
+  std::vector<std::size_t> around, alone;
+  std::set<std::size_t> labels;
+};
+
+Faces_at_vertex faces_at_vertex(const std::vector<PC::internal::Tri>& tris, const std::vector<std::size_t>& labels,
+                                std::size_t v)
+{
+  Faces_at_vertex r;
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    if(std::find(tris[f].begin(), tris[f].end(), v) != tris[f].end())
+    {
+      r.around.push_back(f);
+      r.labels.insert(labels[f]);
+    }
+  for(std::size_t f : r.around)
+  {
+    std::size_t same = 0;
+    for(std::size_t g : r.around)
+      same += labels[g] == labels[f] ? 1 : 0;
+    if(same == 1)
+      r.alone.push_back(f);
+  }
+  return r;
+}
+
+} // namespace
+
 // a face alone in its chart around a corner is relabeled to a neighbouring label without changing
 // the chart graph; a face that is not alone there is kept
 TEST(ExactPolycube, CornerSectorRepair)
@@ -627,28 +659,15 @@ TEST(ExactPolycube, CornerSectorRepair)
   std::vector<V3> pts;
   std::vector<PC::internal::Tri> tris;
   surface_arrays(m, pts, tris);
-  const PC::internal::Chart_decomposition cd = PC::internal::compute_charts(tris, labels);
-  // faces at a cube corner (a vertex of 3 charts), alone or not in their chart there
+  // faces at a cube corner (a vertex of 3 charts, one per label), alone or not in their chart there
   std::vector<std::size_t> alone, shared;
   for(std::size_t v = 0; v < pts.size(); ++v)
   {
-    std::vector<std::size_t> around;
-    std::set<std::size_t> charts;
-    for(std::size_t f = 0; f < tris.size(); ++f)
-      if(std::find(tris[f].begin(), tris[f].end(), v) != tris[f].end())
-      {
-        around.push_back(f);
-        charts.insert(cd.face_chart[f]);
-      }
-    if(charts.size() < 3)
+    const Faces_at_vertex at = faces_at_vertex(tris, labels, v);
+    if(at.labels.size() < 3)
       continue;
-    for(std::size_t f : around)
-    {
-      std::size_t same = 0;
-      for(std::size_t g : around)
-        same += labels[g] == labels[f] ? 1 : 0;
-      (same == 1 ? alone : shared).push_back(f);
-    }
+    for(std::size_t f : at.around)
+      (std::find(at.alone.begin(), at.alone.end(), f) != at.alone.end() ? alone : shared).push_back(f);
   }
   ASSERT_FALSE(alone.empty());
   ASSERT_FALSE(shared.empty());
@@ -682,25 +701,11 @@ TEST(ExactPolycube, CornerSectorRepairRelabelsTheInvertedFace)
   bool found = false;
   for(std::size_t v = 0; v < pts.size() && !found; ++v)
   {
-    std::vector<std::size_t> around;
-    for(std::size_t f = 0; f < tris.size(); ++f)
-      if(std::find(tris[f].begin(), tris[f].end(), v) != tris[f].end())
-        around.push_back(f);
-    std::set<std::size_t> around_labels;
-    std::vector<std::size_t> alone;
-    for(std::size_t f : around)
+    const Faces_at_vertex at = faces_at_vertex(tris, labels, v);
+    if(at.labels.size() == 3 && at.alone.size() >= 2)
     {
-      around_labels.insert(labels[f]);
-      std::size_t same = 0;
-      for(std::size_t g : around)
-        same += labels[g] == labels[f] ? 1 : 0;
-      if(same == 1)
-        alone.push_back(f);
-    }
-    if(around_labels.size() == 3 && alone.size() >= 2)
-    {
-      first = *std::min_element(alone.begin(), alone.end());
-      last = *std::max_element(alone.begin(), alone.end());
+      first = *std::min_element(at.alone.begin(), at.alone.end());
+      last = *std::max_element(at.alone.begin(), at.alone.end());
       found = true;
     }
   }
@@ -813,6 +818,57 @@ TEST(ExactPolycube, GreedyLocalMovesUntangleADisplacedVertex)
         EXPECT_EQ(h[u][a], r.polycube_points[u][a]);
     }
   }
+}
+
+// the local corner repair after the untangling: a face alone in its chart at a cube corner is
+// taken into a neighbouring chart (the exact PolyCube of that labeling is the geometry); with its
+// old label back it is flat against that label, and relabel_corners_locally() relabels a face at
+// that corner, snaps its vertices to the planes of their charts and leaves nothing inverted
+TEST(ExactPolycube, CornerRelabeledLocallyAfterTheUntangling)
+{
+  const Mesh m = make_subdivided_cube(3);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  std::vector<V3> pts;
+  std::vector<PC::internal::Tri> tris;
+  surface_arrays(m, pts, tris);
+  const std::size_t ns = pts.size();
+  // a face alone in its chart at a cube corner, and the smaller label across its edges at the corner
+  std::size_t face = std::size_t(-1), target = std::size_t(-1);
+  for(std::size_t v = 0; v < ns && face == std::size_t(-1); ++v)
+  {
+    const Faces_at_vertex at = faces_at_vertex(tris, labels, v);
+    if(at.labels.size() != 3 || at.alone.empty())
+      continue;
+    face = at.alone.front();
+    std::set<std::size_t> others = at.labels;
+    others.erase(labels[face]);
+    target = *others.begin();
+  }
+  ASSERT_NE(face, std::size_t(-1)) << "no face alone in its chart at a cube corner";
+  std::vector<std::size_t> moved = labels;
+  moved[face] = target;
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, moved);
+  ASSERT_EQ(r.flipped_tetrahedra + r.flipped_triangles, 0u);
+  ASSERT_EQ(r.labels[face], target); // (the exact stage may relabel around it)
+  std::vector<V3> h = r.polycube_points;
+  std::vector<std::size_t> l = r.labels;
+  l[face] = labels[face];
+  ASSERT_TRUE(PC::internal::is_flipped_triangle(tris[face], l[face], h));
+  const std::vector<std::size_t> before = l;
+  const std::size_t relabeled = PC::internal::relabel_corners_locally(r.tets, tris, l, ns, h, {});
+  EXPECT_GE(relabeled, 1u);
+  std::size_t differ = 0;
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    differ += l[f] != before[f] ? 1 : 0;
+  EXPECT_EQ(differ, relabeled);
+  EXPECT_EQ(PC::internal::chart_graph_size(tris, l), PC::internal::chart_graph_size(tris, before));
+  EXPECT_EQ(PC::internal::count_inverted_tetrahedra(r.tets, h), 0u);
+  EXPECT_EQ(PC::internal::count_flipped_triangles(tris, l, h), 0u);
+  // every chart is still planar
+  const PC::internal::Chart_decomposition cd = PC::internal::compute_charts(tris, l);
+  EXPECT_LE(PC::internal::max_chart_spread(cd, h), 1e-12);
+  // nothing inverted: nothing to do
+  EXPECT_EQ(PC::internal::relabel_corners_locally(r.tets, tris, l, ns, h, {}), 0u);
 }
 
 // --- chart polygons, straight boundaries, small-chart merge (§4) ------------------------------

@@ -73,6 +73,7 @@ struct Polycube_result
   std::size_t realizability_moves = 0;               ///< relabelings made by `repair_unrealizable_labeling` (their faces count in `relabeled_faces`)
   std::size_t local_moves = 0;                       ///< vertices moved by the last greedy clean-up of the inverted elements
   std::size_t unfolded_sides = 0;                    ///< chart sides whose vertices were out of order along their PolyCube edge after the untangling, placed again by arc length
+  std::size_t locally_relabeled_faces = 0;           ///< faces alone in their chart at a corner, inverted after the untangling, relabeled with their vertices snapped to the planes of their new charts (they count in `relabeled_faces`)
   std::size_t contradictory_chart_sides = 0;         ///< chart sides whose required plane order contradicts others (a cycle of orders) after the first hard solve: the labeling cannot realize them
   bool untangling_time_limit_reached = false;         ///< the untangling stopped at `untangling_time_limit` (wall clock)
   bool untangling_work_limit_reached = false;         ///< the untangling stopped at `untangling_work_limit`
@@ -124,7 +125,9 @@ struct Polycube_result
  * of small charts below, PolyCube faces are still not valid polygons and
  * `repair_unrealizable_labeling` is on, the labeling is relabeled around the sides whose orders
  * contradict each other and the charts whose loops do not turn as a polygon's (measured on the
- * input): a small chart absorbed, one ring of faces moved across the side, or the side flipped.
+ * input): a small chart absorbed, one ring of faces moved across the side, or the side flipped,
+ * along the better of two greedy paths (one keeps the labeling valid at every move, the other may
+ * pass through invalid labelings and ends at the best valid one it met).
  * These moves are undone unless the next hard solve leaves fewer invalid PolyCube faces.
  *
  * When inverted triangles remain, the labeling is repaired and the hard solve and the untangling
@@ -136,12 +139,16 @@ struct Polycube_result
  * first, one face per corner). The round with the
  * fewest inverted elements is kept; its labeling is `Polycube_result::labels`. When elements stay
  * inverted, a greedy pass moves each free vertex of an inverted element toward the centroid of its
- * neighbours, along its free axes (the chart planes stay), when that leaves fewer inverted elements
+ * neighbours, or to the best point of a line through it along a free axis or toward that centroid,
+ * along its free axes (the chart planes stay), when that leaves fewer inverted elements
  * around it (`Polycube_result::local_moves`). A chart side whose vertices were left out of order
  * along its PolyCube edge (folded back past a corner: the triangles on both sides of it are then
  * inverted together, which no single vertex move repairs) is also placed again on its edge by arc
  * length before the greedy pass; this is kept when it ends with fewer inverted elements than the
- * greedy pass alone (`Polycube_result::unfolded_sides`).
+ * greedy pass alone (`Polycube_result::unfolded_sides`). Faces alone in their chart at a corner
+ * that are still inverted then are relabeled as in a repair round, their vertices snapped to the
+ * planes of their new charts, and the greedy pass runs again, when that leaves fewer inverted
+ * elements (`Polycube_result::locally_relabeled_faces`).
  *
  * \tparam TriangleMesh a model of `FaceListGraph`
  * \tparam NamedParameters a sequence of \ref Polycube_namedparameters "Named Parameters"
@@ -582,6 +589,17 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     }
     else if(verbose)
       std::cerr << "polycube: " << res.local_moves << " greedy local moves" << std::endl;
+    // triangles alone in their chart at a corner that stay inverted (the repair rounds were cut
+    // short): relabeled, their vertices snapped to their new chart planes, greedy moves again
+    if(n_repairs > 0)
+    {
+      res.locally_relabeled_faces =
+        internal::relabel_corners_locally(res.tets, tris, work_labels, points.size(), h, no_new_defects, n_repairs);
+      if(verbose && res.locally_relabeled_faces > 0)
+        std::cerr << "polycube: " << res.locally_relabeled_faces << " faces relabeled at corners after the untangling: "
+                  << internal::count_inverted_tetrahedra(res.tets, h) + internal::count_flipped_triangles(tris, work_labels, h)
+                  << " inverted elements" << std::endl;
+    }
   }
   for(std::size_t f = 0; f < tris.size(); ++f)
     res.relabeled_faces += work_labels[f] != labels[f] ? 1 : 0;

@@ -10,16 +10,30 @@
 // chart boundary vertex; never for a corner), with a few step lengths, and a move is kept only when
 // its star (the tetrahedra and surface triangles around it) then has fewer inverted elements. Each
 // kept move lowers the total number of inverted elements, planarity and the chart planes are kept.
+// When the steps toward the centroid leave inverted elements in its star, the vertex also tries the
+// best point of each line through it along a free axis, toward the centroid, or along the gradient
+// of an inverted element of its star: along a line, the orientation of every element of its star
+// is affine, so the interval where the most of them are positive is found by one sweep.
+//
+// When the work limit of the untangling stops the repair rounds of the exact PolyCube, a triangle
+// alone in its chart at a corner can stay inverted: it cannot span the corner of its PolyCube face.
+// relabel_corners_locally() relabels it as a repair round would (repair_corner_sectors()), but
+// instead of a new solve snaps the vertices of the relabeled faces to the planes of their new
+// charts (read on the other vertices of those charts) and runs the greedy moves again.
 
 #ifndef CGAL_POLYCUBE_INTERNAL_DEFORMATION_LOCAL_MOVES_H
 #define CGAL_POLYCUBE_INTERNAL_DEFORMATION_LOCAL_MOVES_H
 
 #include <CGAL/Polycube/label.h>
+#include <CGAL/Polycube/internal/deformation_corner_repair.h>
 #include <CGAL/Polycube/internal/deformation_hard_planarity.h>
 #include <CGAL/Polycube/internal/deformation_tet_mesh.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
+#include <map>
 #include <set>
 #include <vector>
 
@@ -78,6 +92,73 @@ inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const s
         k += is_flipped_triangle(tris[f], labels[f], h) ? 1 : 0;
     return k;
   };
+  // Along the line old + t d, the orientation of each element of the star of v is affine in t
+  // (v is one of its vertices): the t in [-reach, reach] where the most of them are positive, in
+  // the middle of its interval, the one nearest to 0 among equals (0 when none beats t = 0).
+  // Floating point; the caller checks the move with the exact predicates.
+  auto measure = [&](std::size_t e, bool tet, std::size_t v, const Vec3& q) {
+    if(tet)
+    {
+      std::array<Vec3, 4> x;
+      for(int k = 0; k < 4; ++k)
+        x[std::size_t(k)] = tets.tetrahedra[e][std::size_t(k)] == v ? q : h[tets.tetrahedra[e][std::size_t(k)]];
+      return dot3(cross3(sub3(x[1], x[0]), sub3(x[2], x[0])), sub3(x[3], x[0]));
+    }
+    std::array<Vec3, 3> x;
+    for(int k = 0; k < 3; ++k)
+      x[std::size_t(k)] = tris[e][std::size_t(k)] == v ? q : h[tris[e][std::size_t(k)]];
+    const int a = int(label_axis(labels[e])), i = (a + 1) % 3, j = (a + 2) % 3;
+    const double o = (x[1][i] - x[0][i]) * (x[2][j] - x[0][j]) - (x[1][j] - x[0][j]) * (x[2][i] - x[0][i]);
+    return o * double(label_sign(labels[e]));
+  };
+  auto best_point_on_line = [&](std::size_t v, const Vec3& old, const Vec3& d, double reach) {
+    if(!(reach > 0.))
+      return 0.;
+    // (breakpoint, +1 / -1): the element becomes positive / stops being positive there
+    std::vector<std::pair<double, int> > events;
+    int positive_at_start = 0; // positive at t = -reach
+    const Vec3 one{{old[0] + d[0], old[1] + d[1], old[2] + d[2]}};
+    auto add = [&](std::size_t e, bool tet) {
+      const double m0 = measure(e, tet, v, old), m1 = measure(e, tet, v, one), slope = m1 - m0;
+      const double at_start = m0 - reach * slope;
+      if(slope == 0.)
+      {
+        positive_at_start += m0 > 0. ? 1 : 0;
+        return;
+      }
+      const double b = -m0 / slope;
+      positive_at_start += at_start > 0. ? 1 : 0;
+      if(b > -reach && b < reach)
+        events.emplace_back(b, slope > 0. ? 1 : -1);
+    };
+    for(std::size_t t : vertex_tets[v])
+      add(t, true);
+    if(v < ns)
+      for(std::size_t f : vertex_tris[v])
+        add(f, false);
+    std::sort(events.begin(), events.end());
+    int count = positive_at_start, best_count = -1;
+    double lo = -reach, best_t = 0.;
+    for(std::size_t k = 0; k <= events.size(); ++k)
+    {
+      const double hi = k < events.size() ? events[k].first : reach;
+      if(hi > lo)
+      {
+        const double mid = 0.5 * (lo + hi);
+        if(count > best_count || (count == best_count && std::abs(mid) < std::abs(best_t)))
+        {
+          best_count = count;
+          best_t = mid;
+        }
+      }
+      if(k < events.size())
+      {
+        count += events[k].second;
+        lo = hi;
+      }
+    }
+    return best_t;
+  };
   std::size_t kept = 0;
   for(unsigned int pass = 0; pass < max_passes; ++pass)
   {
@@ -120,11 +201,77 @@ inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const s
         }
         h[v] = old;
       }
+      Vec3 best_position = old;
       if(best_step != 0.)
-      {
         for(int a = 0; a < 3; ++a)
           if(free[std::size_t(a)])
-            h[v][a] = old[a] + best_step * (centroid[a] - old[a]);
+            best_position[a] = old[a] + best_step * (centroid[a] - old[a]);
+      // the best point of a few lines through the vertex (each free axis, and toward the centroid)
+      if(best > 0)
+      {
+        double reach = 0.;
+        for(std::size_t u : nb)
+          reach = std::max(reach, norm3(sub3(h[u], old)));
+        std::vector<Vec3> lines;
+        for(int a = 0; a < 3; ++a)
+          if(free[std::size_t(a)])
+          {
+            Vec3 e{{0., 0., 0.}};
+            e[std::size_t(a)] = 1.;
+            lines.push_back(e);
+          }
+        Vec3 toward{{0., 0., 0.}};
+        for(int a = 0; a < 3; ++a)
+          if(free[std::size_t(a)])
+            toward[a] = centroid[a] - old[a];
+        auto add_line = [&lines](const Vec3& d) {
+          const double length = norm3(d);
+          if(length > 0.)
+            lines.push_back(Vec3{{d[0] / length, d[1] / length, d[2] / length}});
+        };
+        add_line(toward);
+        // and the direction in which each inverted element of the star grows fastest
+        if(free[0] + free[1] + free[2] > 1)
+        {
+          auto add_gradient = [&](std::size_t e, bool tet) {
+            const double m0 = measure(e, tet, v, old);
+            Vec3 g{{0., 0., 0.}};
+            for(int a = 0; a < 3; ++a)
+              if(free[std::size_t(a)])
+              {
+                Vec3 q = old;
+                q[std::size_t(a)] += 1.;
+                g[std::size_t(a)] = measure(e, tet, v, q) - m0;
+              }
+            add_line(g);
+          };
+          for(std::size_t t : vertex_tets[v])
+            if(is_inverted_tetrahedron(tets.tetrahedra[t], h))
+              add_gradient(t, true);
+          if(v < ns)
+            for(std::size_t f : vertex_tris[v])
+              if(is_flipped_triangle(tris[f], labels[f], h))
+                add_gradient(f, false);
+        }
+        for(const Vec3& d : lines)
+        {
+          const double t = best_point_on_line(v, old, d, reach);
+          if(t == 0.)
+            continue;
+          for(int a = 0; a < 3; ++a)
+            h[v][a] = old[a] + t * d[a];
+          const std::size_t after = inverted_in_star(v);
+          if(after < best)
+          {
+            best = after;
+            best_position = h[v];
+          }
+          h[v] = old;
+        }
+      }
+      if(best < before)
+      {
+        h[v] = best_position;
         ++moved;
       }
     }
@@ -133,6 +280,86 @@ inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const s
       break;
   }
   return kept;
+}
+
+// Sets the axis coordinate of each vertex of `faces` to the plane of every chart of `labels` it
+// lies on, read as the mean over the chart's other vertices (those not on `faces`). Returns false
+// when a chart has no such vertex (nothing is changed then).
+inline bool snap_to_chart_planes(const std::vector<Tri>& tris, const std::vector<std::size_t>& labels,
+                                 const std::vector<std::size_t>& faces, std::size_t number_of_surface_points,
+                                 std::vector<Vec3>& h)
+{
+  const Chart_decomposition cd = compute_charts(tris, labels);
+  std::vector<char> moving(number_of_surface_points, 0);
+  for(std::size_t f : faces)
+    for(std::size_t v : tris[f])
+      moving[v] = 1;
+  // per chart: the sum and count of the axis coordinate over its fixed vertices (each counted once)
+  std::vector<std::pair<double, std::size_t> > plane(cd.chart_label.size(), std::make_pair(0., std::size_t(0)));
+  std::set<std::pair<std::size_t, std::size_t> > seen; // (chart, vertex)
+  for(std::size_t f = 0; f < tris.size(); ++f)
+  {
+    const std::size_t c = cd.face_chart[f];
+    for(std::size_t v : tris[f])
+      if(!moving[v] && seen.insert(std::make_pair(c, v)).second)
+      {
+        plane[c].first += h[v][label_axis(cd.chart_label[c])];
+        ++plane[c].second;
+      }
+  }
+  std::map<std::size_t, std::set<std::size_t> > vertex_charts;
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    for(std::size_t v : tris[f])
+      if(moving[v])
+        vertex_charts[v].insert(cd.face_chart[f]);
+  for(const auto& vc : vertex_charts)
+    for(std::size_t c : vc.second)
+      if(plane[c].second == 0)
+        return false;
+  for(const auto& vc : vertex_charts)
+    for(std::size_t c : vc.second)
+      h[vc.first][label_axis(cd.chart_label[c])] = plane[c].first / double(plane[c].second);
+  return true;
+}
+
+// The local corner repair described above, at most `max_rounds` times while it lowers the number
+// of inverted tetrahedra and triangles; `accept` as for repair_corner_sectors(). Returns the
+// number of faces relabeled (`labels` and `h` are changed only by the rounds kept).
+inline std::size_t relabel_corners_locally(const Tetrahedral_mesh& tets, const std::vector<Tri>& tris,
+                                           std::vector<std::size_t>& labels, std::size_t number_of_surface_points,
+                                           std::vector<Vec3>& h, const Labeling_acceptance& accept,
+                                           unsigned int max_rounds = 3)
+{
+  std::size_t relabeled = 0;
+  std::size_t inverted = count_inverted_tetrahedra(tets, h) + count_flipped_triangles(tris, labels, h);
+  for(unsigned int round = 0; round < max_rounds && inverted > 0; ++round)
+  {
+    std::vector<std::size_t> flipped;
+    for(std::size_t f = 0; f < tris.size(); ++f)
+      if(is_flipped_triangle(tris[f], labels[f], h))
+        flipped.push_back(f);
+    if(flipped.empty())
+      break;
+    std::vector<std::size_t> l = labels;
+    if(repair_corner_sectors(tris, l, flipped, number_of_surface_points, accept) == 0)
+      break;
+    std::vector<std::size_t> changed;
+    for(std::size_t f = 0; f < tris.size(); ++f)
+      if(l[f] != labels[f])
+        changed.push_back(f);
+    std::vector<Vec3> g = h;
+    if(!snap_to_chart_planes(tris, l, changed, number_of_surface_points, g))
+      break;
+    greedy_local_untangling(tets, tris, l, number_of_surface_points, g);
+    const std::size_t after = count_inverted_tetrahedra(tets, g) + count_flipped_triangles(tris, l, g);
+    if(after >= inverted)
+      break;
+    inverted = after;
+    labels.swap(l);
+    h.swap(g);
+    relabeled += changed.size();
+  }
+  return relabeled;
 }
 
 } // namespace internal

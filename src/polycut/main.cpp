@@ -178,16 +178,26 @@ int run(const polycut::Options& opt)
   // --- boundary optimization (§3.2.2) on an approximate PolyCube, and the exact PolyCube (§4) --
   // of the labeling of the search; when that PolyCube keeps inverted elements and the search went
   // on for realizability, also of the first valid, all-monotone labeling (where the paper's search
-  // stops): the one with fewer inverted elements is kept
+  // stops). When relabelings for realizability were made in a PolyCube that keeps inverted
+  // elements, the same labeling is also solved without them (the measure of realizability is
+  // necessary, not sufficient). The candidate with the fewest inverted elements is kept.
   struct Candidate
   {
     std::string source;
     std::vector<std::size_t> labels;
-    std::unique_ptr<PC::Polycube_deformation_result> approximate; // its tetrahedral mesh is reused
+    bool repair_realizability = true;
+    bool shared_boundary_optimization = false; // the boundary optimization is another candidate's
+    std::shared_ptr<PC::Polycube_deformation_result> approximate; // its tetrahedral mesh is reused
     polycut::Json boundary_optimization = polycut::Json::object();
     double time_approximate = 0., time_boundary_optimization = 0.;
     std::unique_ptr<PC::Polycube_result> polycube;
     std::size_t inverted() const { return polycube->flipped_tetrahedra + polycube->flipped_triangles; }
+    // the seconds this candidate added: its boundary optimization unless shared, and its exact PolyCube
+    double own_time() const
+    {
+      return (shared_boundary_optimization ? 0. : time_approximate + time_boundary_optimization) +
+             polycube->time_tet_mesh + polycube->time_deformation;
+    }
   };
   const auto optimize_boundaries = [&](Candidate& c) {
     progress.begin("boundary optimization");
@@ -227,47 +237,66 @@ int run(const polycut::Options& opt)
     c.polycube.reset(new PC::Polycube_result(PC::compute_exact_polycube(
       mesh, c.labels,
       PC::parameters::approximate_polycube(
-        c.approximate.get(), PC::parameters::repair_unrealizable_labeling(opt.repair_realizability,
+        c.approximate.get(), PC::parameters::repair_unrealizable_labeling(opt.repair_realizability && c.repair_realizability,
                                                                           PC::parameters::verbose(opt.verbose))))));
     const PC::Polycube_result& pc = *c.polycube;
     progress.end("polycube", std::to_string(pc.tets.tetrahedra.size()) + " tetrahedra, " +
                                std::to_string(pc.flipped_tetrahedra) + " inverted, " +
-                               std::to_string(pc.flipped_triangles) + " flipped triangles (" + c.source + ")");
+                               std::to_string(pc.flipped_triangles) + " flipped triangles (" + c.source +
+                               (c.repair_realizability ? "" : ", without relabelings for realizability") + ")");
   };
   std::unique_ptr<Candidate> kept;
   polycut::Json candidates = polycut::Json::array();
   std::size_t candidates_tried = 0;
   if(opt.stage == polycut::Stage::POLYCUBE)
   {
-    kept.reset(new Candidate);
-    kept->source = "search";
-    kept->labels = labels;
-    if(opt.boundary_optimization)
-      optimize_boundaries(*kept);
-    exact_polycube(*kept);
     const auto describe = [](const Candidate& c) {
       polycut::Json e = polycut::Json::object();
       e["labeling"] = c.source;
+      e["repair_realizability"] = c.repair_realizability;
+      e["realizability_moves"] = c.polycube->realizability_moves;
       e["flipped_tetrahedra"] = c.polycube->flipped_tetrahedra;
       e["flipped_triangles"] = c.polycube->flipped_triangles;
-      e["time_s"] = c.time_approximate + c.time_boundary_optimization + c.polycube->time_tet_mesh +
-                    c.polycube->time_deformation;
+      e["time_s"] = c.own_time();
       return e;
     };
-    candidates.push_back(describe(*kept));
-    ++candidates_tried;
+    // solves a candidate (after its boundary optimization unless shared), keeps it if it has fewer
+    // inverted elements than the kept one, then, if it made relabelings for realizability and kept
+    // inverted elements, solves its labeling again without them
+    std::function<void(std::unique_ptr<Candidate>)> solve = [&](std::unique_ptr<Candidate> c) {
+      if(opt.boundary_optimization && !c->shared_boundary_optimization)
+        optimize_boundaries(*c);
+      exact_polycube(*c);
+      candidates.push_back(describe(*c));
+      ++candidates_tried;
+      std::unique_ptr<Candidate> again;
+      if(c->repair_realizability && c->polycube->realizability_moves > 0 && c->inverted() > 0)
+      {
+        again.reset(new Candidate);
+        again->source = c->source;
+        again->labels = c->labels; // after the boundary optimization
+        again->repair_realizability = false;
+        again->shared_boundary_optimization = true;
+        again->approximate = c->approximate;
+        again->boundary_optimization = c->boundary_optimization;
+        again->time_approximate = c->time_approximate;
+        again->time_boundary_optimization = c->time_boundary_optimization;
+      }
+      if(!kept || c->inverted() < kept->inverted())
+        kept.swap(c);
+      if(again)
+        solve(std::move(again));
+    };
+    std::unique_ptr<Candidate> search(new Candidate);
+    search->source = "search";
+    search->labels = labels;
+    solve(std::move(search));
     if(kept->inverted() > 0 && !first_valid_monotone_labels.empty())
     {
       std::unique_ptr<Candidate> other(new Candidate);
       other->source = "first_valid_monotone";
       other->labels = first_valid_monotone_labels;
-      if(opt.boundary_optimization)
-        optimize_boundaries(*other);
-      exact_polycube(*other);
-      candidates.push_back(describe(*other));
-      ++candidates_tried;
-      if(other->inverted() < kept->inverted())
-        kept.swap(other);
+      solve(std::move(other));
     }
     labels = kept->labels;
     if(opt.boundary_optimization)
@@ -310,6 +339,7 @@ int run(const polycut::Options& opt)
     const PC::Polycube_result& pc = *kept->polycube;
     polycut::Json& j = report["polycube"];
     j["labeling"] = kept->source;
+    j["repair_realizability"] = kept->repair_realizability && opt.repair_realizability;
     j["candidates"] = candidates;
     j["tetrahedra"] = pc.tets.tetrahedra.size();
     j["points"] = pc.tets.points.size();
@@ -332,6 +362,7 @@ int run(const polycut::Options& opt)
     j["contradictory_chart_sides"] = pc.contradictory_chart_sides;
     j["realizability_moves"] = pc.realizability_moves;
     j["local_moves"] = pc.local_moves;
+    j["locally_relabeled_faces"] = pc.locally_relabeled_faces;
     j["unfolded_sides"] = pc.unfolded_sides;
     j["surface_self_intersects"] = pc.surface_self_intersects;
     j["untangling_time_limit_reached"] = pc.untangling_time_limit_reached;
@@ -370,6 +401,7 @@ int run(const polycut::Options& opt)
       progress.message("kept the exact PolyCube of the " +
                        std::string(kept->source == "search" ? "labeling of the search"
                                                             : "first valid, all-monotone labeling") +
+                       (kept->repair_realizability ? "" : " without relabelings for realizability") +
                        " (fewer inverted elements)");
     for(const std::string& w : pc.warnings)
       progress.warning(w);

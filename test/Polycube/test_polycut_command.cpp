@@ -424,7 +424,7 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   for(const char* k : {"tetrahedra", "flipped_tetrahedra", "flipped_triangles", "max_planarity_deviation", "iterations",
                        "relabeled_faces", "merged_charts", "invalid_chart_polygons", "straightened_boundary_vertices",
                        "enforced_side_orders", "contradictory_chart_sides", "realizability_moves", "local_moves",
-                       "unfolded_sides", "labeling", "candidates"})
+                       "unfolded_sides", "locally_relabeled_faces", "labeling", "repair_realizability", "candidates"})
     EXPECT_TRUE(rep["polycube"].has(k)) << k;
   // the labeling of the search first; the first valid, all-monotone one only when that leaves inverted elements
   const std::string kept = rep["polycube"]["labeling"].string;
@@ -435,6 +435,27 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   EXPECT_EQ(cands.array[0]["labeling"].string, "search");
   if(cands.array[0]["flipped_tetrahedra"].number + cands.array[0]["flipped_triangles"].number == 0.)
     EXPECT_EQ(cands.array.size(), 1u); // a clean first candidate is kept without trying another
+  // a candidate is solved again without relabelings for realizability only when it made some and
+  // kept inverted elements; the kept one has the fewest inverted elements
+  double fewest = 1e300;
+  for(std::size_t i = 0; i < cands.array.size(); ++i)
+  {
+    const Value& c = cands.array[i];
+    for(const char* k : {"repair_realizability", "realizability_moves", "time_s"})
+      EXPECT_TRUE(c.has(k)) << k;
+    fewest = std::min(fewest, c["flipped_tetrahedra"].number + c["flipped_triangles"].number);
+    if(!c["repair_realizability"].b)
+    {
+      ASSERT_GE(i, 1u);
+      const Value& before = cands.array[i - 1];
+      EXPECT_EQ(before["labeling"].string, c["labeling"].string);
+      EXPECT_TRUE(before["repair_realizability"].b);
+      EXPECT_GT(before["realizability_moves"].number, 0.);
+      EXPECT_GT(before["flipped_tetrahedra"].number + before["flipped_triangles"].number, 0.);
+      EXPECT_EQ(c["realizability_moves"].number, 0.);
+    }
+  }
+  EXPECT_EQ(rep["polycube"]["flipped_tetrahedra"].number + rep["polycube"]["flipped_triangles"].number, fewest);
   EXPECT_GT(rep["polycube"]["tetrahedra"].number, 0.);
   EXPECT_LE(rep["polycube"]["max_planarity_deviation"].number, 1e-9);
   ASSERT_TRUE(rep.has("metrics"));

@@ -871,6 +871,87 @@ TEST(ExactPolycube, CornerRelabeledLocallyAfterTheUntangling)
   EXPECT_EQ(PC::internal::relabel_corners_locally(r.tets, tris, l, ns, h, {}), 0u);
 }
 
+// the sweep of the line search: the middle of the interval where the most affine functions are
+// positive, the one nearest to 0 among equals
+TEST(ExactPolycube, BestParameterOnALine)
+{
+  // t - 1 > 0, 3 - t > 0, -t - 5 > 0: two hold on (-10, -5) and on (1, 3), the nearer to 0 wins
+  EXPECT_DOUBLE_EQ(PC::internal::best_parameter_on_line({{-1., 1.}, {3., -1.}, {-5., -1.}}, 10.), 2.);
+  // the interval is cut at the reach: (1, 2) -> 1.5
+  EXPECT_DOUBLE_EQ(PC::internal::best_parameter_on_line({{-1., 1.}, {3., -1.}}, 2.), 1.5);
+  // one function on (-10, -2), another on (1, 10), a third never: the middle nearer to 0
+  EXPECT_DOUBLE_EQ(PC::internal::best_parameter_on_line({{-4., -2.}, {-1., 1.}, {-100., 0.}}, 10.), 5.5);
+  // a constant positive function counts everywhere; no reach: no move
+  EXPECT_DOUBLE_EQ(PC::internal::best_parameter_on_line({{1., 0.}, {-1., 1.}}, 4.), 2.5);
+  EXPECT_DOUBLE_EQ(PC::internal::best_parameter_on_line({{-1., 1.}}, 0.), 0.);
+}
+
+// the split of interior edges of inverted tetrahedra: an interior vertex of the cube's exact
+// PolyCube pushed out of the cube inverts tetrahedra around it; splits lower their number, keep
+// the input tetrahedra positive and their total volume, and leave the surface alone
+TEST(ExactPolycube, EdgeSplitsAroundInvertedTetrahedra)
+{
+  const Mesh m = make_subdivided_cube(3);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, labels);
+  ASSERT_EQ(r.flipped_tetrahedra + r.flipped_triangles, 0u);
+  EXPECT_EQ(r.refined_edges, 0u); // nothing inverted: nothing split
+  std::vector<V3> pts;
+  std::vector<PC::internal::Tri> tris;
+  surface_arrays(m, pts, tris);
+  const std::size_t ns = pts.size();
+  ASSERT_GT(r.polycube_points.size(), ns);
+  PC::Tetrahedral_mesh tets = r.tets;
+  std::vector<V3> h = r.polycube_points;
+  h[ns][0] = 1.6; // the first interior vertex, out through the +X side
+  const std::size_t before = PC::internal::count_inverted_tetrahedra(tets, h);
+  ASSERT_GT(before, 0u);
+  const auto volume = [](const PC::Tetrahedral_mesh& t, const std::vector<V3>& p) {
+    double total = 0.;
+    std::size_t negative = 0;
+    for(const auto& T : t.tetrahedra)
+    {
+      const V3 a = p[T[0]], b = p[T[1]], c = p[T[2]], d = p[T[3]];
+      const V3 u{{b[0] - a[0], b[1] - a[1], b[2] - a[2]}}, v{{c[0] - a[0], c[1] - a[1], c[2] - a[2]}},
+        w{{d[0] - a[0], d[1] - a[1], d[2] - a[2]}};
+      const double det = u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0]);
+      total += det / 6.;
+      negative += det <= 0. ? 1 : 0;
+    }
+    return std::make_pair(total, negative);
+  };
+  const double input_volume = volume(tets, tets.points).first;
+  const std::size_t splits = PC::internal::split_edges_of_inverted_tetrahedra(tets, h, tris);
+  EXPECT_GT(splits, 0u);
+  EXPECT_EQ(tets.points.size(), h.size());
+  EXPECT_EQ(tets.points.size(), r.tets.points.size() + splits);
+  EXPECT_GT(tets.tetrahedra.size(), r.tets.tetrahedra.size());
+  EXPECT_LT(PC::internal::count_inverted_tetrahedra(tets, h), before);
+  const auto after_input = volume(tets, tets.points);
+  EXPECT_EQ(after_input.second, 0u); // the input tetrahedra stay positive
+  EXPECT_NEAR(after_input.first, input_volume, 1e-12);
+  for(std::size_t v = 0; v < ns; ++v)
+  {
+    EXPECT_EQ(tets.points[v], r.tets.points[v]);
+    EXPECT_EQ(h[v], r.polycube_points[v]);
+  }
+  // each surface triangle is still a facet of exactly one tetrahedron
+  std::map<std::array<std::size_t, 3>, std::size_t> facets;
+  for(const auto& T : tets.tetrahedra)
+    for(int k = 0; k < 4; ++k)
+    {
+      std::array<std::size_t, 3> f{{T[(k + 1) % 4], T[(k + 2) % 4], T[(k + 3) % 4]}};
+      std::sort(f.begin(), f.end());
+      ++facets[f];
+    }
+  for(const PC::internal::Tri& t : tris)
+  {
+    std::array<std::size_t, 3> f{{t[0], t[1], t[2]}};
+    std::sort(f.begin(), f.end());
+    EXPECT_EQ(facets[f], 1u);
+  }
+}
+
 // --- chart polygons, straight boundaries, small-chart merge (§4) ------------------------------
 
 namespace {

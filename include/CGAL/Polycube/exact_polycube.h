@@ -16,6 +16,7 @@
 #include <CGAL/Polycube/internal/collapsed_triangles.h>
 #include <CGAL/Polycube/internal/deformation_corner_repair.h>
 #include <CGAL/Polycube/internal/deformation_hard_planarity.h>
+#include <CGAL/Polycube/internal/deformation_edge_split.h>
 #include <CGAL/Polycube/internal/deformation_local_moves.h>
 #include <CGAL/Polycube/internal/deformation_unfold_sides.h>
 #include <CGAL/Polycube/internal/deformation_straight_boundaries.h>
@@ -73,6 +74,7 @@ struct Polycube_result
   std::size_t realizability_moves = 0;               ///< relabelings made by `repair_unrealizable_labeling` (their faces count in `relabeled_faces`)
   std::size_t local_moves = 0;                       ///< vertices moved by the last greedy clean-up of the inverted elements
   std::size_t unfolded_sides = 0;                    ///< chart sides whose vertices were out of order along their PolyCube edge after the untangling, placed again by arc length
+  std::size_t refined_edges = 0;                     ///< interior edges of tetrahedra inverted after the untangling split at a new vertex (midpoint in the input), each kept when fewer tetrahedra around it are inverted; counted in `tets`
   std::size_t locally_relabeled_faces = 0;           ///< faces alone in their chart at a corner, inverted after the untangling, relabeled with their vertices snapped to the planes of their new charts (they count in `relabeled_faces`)
   std::size_t contradictory_chart_sides = 0;         ///< chart sides whose required plane order contradicts others (a cycle of orders) after the first hard solve: the labeling cannot realize them
   bool untangling_time_limit_reached = false;         ///< the untangling stopped at `untangling_time_limit` (wall clock)
@@ -139,16 +141,20 @@ struct Polycube_result
  * first, one face per corner). The round with the
  * fewest inverted elements is kept; its labeling is `Polycube_result::labels`. When elements stay
  * inverted, a greedy pass moves each free vertex of an inverted element toward the centroid of its
- * neighbours, or to the best point of a line through it along a free axis or toward that centroid,
- * along its free axes (the chart planes stay), when that leaves fewer inverted elements
- * around it (`Polycube_result::local_moves`). A chart side whose vertices were left out of order
+ * neighbours, or to the best point of a line through it (a free axis, toward that centroid, the
+ * gradient of an inverted element), or by a relaxation on the half-spaces of its star, along its
+ * free axes (the chart planes stay), when that leaves fewer inverted elements around it
+ * (`Polycube_result::local_moves`). A chart side whose vertices were left out of order
  * along its PolyCube edge (folded back past a corner: the triangles on both sides of it are then
  * inverted together, which no single vertex move repairs) is also placed again on its edge by arc
  * length before the greedy pass; this is kept when it ends with fewer inverted elements than the
  * greedy pass alone (`Polycube_result::unfolded_sides`). Faces alone in their chart at a corner
  * that are still inverted then are relabeled as in a repair round, their vertices snapped to the
  * planes of their new charts, and the greedy pass runs again, when that leaves fewer inverted
- * elements (`Polycube_result::locally_relabeled_faces`).
+ * elements (`Polycube_result::locally_relabeled_faces`). Tetrahedra still inverted have interior
+ * edges split at a new vertex (midpoint in the input), each kept when fewer tetrahedra around the
+ * edge are inverted, and the greedy pass runs again (`Polycube_result::refined_edges`; `tets`
+ * includes the new points and tetrahedra).
  *
  * \tparam TriangleMesh a model of `FaceListGraph`
  * \tparam NamedParameters a sequence of \ref Polycube_namedparameters "Named Parameters"
@@ -599,6 +605,22 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
         std::cerr << "polycube: " << res.locally_relabeled_faces << " faces relabeled at corners after the untangling: "
                   << internal::count_inverted_tetrahedra(res.tets, h) + internal::count_flipped_triangles(tris, work_labels, h)
                   << " inverted elements" << std::endl;
+    }
+    // tetrahedra still inverted: interior edges around them split at a new free vertex, then the
+    // greedy moves again
+    for(unsigned int pass = 0; pass < 4 && internal::count_inverted_tetrahedra(res.tets, h) > 0; ++pass)
+    {
+      const std::size_t split = internal::split_edges_of_inverted_tetrahedra(res.tets, h, tris, 1);
+      if(split == 0)
+        break;
+      res.refined_edges += split;
+      res.local_moves += internal::greedy_local_untangling(res.tets, tris, work_labels, points.size(), h);
+    }
+    if(res.refined_edges > 0)
+    {
+      if(verbose)
+        std::cerr << "polycube: " << res.refined_edges << " edges of inverted tetrahedra split: "
+                  << internal::count_inverted_tetrahedra(res.tets, h) << " tetrahedra inverted" << std::endl;
     }
   }
   for(std::size_t f = 0; f < tris.size(); ++f)

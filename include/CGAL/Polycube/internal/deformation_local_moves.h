@@ -13,7 +13,9 @@
 // When the steps toward the centroid leave inverted elements in its star, the vertex also tries the
 // best point of each line through it along a free axis, toward the centroid, or along the gradient
 // of an inverted element of its star: along a line, the orientation of every element of its star
-// is affine, so the interval where the most of them are positive is found by one sweep.
+// is affine, so the interval where the most of them are positive is found by one sweep. Last, a
+// relaxation projects it in turn on the most violated of the half-spaces where the elements of its
+// star are positive.
 //
 // When the work limit of the untangling stops the repair rounds of the exact PolyCube, a triangle
 // alone in its chart at a corner can stay inverted: it cannot span the corner of its PolyCube face.
@@ -40,6 +42,53 @@
 namespace CGAL {
 namespace Polycube {
 namespace internal {
+
+// The t in [-reach, reach] where the most of the affine functions m0 + slope t (given as pairs
+// (m0, slope)) are positive: the middle of that interval, the one nearest to 0 among equals (0 when
+// reach <= 0). One sweep over the sorted breakpoints.
+inline double best_parameter_on_line(const std::vector<std::pair<double, double> >& affine, double reach)
+{
+  if(!(reach > 0.))
+    return 0.;
+  // (breakpoint, +1 / -1): the function becomes positive / stops being positive there
+  std::vector<std::pair<double, int> > events;
+  int count = 0; // positive at t = -reach
+  for(const std::pair<double, double>& f : affine)
+  {
+    const double m0 = f.first, slope = f.second;
+    if(slope == 0.)
+    {
+      count += m0 > 0. ? 1 : 0;
+      continue;
+    }
+    count += m0 - reach * slope > 0. ? 1 : 0;
+    const double b = -m0 / slope;
+    if(b > -reach && b < reach)
+      events.emplace_back(b, slope > 0. ? 1 : -1);
+  }
+  std::sort(events.begin(), events.end());
+  int best_count = -1;
+  double lo = -reach, best_t = 0.;
+  for(std::size_t k = 0; k <= events.size(); ++k)
+  {
+    const double hi = k < events.size() ? events[k].first : reach;
+    if(hi > lo)
+    {
+      const double mid = 0.5 * (lo + hi);
+      if(count > best_count || (count == best_count && std::abs(mid) < std::abs(best_t)))
+      {
+        best_count = count;
+        best_t = mid;
+      }
+    }
+    if(k < events.size())
+    {
+      count += events[k].second;
+      lo = hi;
+    }
+  }
+  return best_t;
+}
 
 // Moves the points `h` of the tetrahedral mesh (the first `number_of_surface_points` are the
 // surface, whose triangles `tris` carry `labels`) as described above, at most `max_passes` passes
@@ -92,10 +141,8 @@ inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const s
         k += is_flipped_triangle(tris[f], labels[f], h) ? 1 : 0;
     return k;
   };
-  // Along the line old + t d, the orientation of each element of the star of v is affine in t
-  // (v is one of its vertices): the t in [-reach, reach] where the most of them are positive, in
-  // the middle of its interval, the one nearest to 0 among equals (0 when none beats t = 0).
-  // Floating point; the caller checks the move with the exact predicates.
+  // Along the line old + t d, the orientation of each element of the star of v is affine in t (v
+  // is one of its vertices). Floating point; the caller checks the move with the exact predicates.
   auto measure = [&](std::size_t e, bool tet, std::size_t v, const Vec3& q) {
     if(tet)
     {
@@ -112,52 +159,18 @@ inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const s
     return o * double(label_sign(labels[e]));
   };
   auto best_point_on_line = [&](std::size_t v, const Vec3& old, const Vec3& d, double reach) {
-    if(!(reach > 0.))
-      return 0.;
-    // (breakpoint, +1 / -1): the element becomes positive / stops being positive there
-    std::vector<std::pair<double, int> > events;
-    int positive_at_start = 0; // positive at t = -reach
     const Vec3 one{{old[0] + d[0], old[1] + d[1], old[2] + d[2]}};
+    std::vector<std::pair<double, double> > affine;
     auto add = [&](std::size_t e, bool tet) {
-      const double m0 = measure(e, tet, v, old), m1 = measure(e, tet, v, one), slope = m1 - m0;
-      const double at_start = m0 - reach * slope;
-      if(slope == 0.)
-      {
-        positive_at_start += m0 > 0. ? 1 : 0;
-        return;
-      }
-      const double b = -m0 / slope;
-      positive_at_start += at_start > 0. ? 1 : 0;
-      if(b > -reach && b < reach)
-        events.emplace_back(b, slope > 0. ? 1 : -1);
+      const double m0 = measure(e, tet, v, old);
+      affine.emplace_back(m0, measure(e, tet, v, one) - m0);
     };
     for(std::size_t t : vertex_tets[v])
       add(t, true);
     if(v < ns)
       for(std::size_t f : vertex_tris[v])
         add(f, false);
-    std::sort(events.begin(), events.end());
-    int count = positive_at_start, best_count = -1;
-    double lo = -reach, best_t = 0.;
-    for(std::size_t k = 0; k <= events.size(); ++k)
-    {
-      const double hi = k < events.size() ? events[k].first : reach;
-      if(hi > lo)
-      {
-        const double mid = 0.5 * (lo + hi);
-        if(count > best_count || (count == best_count && std::abs(mid) < std::abs(best_t)))
-        {
-          best_count = count;
-          best_t = mid;
-        }
-      }
-      if(k < events.size())
-      {
-        count += events[k].second;
-        lo = hi;
-      }
-    }
-    return best_t;
+    return best_parameter_on_line(affine, reach);
   };
   std::size_t kept = 0;
   for(unsigned int pass = 0; pass < max_passes; ++pass)
@@ -268,6 +281,62 @@ inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const s
           }
           h[v] = old;
         }
+      }
+      // relaxation (Agmon, Motzkin and Schoenberg): from the best point so far, projected in turn
+      // on the most violated half-space of its star (within the free axes), with a small margin
+      if(best > 0)
+      {
+        double reach = 0.;
+        for(std::size_t u : nb)
+          reach = std::max(reach, norm3(sub3(h[u], old)));
+        Vec3 q = best_position;
+        for(int iteration = 0; iteration < 60; ++iteration)
+        {
+          double worst = 0.;
+          Vec3 worst_gradient{{0., 0., 0.}};
+          double worst_value = 0.;
+          auto consider = [&](std::size_t e, bool tet) {
+            const double m0 = measure(e, tet, v, q);
+            Vec3 g{{0., 0., 0.}};
+            for(int a = 0; a < 3; ++a)
+              if(free[std::size_t(a)])
+              {
+                Vec3 p = q;
+                p[std::size_t(a)] += 1.;
+                g[std::size_t(a)] = measure(e, tet, v, p) - m0;
+              }
+            const double length = norm3(g);
+            if(length == 0.)
+              return;
+            // signed distance to the half-space boundary, minus the margin
+            const double gap = m0 / length - 0.01 * reach;
+            if(gap < worst)
+            {
+              worst = gap;
+              worst_gradient = g;
+              worst_value = m0;
+            }
+          };
+          for(std::size_t t : vertex_tets[v])
+            consider(t, true);
+          if(v < ns)
+            for(std::size_t f : vertex_tris[v])
+              consider(f, false);
+          if(worst >= 0.)
+            break;
+          const double g2 = dot3(worst_gradient, worst_gradient);
+          const double target = 0.01 * reach * std::sqrt(g2);
+          for(int a = 0; a < 3; ++a)
+            q[std::size_t(a)] += (target - worst_value) / g2 * worst_gradient[std::size_t(a)];
+        }
+        h[v] = q;
+        const std::size_t after = inverted_in_star(v);
+        if(after < best)
+        {
+          best = after;
+          best_position = q;
+        }
+        h[v] = old;
       }
       if(best < before)
       {

@@ -820,6 +820,52 @@ TEST(ExactPolycube, GreedyLocalMovesUntangleADisplacedVertex)
   }
 }
 
+// the greedy clean-up on pairs of displaced vertices: two interior vertices of one tetrahedron of
+// the cube's exact PolyCube swapped (each then lies in the other's star, inverting elements around
+// both); the paired moves alone lower the number of inverted elements, and the greedy moves,
+// single and paired, untangle every such swap
+TEST(ExactPolycube, GreedyLocalMovesUntangleSwappedVertices)
+{
+  const Mesh m = make_subdivided_cube(4);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, labels);
+  ASSERT_EQ(r.flipped_tetrahedra + r.flipped_triangles, 0u);
+  std::vector<V3> pts;
+  std::vector<PC::internal::Tri> tris;
+  surface_arrays(m, pts, tris);
+  const std::size_t ns = pts.size();
+  std::size_t swaps = 0, untangled = 0;
+  for(const auto& T : r.tets.tetrahedra)
+  {
+    std::vector<std::size_t> inner;
+    for(std::size_t v : T)
+      if(v >= ns)
+        inner.push_back(v);
+    if(inner.size() < 2)
+      continue;
+    std::vector<V3> h = r.polycube_points;
+    std::swap(h[inner[0]], h[inner[1]]);
+    const std::size_t before = PC::internal::count_inverted_tetrahedra(r.tets, h);
+    if(before == 0)
+      continue;
+    ++swaps;
+    // the paired moves alone (no pass of single moves) lower the count
+    std::vector<V3> paired = h;
+    PC::internal::greedy_local_untangling(r.tets, tris, labels, ns, paired, 0);
+    EXPECT_LT(PC::internal::count_inverted_tetrahedra(r.tets, paired), before);
+    EXPECT_EQ(PC::internal::count_flipped_triangles(tris, labels, paired), 0u);
+    PC::internal::greedy_local_untangling(r.tets, tris, labels, ns, h);
+    const std::size_t after = PC::internal::count_inverted_tetrahedra(r.tets, h);
+    EXPECT_LE(after, before);
+    untangled += after == 0 ? 1 : 0;
+    EXPECT_EQ(PC::internal::count_flipped_triangles(tris, labels, h), 0u);
+    if(swaps == 20)
+      break;
+  }
+  ASSERT_GT(swaps, 0u);
+  EXPECT_EQ(untangled, swaps);
+}
+
 // the local corner repair after the untangling: a face alone in its chart at a cube corner is
 // taken into a neighbouring chart (the exact PolyCube of that labeling is the geometry); with its
 // old label back it is flat against that label, and relabel_corners_locally() relabels a face at

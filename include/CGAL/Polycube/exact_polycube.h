@@ -143,8 +143,9 @@ struct Polycube_result
  * inverted, a greedy pass moves each free vertex of an inverted element toward the centroid of its
  * neighbours, or to the best point of a line through it (a free axis, toward that centroid, the
  * gradient of an inverted element), or by a relaxation on the half-spaces of its star, along its
- * free axes (the chart planes stay), when that leaves fewer inverted elements around it
- * (`Polycube_result::local_moves`). A chart side whose vertices were left out of order
+ * free axes (the chart planes stay), when that leaves fewer inverted elements around it, then
+ * paired moves (a vertex moved where its inverted element is positive, the vertices of the elements
+ * this inverts then moved) (`Polycube_result::local_moves`). A chart side whose vertices were left out of order
  * along its PolyCube edge (folded back past a corner: the triangles on both sides of it are then
  * inverted together, which no single vertex move repairs) is also placed again on its edge by arc
  * length before the greedy pass; this is kept when it ends with fewer inverted elements than the

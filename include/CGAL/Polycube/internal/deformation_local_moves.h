@@ -15,7 +15,7 @@
 // of an inverted element of its star: along a line, the orientation of every element of its star
 // is affine, so the interval where the most of them are positive is found by one sweep. Last, a
 // relaxation projects it in turn on the most violated of the half-spaces where the elements of its
-// star are positive.
+// star are positive. When no single move helps, pairs of moves are tried (see the function).
 //
 // When the work limit of the untangling stops the repair rounds of the exact PolyCube, a triangle
 // alone in its chart at a corner can stay inverted: it cannot span the corner of its PolyCube face.
@@ -92,7 +92,8 @@ inline double best_parameter_on_line(const std::vector<std::pair<double, double>
 
 // Moves the points `h` of the tetrahedral mesh (the first `number_of_surface_points` are the
 // surface, whose triangles `tris` carry `labels`) as described above, at most `max_passes` passes
-// over the vertices of inverted elements. Returns the number of moves kept.
+// of single moves over the vertices of inverted elements, then at most two rounds of paired moves.
+// Returns the number of moves kept (a paired move counts once).
 inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const std::vector<Tri>& tris,
                                            const std::vector<std::size_t>& labels, std::size_t number_of_surface_points,
                                            std::vector<Vec3>& h, unsigned int max_passes = 10)
@@ -172,6 +173,168 @@ inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const s
         add(f, false);
     return best_parameter_on_line(affine, reach);
   };
+  // the best single move of v (see above); applied when its star then has fewer inverted elements
+  auto improve = [&](std::size_t v) -> bool {
+    const std::array<bool, 3> free = free_axes(v);
+    if(!free[0] && !free[1] && !free[2])
+      return false;
+    const std::size_t before = inverted_in_star(v);
+    if(before == 0)
+      return false;
+    const std::set<std::size_t> nb = neighbours(v);
+    if(nb.empty())
+      return false;
+    Vec3 centroid{{0., 0., 0.}};
+    for(std::size_t u : nb)
+      for(int a = 0; a < 3; ++a)
+        centroid[a] += h[u][a] / double(nb.size());
+    const Vec3 old = h[v];
+    std::size_t best = before;
+    double best_step = 0.;
+    for(double step : {1., 0.5, 0.25, 0.75, 1.5})
+    {
+      for(int a = 0; a < 3; ++a)
+        if(free[std::size_t(a)])
+          h[v][a] = old[a] + step * (centroid[a] - old[a]);
+      const std::size_t after = inverted_in_star(v);
+      if(after < best)
+      {
+        best = after;
+        best_step = step;
+      }
+      h[v] = old;
+    }
+    Vec3 best_position = old;
+    if(best_step != 0.)
+      for(int a = 0; a < 3; ++a)
+        if(free[std::size_t(a)])
+          best_position[a] = old[a] + best_step * (centroid[a] - old[a]);
+    // the best point of a few lines through the vertex (each free axis, and toward the centroid)
+    if(best > 0)
+    {
+      double reach = 0.;
+      for(std::size_t u : nb)
+        reach = std::max(reach, norm3(sub3(h[u], old)));
+      std::vector<Vec3> lines;
+      for(int a = 0; a < 3; ++a)
+        if(free[std::size_t(a)])
+        {
+          Vec3 e{{0., 0., 0.}};
+          e[std::size_t(a)] = 1.;
+          lines.push_back(e);
+        }
+      Vec3 toward{{0., 0., 0.}};
+      for(int a = 0; a < 3; ++a)
+        if(free[std::size_t(a)])
+          toward[a] = centroid[a] - old[a];
+      auto add_line = [&lines](const Vec3& d) {
+        const double length = norm3(d);
+        if(length > 0.)
+          lines.push_back(Vec3{{d[0] / length, d[1] / length, d[2] / length}});
+      };
+      add_line(toward);
+      // and the direction in which each inverted element of the star grows fastest
+      if(free[0] + free[1] + free[2] > 1)
+      {
+        auto add_gradient = [&](std::size_t e, bool tet) {
+          const double m0 = measure(e, tet, v, old);
+          Vec3 g{{0., 0., 0.}};
+          for(int a = 0; a < 3; ++a)
+            if(free[std::size_t(a)])
+            {
+              Vec3 q = old;
+              q[std::size_t(a)] += 1.;
+              g[std::size_t(a)] = measure(e, tet, v, q) - m0;
+            }
+          add_line(g);
+        };
+        for(std::size_t t : vertex_tets[v])
+          if(is_inverted_tetrahedron(tets.tetrahedra[t], h))
+            add_gradient(t, true);
+        if(v < ns)
+          for(std::size_t f : vertex_tris[v])
+            if(is_flipped_triangle(tris[f], labels[f], h))
+              add_gradient(f, false);
+      }
+      for(const Vec3& d : lines)
+      {
+        const double t = best_point_on_line(v, old, d, reach);
+        if(t == 0.)
+          continue;
+        for(int a = 0; a < 3; ++a)
+          h[v][a] = old[a] + t * d[a];
+        const std::size_t after = inverted_in_star(v);
+        if(after < best)
+        {
+          best = after;
+          best_position = h[v];
+        }
+        h[v] = old;
+      }
+    }
+    // relaxation (Agmon, Motzkin and Schoenberg): from the best point so far, projected in turn
+    // on the most violated half-space of its star (within the free axes), with a small margin
+    if(best > 0)
+    {
+      double reach = 0.;
+      for(std::size_t u : nb)
+        reach = std::max(reach, norm3(sub3(h[u], old)));
+      Vec3 q = best_position;
+      for(int iteration = 0; iteration < 60; ++iteration)
+      {
+        double worst = 0.;
+        Vec3 worst_gradient{{0., 0., 0.}};
+        double worst_value = 0.;
+        auto consider = [&](std::size_t e, bool tet) {
+          const double m0 = measure(e, tet, v, q);
+          Vec3 g{{0., 0., 0.}};
+          for(int a = 0; a < 3; ++a)
+            if(free[std::size_t(a)])
+            {
+              Vec3 p = q;
+              p[std::size_t(a)] += 1.;
+              g[std::size_t(a)] = measure(e, tet, v, p) - m0;
+            }
+          const double length = norm3(g);
+          if(length == 0.)
+            return;
+          // signed distance to the half-space boundary, minus the margin
+          const double gap = m0 / length - 0.01 * reach;
+          if(gap < worst)
+          {
+            worst = gap;
+            worst_gradient = g;
+            worst_value = m0;
+          }
+        };
+        for(std::size_t t : vertex_tets[v])
+          consider(t, true);
+        if(v < ns)
+          for(std::size_t f : vertex_tris[v])
+            consider(f, false);
+        if(worst >= 0.)
+          break;
+        const double g2 = dot3(worst_gradient, worst_gradient);
+        const double target = 0.01 * reach * std::sqrt(g2);
+        for(int a = 0; a < 3; ++a)
+          q[std::size_t(a)] += (target - worst_value) / g2 * worst_gradient[std::size_t(a)];
+      }
+      h[v] = q;
+      const std::size_t after = inverted_in_star(v);
+      if(after < best)
+      {
+        best = after;
+        best_position = q;
+      }
+      h[v] = old;
+    }
+    if(best < before)
+    {
+      h[v] = best_position;
+      return true;
+    }
+    return false;
+  };
   std::size_t kept = 0;
   for(unsigned int pass = 0; pass < max_passes; ++pass)
   {
@@ -184,168 +347,150 @@ inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const s
         candidates.insert(tris[f].begin(), tris[f].end());
     std::size_t moved = 0;
     for(std::size_t v : candidates)
+      moved += improve(v) ? 1 : 0;
+    kept += moved;
+    if(moved == 0)
+      break;
+  }
+  // Pairs: when no single move helps, a vertex v of an inverted element E goes to the best point of
+  // a line where E is positive (its star may get other inverted elements), then each vertex of the
+  // elements inverted around v makes its best single move; kept when the stars involved have fewer
+  // inverted elements together.
+  auto inverted_in = [&](const std::set<std::size_t>& star_tets, const std::set<std::size_t>& star_tris) {
+    std::size_t k = 0;
+    for(std::size_t t : star_tets)
+      k += is_inverted_tetrahedron(tets.tetrahedra[t], h) ? 1 : 0;
+    for(std::size_t f : star_tris)
+      k += is_flipped_triangle(tris[f], labels[f], h) ? 1 : 0;
+    return k;
+  };
+  for(unsigned int round = 0; round < 2; ++round)
+  {
+    // the inverted elements: (index, is a tetrahedron)
+    std::vector<std::pair<std::size_t, bool> > inverted;
+    for(std::size_t t = 0; t < tets.tetrahedra.size(); ++t)
+      if(is_inverted_tetrahedron(tets.tetrahedra[t], h))
+        inverted.emplace_back(t, true);
+    for(std::size_t f = 0; f < tris.size(); ++f)
+      if(is_flipped_triangle(tris[f], labels[f], h))
+        inverted.emplace_back(f, false);
+    std::size_t gained = 0;
+    for(const auto& E : inverted)
     {
-      const std::array<bool, 3> free = free_axes(v);
-      if(!free[0] && !free[1] && !free[2])
+      auto still_inverted = [&]() {
+        return E.second ? is_inverted_tetrahedron(tets.tetrahedra[E.first], h)
+                        : is_flipped_triangle(tris[E.first], labels[E.first], h);
+      };
+      if(!still_inverted())
         continue;
-      const std::size_t before = inverted_in_star(v);
-      if(before == 0)
-        continue;
-      const std::set<std::size_t> nb = neighbours(v);
-      if(nb.empty())
-        continue;
-      Vec3 centroid{{0., 0., 0.}};
-      for(std::size_t u : nb)
-        for(int a = 0; a < 3; ++a)
-          centroid[a] += h[u][a] / double(nb.size());
-      const Vec3 old = h[v];
-      std::size_t best = before;
-      double best_step = 0.;
-      for(double step : {1., 0.5, 0.25, 0.75, 1.5})
+      std::vector<std::size_t> vertices;
+      if(E.second)
+        vertices.assign(tets.tetrahedra[E.first].begin(), tets.tetrahedra[E.first].end());
+      else
+        vertices.assign(tris[E.first].begin(), tris[E.first].end());
+      bool done = false;
+      for(std::size_t v : vertices)
       {
-        for(int a = 0; a < 3; ++a)
-          if(free[std::size_t(a)])
-            h[v][a] = old[a] + step * (centroid[a] - old[a]);
-        const std::size_t after = inverted_in_star(v);
-        if(after < best)
-        {
-          best = after;
-          best_step = step;
-        }
-        h[v] = old;
-      }
-      Vec3 best_position = old;
-      if(best_step != 0.)
-        for(int a = 0; a < 3; ++a)
-          if(free[std::size_t(a)])
-            best_position[a] = old[a] + best_step * (centroid[a] - old[a]);
-      // the best point of a few lines through the vertex (each free axis, and toward the centroid)
-      if(best > 0)
-      {
-        double reach = 0.;
-        for(std::size_t u : nb)
-          reach = std::max(reach, norm3(sub3(h[u], old)));
+        if(done)
+          break;
+        const std::array<bool, 3> free = free_axes(v);
+        if(!free[0] && !free[1] && !free[2])
+          continue;
+        const Vec3 old = h[v];
+        // the lines: the free axes and the gradient of E
         std::vector<Vec3> lines;
+        Vec3 g{{0., 0., 0.}};
+        const double m0 = measure(E.first, E.second, v, old);
         for(int a = 0; a < 3; ++a)
           if(free[std::size_t(a)])
           {
             Vec3 e{{0., 0., 0.}};
             e[std::size_t(a)] = 1.;
             lines.push_back(e);
+            Vec3 q = old;
+            q[std::size_t(a)] += 1.;
+            g[std::size_t(a)] = measure(E.first, E.second, v, q) - m0;
           }
-        Vec3 toward{{0., 0., 0.}};
-        for(int a = 0; a < 3; ++a)
-          if(free[std::size_t(a)])
-            toward[a] = centroid[a] - old[a];
-        auto add_line = [&lines](const Vec3& d) {
-          const double length = norm3(d);
-          if(length > 0.)
-            lines.push_back(Vec3{{d[0] / length, d[1] / length, d[2] / length}});
-        };
-        add_line(toward);
-        // and the direction in which each inverted element of the star grows fastest
-        if(free[0] + free[1] + free[2] > 1)
-        {
-          auto add_gradient = [&](std::size_t e, bool tet) {
-            const double m0 = measure(e, tet, v, old);
-            Vec3 g{{0., 0., 0.}};
-            for(int a = 0; a < 3; ++a)
-              if(free[std::size_t(a)])
-              {
-                Vec3 q = old;
-                q[std::size_t(a)] += 1.;
-                g[std::size_t(a)] = measure(e, tet, v, q) - m0;
-              }
-            add_line(g);
-          };
-          for(std::size_t t : vertex_tets[v])
-            if(is_inverted_tetrahedron(tets.tetrahedra[t], h))
-              add_gradient(t, true);
-          if(v < ns)
-            for(std::size_t f : vertex_tris[v])
-              if(is_flipped_triangle(tris[f], labels[f], h))
-                add_gradient(f, false);
-        }
+        if(norm3(g) > 0.)
+          lines.push_back(Vec3{{g[0] / norm3(g), g[1] / norm3(g), g[2] / norm3(g)}});
+        double reach = 0.;
+        for(std::size_t u : neighbours(v))
+          reach = std::max(reach, norm3(sub3(h[u], old)));
         for(const Vec3& d : lines)
         {
-          const double t = best_point_on_line(v, old, d, reach);
+          // the star of v, E weighted so that the point found makes it positive if a point can
+          const Vec3 one{{old[0] + d[0], old[1] + d[1], old[2] + d[2]}};
+          std::vector<std::pair<double, double> > affine;
+          const std::size_t star_size = vertex_tets[v].size() + (v < ns ? vertex_tris[v].size() : 0);
+          for(std::size_t t : vertex_tets[v])
+          {
+            const double a0 = measure(t, true, v, old);
+            affine.emplace_back(a0, measure(t, true, v, one) - a0);
+          }
+          if(v < ns)
+            for(std::size_t f : vertex_tris[v])
+            {
+              const double a0 = measure(f, false, v, old);
+              affine.emplace_back(a0, measure(f, false, v, one) - a0);
+            }
+          const double e0 = measure(E.first, E.second, v, old);
+          for(std::size_t k = 0; k < star_size; ++k)
+            affine.emplace_back(e0, measure(E.first, E.second, v, one) - e0);
+          const double t = best_parameter_on_line(affine, reach);
           if(t == 0.)
             continue;
+          // the elements involved: the star of v and those of the vertices that will move
+          std::set<std::size_t> star_tets(vertex_tets[v].begin(), vertex_tets[v].end()), star_tris;
+          if(v < ns)
+            star_tris.insert(vertex_tris[v].begin(), vertex_tris[v].end());
           for(int a = 0; a < 3; ++a)
             h[v][a] = old[a] + t * d[a];
-          const std::size_t after = inverted_in_star(v);
-          if(after < best)
+          if(still_inverted())
           {
-            best = after;
-            best_position = h[v];
+            h[v] = old;
+            continue;
           }
+          std::set<std::size_t> others;
+          for(std::size_t x : star_tets)
+            if(is_inverted_tetrahedron(tets.tetrahedra[x], h))
+              others.insert(tets.tetrahedra[x].begin(), tets.tetrahedra[x].end());
+          for(std::size_t x : star_tris)
+            if(is_flipped_triangle(tris[x], labels[x], h))
+              others.insert(tris[x].begin(), tris[x].end());
+          others.erase(v);
+          std::set<std::size_t> all_tets = star_tets, all_tris = star_tris;
+          for(std::size_t u : others)
+          {
+            all_tets.insert(vertex_tets[u].begin(), vertex_tets[u].end());
+            if(u < ns)
+              all_tris.insert(vertex_tris[u].begin(), vertex_tris[u].end());
+          }
+          // before: v back at its place (the others have not moved yet)
+          const Vec3 moved_to = h[v];
+          h[v] = old;
+          const std::size_t before = inverted_in(all_tets, all_tris);
+          h[v] = moved_to;
+          std::vector<std::pair<std::size_t, Vec3> > saved;
+          for(std::size_t u : others)
+          {
+            const Vec3 keep = h[u];
+            if(improve(u))
+              saved.emplace_back(u, keep);
+          }
+          if(inverted_in(all_tets, all_tris) < before)
+          {
+            ++gained;
+            done = true;
+            break;
+          }
+          for(const auto& sv : saved)
+            h[sv.first] = sv.second;
           h[v] = old;
         }
       }
-      // relaxation (Agmon, Motzkin and Schoenberg): from the best point so far, projected in turn
-      // on the most violated half-space of its star (within the free axes), with a small margin
-      if(best > 0)
-      {
-        double reach = 0.;
-        for(std::size_t u : nb)
-          reach = std::max(reach, norm3(sub3(h[u], old)));
-        Vec3 q = best_position;
-        for(int iteration = 0; iteration < 60; ++iteration)
-        {
-          double worst = 0.;
-          Vec3 worst_gradient{{0., 0., 0.}};
-          double worst_value = 0.;
-          auto consider = [&](std::size_t e, bool tet) {
-            const double m0 = measure(e, tet, v, q);
-            Vec3 g{{0., 0., 0.}};
-            for(int a = 0; a < 3; ++a)
-              if(free[std::size_t(a)])
-              {
-                Vec3 p = q;
-                p[std::size_t(a)] += 1.;
-                g[std::size_t(a)] = measure(e, tet, v, p) - m0;
-              }
-            const double length = norm3(g);
-            if(length == 0.)
-              return;
-            // signed distance to the half-space boundary, minus the margin
-            const double gap = m0 / length - 0.01 * reach;
-            if(gap < worst)
-            {
-              worst = gap;
-              worst_gradient = g;
-              worst_value = m0;
-            }
-          };
-          for(std::size_t t : vertex_tets[v])
-            consider(t, true);
-          if(v < ns)
-            for(std::size_t f : vertex_tris[v])
-              consider(f, false);
-          if(worst >= 0.)
-            break;
-          const double g2 = dot3(worst_gradient, worst_gradient);
-          const double target = 0.01 * reach * std::sqrt(g2);
-          for(int a = 0; a < 3; ++a)
-            q[std::size_t(a)] += (target - worst_value) / g2 * worst_gradient[std::size_t(a)];
-        }
-        h[v] = q;
-        const std::size_t after = inverted_in_star(v);
-        if(after < best)
-        {
-          best = after;
-          best_position = q;
-        }
-        h[v] = old;
-      }
-      if(best < before)
-      {
-        h[v] = best_position;
-        ++moved;
-      }
     }
-    kept += moved;
-    if(moved == 0)
+    kept += gained;
+    if(gained == 0)
       break;
   }
   return kept;

@@ -15,7 +15,9 @@
 // of an inverted element of its star: along a line, the orientation of every element of its star
 // is affine, so the interval where the most of them are positive is found by one sweep. Last, a
 // relaxation projects it in turn on the most violated of the half-spaces where the elements of its
-// star are positive. When no single move helps, pairs of moves are tried (see the function).
+// star are positive. When no single move helps, paired moves are tried: a vertex of an inverted
+// element goes where that element is positive, the vertices of what this inverts make their best
+// single moves, and, when few elements are left, what stays inverted gets a paired move in turn.
 //
 // When the work limit of the untangling stops the repair rounds of the exact PolyCube, a triangle
 // alone in its chart at a corner can stay inverted: it cannot span the corner of its PolyCube face.
@@ -35,6 +37,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <functional>
 #include <map>
 #include <set>
 #include <vector>
@@ -92,8 +95,9 @@ inline double best_parameter_on_line(const std::vector<std::pair<double, double>
 
 // Moves the points `h` of the tetrahedral mesh (the first `number_of_surface_points` are the
 // surface, whose triangles `tris` carry `labels`) as described above, at most `max_passes` passes
-// of single moves over the vertices of inverted elements, then at most two rounds of paired moves.
-// Returns the number of moves kept (a paired move counts once).
+// of single moves over the vertices of inverted elements, then at most four rounds of paired moves
+// (nested three levels deep when at most 20 elements are inverted; 5000 paired moves tried at
+// most). Returns the number of moves kept (a paired move counts once).
 inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const std::vector<Tri>& tris,
                                            const std::vector<std::size_t>& labels, std::size_t number_of_surface_points,
                                            std::vector<Vec3>& h, unsigned int max_passes = 10)
@@ -364,130 +368,170 @@ inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const s
       k += is_flipped_triangle(tris[f], labels[f], h) ? 1 : 0;
     return k;
   };
-  for(unsigned int round = 0; round < 2; ++round)
+  // moves made while a paired move is tried: (vertex, its position before), to undo them
+  typedef std::vector<std::pair<std::size_t, Vec3> > Journal;
+  typedef std::pair<std::size_t, bool> Element; // (index, is a tetrahedron)
+  auto is_inverted = [&](const Element& E) {
+    return E.second ? is_inverted_tetrahedron(tets.tetrahedra[E.first], h) : is_flipped_triangle(tris[E.first], labels[E.first], h);
+  };
+  auto stars = [&](const Journal& j, std::size_t mark, std::set<std::size_t>& star_tets, std::set<std::size_t>& star_tris) {
+    for(std::size_t k = mark; k < j.size(); ++k)
+    {
+      const std::size_t v = j[k].first;
+      star_tets.insert(vertex_tets[v].begin(), vertex_tets[v].end());
+      if(v < ns)
+        star_tris.insert(vertex_tris[v].begin(), vertex_tris[v].end());
+    }
+  };
+  auto undo = [&](Journal& j, std::size_t mark) {
+    while(j.size() > mark)
+    {
+      h[j.back().first] = j.back().second;
+      j.pop_back();
+    }
+  };
+  // inverted elements around the vertices moved since `mark`: before those moves and now
+  auto counts_since = [&](const Journal& j, std::size_t mark) {
+    std::set<std::size_t> star_tets, star_tris;
+    stars(j, mark, star_tets, star_tris);
+    const std::size_t now = inverted_in(star_tets, star_tris);
+    std::vector<std::pair<std::size_t, Vec3> > current;
+    for(std::size_t k = j.size(); k-- > mark;)
+    {
+      current.emplace_back(j[k].first, h[j[k].first]);
+      h[j[k].first] = j[k].second;
+    }
+    const std::size_t before = inverted_in(star_tets, star_tris);
+    for(std::size_t k = current.size(); k-- > 0;)
+      h[current[k].first] = current[k].second;
+    return std::make_pair(before, now);
+  };
+  // a paired move for E (see above); with depth > 0, elements the single moves leave inverted get a
+  // paired move of their own. The moves are kept (in `j`) when the stars they touch have fewer
+  // inverted elements; returns whether they were.
+  // a deterministic bound on the work: the nested moves branch
+  std::size_t paired_calls = 0;
+  const std::size_t max_paired_calls = 5000;
+  std::function<bool(const Element&, unsigned int, Journal&)> paired_move = [&](const Element& E, unsigned int depth,
+                                                                                Journal& j) -> bool {
+    if(++paired_calls > max_paired_calls)
+      return false;
+    std::vector<std::size_t> vertices;
+    if(E.second)
+      vertices.assign(tets.tetrahedra[E.first].begin(), tets.tetrahedra[E.first].end());
+    else
+      vertices.assign(tris[E.first].begin(), tris[E.first].end());
+    for(std::size_t v : vertices)
+    {
+      const std::array<bool, 3> free = free_axes(v);
+      if(!free[0] && !free[1] && !free[2])
+        continue;
+      const Vec3 old = h[v];
+      // the lines: the free axes and the gradient of E
+      std::vector<Vec3> lines;
+      Vec3 g{{0., 0., 0.}};
+      const double m0 = measure(E.first, E.second, v, old);
+      for(int a = 0; a < 3; ++a)
+        if(free[std::size_t(a)])
+        {
+          Vec3 e{{0., 0., 0.}};
+          e[std::size_t(a)] = 1.;
+          lines.push_back(e);
+          Vec3 q = old;
+          q[std::size_t(a)] += 1.;
+          g[std::size_t(a)] = measure(E.first, E.second, v, q) - m0;
+        }
+      if(norm3(g) > 0.)
+        lines.push_back(Vec3{{g[0] / norm3(g), g[1] / norm3(g), g[2] / norm3(g)}});
+      double reach = 0.;
+      for(std::size_t u : neighbours(v))
+        reach = std::max(reach, norm3(sub3(h[u], old)));
+      for(const Vec3& d : lines)
+      {
+        // the star of v, E weighted so that the point found makes it positive if a point can
+        const Vec3 one{{old[0] + d[0], old[1] + d[1], old[2] + d[2]}};
+        std::vector<std::pair<double, double> > affine;
+        const std::size_t star_size = vertex_tets[v].size() + (v < ns ? vertex_tris[v].size() : 0);
+        for(std::size_t t : vertex_tets[v])
+        {
+          const double a0 = measure(t, true, v, old);
+          affine.emplace_back(a0, measure(t, true, v, one) - a0);
+        }
+        if(v < ns)
+          for(std::size_t f : vertex_tris[v])
+          {
+            const double a0 = measure(f, false, v, old);
+            affine.emplace_back(a0, measure(f, false, v, one) - a0);
+          }
+        for(std::size_t k = 0; k < star_size; ++k)
+          affine.emplace_back(m0, measure(E.first, E.second, v, one) - m0);
+        const double t = best_parameter_on_line(affine, reach);
+        if(t == 0.)
+          continue;
+        const std::size_t mark = j.size();
+        j.emplace_back(v, old);
+        for(int a = 0; a < 3; ++a)
+          h[v][a] = old[a] + t * d[a];
+        if(is_inverted(E))
+        {
+          undo(j, mark);
+          continue;
+        }
+        // the vertices of what this inverts around v make their best single moves
+        std::set<std::size_t> others;
+        for(std::size_t x : vertex_tets[v])
+          if(is_inverted_tetrahedron(tets.tetrahedra[x], h))
+            others.insert(tets.tetrahedra[x].begin(), tets.tetrahedra[x].end());
+        if(v < ns)
+          for(std::size_t x : vertex_tris[v])
+            if(is_flipped_triangle(tris[x], labels[x], h))
+              others.insert(tris[x].begin(), tris[x].end());
+        others.erase(v);
+        for(std::size_t u : others)
+        {
+          const Vec3 keep = h[u];
+          if(improve(u))
+            j.emplace_back(u, keep);
+        }
+        if(depth > 0)
+        {
+          std::set<std::size_t> star_tets, star_tris;
+          stars(j, mark, star_tets, star_tris);
+          for(std::size_t x : star_tets)
+            if(x != E.first || !E.second)
+              if(is_inverted_tetrahedron(tets.tetrahedra[x], h))
+                paired_move(Element(x, true), depth - 1, j);
+          for(std::size_t x : star_tris)
+            if(x != E.first || E.second)
+              if(is_flipped_triangle(tris[x], labels[x], h))
+                paired_move(Element(x, false), depth - 1, j);
+        }
+        const std::pair<std::size_t, std::size_t> c = counts_since(j, mark);
+        if(c.second < c.first)
+          return true;
+        undo(j, mark);
+      }
+    }
+    return false;
+  };
+  for(unsigned int round = 0; round < 4; ++round)
   {
-    // the inverted elements: (index, is a tetrahedron)
-    std::vector<std::pair<std::size_t, bool> > inverted;
+    std::vector<Element> inverted;
     for(std::size_t t = 0; t < tets.tetrahedra.size(); ++t)
       if(is_inverted_tetrahedron(tets.tetrahedra[t], h))
         inverted.emplace_back(t, true);
     for(std::size_t f = 0; f < tris.size(); ++f)
       if(is_flipped_triangle(tris[f], labels[f], h))
         inverted.emplace_back(f, false);
+    // nested paired moves only when few elements are left inverted (they branch)
+    const unsigned int depth = inverted.size() <= 20 ? 3u : 0u;
     std::size_t gained = 0;
-    for(const auto& E : inverted)
+    for(const Element& E : inverted)
     {
-      auto still_inverted = [&]() {
-        return E.second ? is_inverted_tetrahedron(tets.tetrahedra[E.first], h)
-                        : is_flipped_triangle(tris[E.first], labels[E.first], h);
-      };
-      if(!still_inverted())
+      if(!is_inverted(E))
         continue;
-      std::vector<std::size_t> vertices;
-      if(E.second)
-        vertices.assign(tets.tetrahedra[E.first].begin(), tets.tetrahedra[E.first].end());
-      else
-        vertices.assign(tris[E.first].begin(), tris[E.first].end());
-      bool done = false;
-      for(std::size_t v : vertices)
-      {
-        if(done)
-          break;
-        const std::array<bool, 3> free = free_axes(v);
-        if(!free[0] && !free[1] && !free[2])
-          continue;
-        const Vec3 old = h[v];
-        // the lines: the free axes and the gradient of E
-        std::vector<Vec3> lines;
-        Vec3 g{{0., 0., 0.}};
-        const double m0 = measure(E.first, E.second, v, old);
-        for(int a = 0; a < 3; ++a)
-          if(free[std::size_t(a)])
-          {
-            Vec3 e{{0., 0., 0.}};
-            e[std::size_t(a)] = 1.;
-            lines.push_back(e);
-            Vec3 q = old;
-            q[std::size_t(a)] += 1.;
-            g[std::size_t(a)] = measure(E.first, E.second, v, q) - m0;
-          }
-        if(norm3(g) > 0.)
-          lines.push_back(Vec3{{g[0] / norm3(g), g[1] / norm3(g), g[2] / norm3(g)}});
-        double reach = 0.;
-        for(std::size_t u : neighbours(v))
-          reach = std::max(reach, norm3(sub3(h[u], old)));
-        for(const Vec3& d : lines)
-        {
-          // the star of v, E weighted so that the point found makes it positive if a point can
-          const Vec3 one{{old[0] + d[0], old[1] + d[1], old[2] + d[2]}};
-          std::vector<std::pair<double, double> > affine;
-          const std::size_t star_size = vertex_tets[v].size() + (v < ns ? vertex_tris[v].size() : 0);
-          for(std::size_t t : vertex_tets[v])
-          {
-            const double a0 = measure(t, true, v, old);
-            affine.emplace_back(a0, measure(t, true, v, one) - a0);
-          }
-          if(v < ns)
-            for(std::size_t f : vertex_tris[v])
-            {
-              const double a0 = measure(f, false, v, old);
-              affine.emplace_back(a0, measure(f, false, v, one) - a0);
-            }
-          const double e0 = measure(E.first, E.second, v, old);
-          for(std::size_t k = 0; k < star_size; ++k)
-            affine.emplace_back(e0, measure(E.first, E.second, v, one) - e0);
-          const double t = best_parameter_on_line(affine, reach);
-          if(t == 0.)
-            continue;
-          // the elements involved: the star of v and those of the vertices that will move
-          std::set<std::size_t> star_tets(vertex_tets[v].begin(), vertex_tets[v].end()), star_tris;
-          if(v < ns)
-            star_tris.insert(vertex_tris[v].begin(), vertex_tris[v].end());
-          for(int a = 0; a < 3; ++a)
-            h[v][a] = old[a] + t * d[a];
-          if(still_inverted())
-          {
-            h[v] = old;
-            continue;
-          }
-          std::set<std::size_t> others;
-          for(std::size_t x : star_tets)
-            if(is_inverted_tetrahedron(tets.tetrahedra[x], h))
-              others.insert(tets.tetrahedra[x].begin(), tets.tetrahedra[x].end());
-          for(std::size_t x : star_tris)
-            if(is_flipped_triangle(tris[x], labels[x], h))
-              others.insert(tris[x].begin(), tris[x].end());
-          others.erase(v);
-          std::set<std::size_t> all_tets = star_tets, all_tris = star_tris;
-          for(std::size_t u : others)
-          {
-            all_tets.insert(vertex_tets[u].begin(), vertex_tets[u].end());
-            if(u < ns)
-              all_tris.insert(vertex_tris[u].begin(), vertex_tris[u].end());
-          }
-          // before: v back at its place (the others have not moved yet)
-          const Vec3 moved_to = h[v];
-          h[v] = old;
-          const std::size_t before = inverted_in(all_tets, all_tris);
-          h[v] = moved_to;
-          std::vector<std::pair<std::size_t, Vec3> > saved;
-          for(std::size_t u : others)
-          {
-            const Vec3 keep = h[u];
-            if(improve(u))
-              saved.emplace_back(u, keep);
-          }
-          if(inverted_in(all_tets, all_tris) < before)
-          {
-            ++gained;
-            done = true;
-            break;
-          }
-          for(const auto& sv : saved)
-            h[sv.first] = sv.second;
-          h[v] = old;
-        }
-      }
+      Journal j;
+      gained += paired_move(E, depth, j) ? 1 : 0;
     }
     kept += gained;
     if(gained == 0)

@@ -163,6 +163,19 @@ inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const s
     const double o = (x[1][i] - x[0][i]) * (x[2][j] - x[0][j]) - (x[1][j] - x[0][j]) * (x[2][i] - x[0][i]);
     return o * double(label_sign(labels[e]));
   };
+  // the gradient of measure(e, tet, v, .) at `at` within the free axes (it is affine in that position)
+  auto gradient = [&](std::size_t e, bool tet, std::size_t v, const Vec3& at, const std::array<bool, 3>& free) {
+    const double m0 = measure(e, tet, v, at);
+    Vec3 g{{0., 0., 0.}};
+    for(int a = 0; a < 3; ++a)
+      if(free[std::size_t(a)])
+      {
+        Vec3 q = at;
+        q[std::size_t(a)] += 1.;
+        g[std::size_t(a)] = measure(e, tet, v, q) - m0;
+      }
+    return g;
+  };
   auto best_point_on_line = [&](std::size_t v, const Vec3& old, const Vec3& d, double reach) {
     const Vec3 one{{old[0] + d[0], old[1] + d[1], old[2] + d[2]}};
     std::vector<std::pair<double, double> > affine;
@@ -240,18 +253,7 @@ inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const s
       // and the direction in which each inverted element of the star grows fastest
       if(free[0] + free[1] + free[2] > 1)
       {
-        auto add_gradient = [&](std::size_t e, bool tet) {
-          const double m0 = measure(e, tet, v, old);
-          Vec3 g{{0., 0., 0.}};
-          for(int a = 0; a < 3; ++a)
-            if(free[std::size_t(a)])
-            {
-              Vec3 q = old;
-              q[std::size_t(a)] += 1.;
-              g[std::size_t(a)] = measure(e, tet, v, q) - m0;
-            }
-          add_line(g);
-        };
+        auto add_gradient = [&](std::size_t e, bool tet) { add_line(gradient(e, tet, v, old, free)); };
         for(std::size_t t : vertex_tets[v])
           if(is_inverted_tetrahedron(tets.tetrahedra[t], h))
             add_gradient(t, true);
@@ -291,14 +293,7 @@ inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const s
         double worst_value = 0.;
         auto consider = [&](std::size_t e, bool tet) {
           const double m0 = measure(e, tet, v, q);
-          Vec3 g{{0., 0., 0.}};
-          for(int a = 0; a < 3; ++a)
-            if(free[std::size_t(a)])
-            {
-              Vec3 p = q;
-              p[std::size_t(a)] += 1.;
-              g[std::size_t(a)] = measure(e, tet, v, p) - m0;
-            }
+          const Vec3 g = gradient(e, tet, v, q, free);
           const double length = norm3(g);
           if(length == 0.)
             return;
@@ -429,7 +424,6 @@ inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const s
       const Vec3 old = h[v];
       // the lines: the free axes and the gradient of E
       std::vector<Vec3> lines;
-      Vec3 g{{0., 0., 0.}};
       const double m0 = measure(E.first, E.second, v, old);
       for(int a = 0; a < 3; ++a)
         if(free[std::size_t(a)])
@@ -437,10 +431,8 @@ inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const s
           Vec3 e{{0., 0., 0.}};
           e[std::size_t(a)] = 1.;
           lines.push_back(e);
-          Vec3 q = old;
-          q[std::size_t(a)] += 1.;
-          g[std::size_t(a)] = measure(E.first, E.second, v, q) - m0;
         }
+      const Vec3 g = gradient(E.first, E.second, v, old, free);
       if(norm3(g) > 0.)
         lines.push_back(Vec3{{g[0] / norm3(g), g[1] / norm3(g), g[2] / norm3(g)}});
       double reach = 0.;

@@ -93,105 +93,85 @@ inline double best_parameter_on_line(const std::vector<std::pair<double, double>
   return best_t;
 }
 
-// Moves the points `h` of the tetrahedral mesh (the first `number_of_surface_points` are the
-// surface, whose triangles `tris` carry `labels`) as described above, at most `max_passes` passes
-// of single moves over the vertices of inverted elements, then at most four rounds of paired moves
-// (nested three levels deep when at most 20 elements are inverted; 5000 paired moves tried at
-// most). Returns the number of moves kept (a paired move counts once).
-inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const std::vector<Tri>& tris,
-                                           const std::vector<std::size_t>& labels, std::size_t number_of_surface_points,
-                                           std::vector<Vec3>& h, unsigned int max_passes = 10)
+// The greedy moves described above, on the points `h` of a tetrahedral mesh whose first
+// `number_of_surface_points` points are the surface (triangles `tris`, labels `labels`). `h` is
+// modified in place; the mesh and the labels are not.
+class Greedy_local_untangler
 {
-  const std::size_t n = h.size(), ns = number_of_surface_points;
-  std::vector<std::vector<std::size_t> > vertex_tets(n), vertex_tris(ns);
-  for(std::size_t t = 0; t < tets.tetrahedra.size(); ++t)
-    for(std::size_t v : tets.tetrahedra[t])
-      vertex_tets[v].push_back(t);
-  for(std::size_t f = 0; f < tris.size(); ++f)
-    for(std::size_t v : tris[f])
-      vertex_tris[v].push_back(f);
-  // the axes along which a vertex may move: a surface vertex keeps the planes of its charts
-  auto free_axes = [&](std::size_t v) {
-    std::array<bool, 3> free{{true, true, true}};
-    if(v < ns)
-      for(std::size_t f : vertex_tris[v])
-        free[label_axis(labels[f])] = false;
-    return free;
-  };
-  // the neighbours a vertex is moved toward: through the tetrahedra for an interior vertex, along
-  // the surface for a surface vertex
-  auto neighbours = [&](std::size_t v) {
-    std::set<std::size_t> nb;
-    if(v < ns)
+public:
+  typedef std::pair<std::size_t, bool> Element; // (index, is a tetrahedron)
+
+  Greedy_local_untangler(const Tetrahedral_mesh& tets, const std::vector<Tri>& tris, const std::vector<std::size_t>& labels,
+                         std::size_t number_of_surface_points, std::vector<Vec3>& h)
+    : tets_(tets), tris_(tris), labels_(labels), ns_(number_of_surface_points), h_(h),
+      vertex_tets_(h.size()), vertex_tris_(number_of_surface_points)
+  {
+    for(std::size_t t = 0; t < tets.tetrahedra.size(); ++t)
+      for(std::size_t v : tets.tetrahedra[t])
+        vertex_tets_[v].push_back(t);
+    for(std::size_t f = 0; f < tris.size(); ++f)
+      for(std::size_t v : tris[f])
+        vertex_tris_[v].push_back(f);
+  }
+
+  // at most `max_passes` passes of single moves over the vertices of the inverted elements;
+  // returns the number of moves kept
+  std::size_t single_passes(unsigned int max_passes)
+  {
+    std::size_t kept = 0;
+    for(unsigned int pass = 0; pass < max_passes; ++pass)
     {
-      for(std::size_t f : vertex_tris[v])
-        for(std::size_t u : tris[f])
-          nb.insert(u);
+      std::set<std::size_t> candidates;
+      for(const Tet& T : tets_.tetrahedra)
+        if(is_inverted_tetrahedron(T, h_))
+          candidates.insert(T.begin(), T.end());
+      for(std::size_t f = 0; f < tris_.size(); ++f)
+        if(is_flipped_triangle(tris_[f], labels_[f], h_))
+          candidates.insert(tris_[f].begin(), tris_[f].end());
+      std::size_t moved = 0;
+      for(std::size_t v : candidates)
+        moved += improve(v) ? 1 : 0;
+      kept += moved;
+      if(moved == 0)
+        break;
     }
-    else
+    return kept;
+  }
+
+  // at most `rounds` rounds of paired moves over the inverted elements, nested three levels deep
+  // when at most 20 elements are inverted; returns the number of paired moves kept
+  std::size_t paired_rounds(unsigned int rounds)
+  {
+    std::size_t kept = 0;
+    for(unsigned int round = 0; round < rounds; ++round)
     {
-      for(std::size_t t : vertex_tets[v])
-        for(std::size_t u : tets.tetrahedra[t])
-          nb.insert(u);
-    }
-    nb.erase(v);
-    return nb;
-  };
-  auto inverted_in_star = [&](std::size_t v) {
-    std::size_t k = 0;
-    for(std::size_t t : vertex_tets[v])
-      k += is_inverted_tetrahedron(tets.tetrahedra[t], h) ? 1 : 0;
-    if(v < ns)
-      for(std::size_t f : vertex_tris[v])
-        k += is_flipped_triangle(tris[f], labels[f], h) ? 1 : 0;
-    return k;
-  };
-  // Along the line old + t d, the orientation of each element of the star of v is affine in t (v
-  // is one of its vertices). Floating point; the caller checks the move with the exact predicates.
-  auto measure = [&](std::size_t e, bool tet, std::size_t v, const Vec3& q) {
-    if(tet)
-    {
-      std::array<Vec3, 4> x;
-      for(int k = 0; k < 4; ++k)
-        x[std::size_t(k)] = tets.tetrahedra[e][std::size_t(k)] == v ? q : h[tets.tetrahedra[e][std::size_t(k)]];
-      return dot3(cross3(sub3(x[1], x[0]), sub3(x[2], x[0])), sub3(x[3], x[0]));
-    }
-    std::array<Vec3, 3> x;
-    for(int k = 0; k < 3; ++k)
-      x[std::size_t(k)] = tris[e][std::size_t(k)] == v ? q : h[tris[e][std::size_t(k)]];
-    const int a = int(label_axis(labels[e])), i = (a + 1) % 3, j = (a + 2) % 3;
-    const double o = (x[1][i] - x[0][i]) * (x[2][j] - x[0][j]) - (x[1][j] - x[0][j]) * (x[2][i] - x[0][i]);
-    return o * double(label_sign(labels[e]));
-  };
-  // the gradient of measure(e, tet, v, .) at `at` within the free axes (it is affine in that position)
-  auto gradient = [&](std::size_t e, bool tet, std::size_t v, const Vec3& at, const std::array<bool, 3>& free) {
-    const double m0 = measure(e, tet, v, at);
-    Vec3 g{{0., 0., 0.}};
-    for(int a = 0; a < 3; ++a)
-      if(free[std::size_t(a)])
+      std::vector<Element> inverted;
+      for(std::size_t t = 0; t < tets_.tetrahedra.size(); ++t)
+        if(is_inverted_tetrahedron(tets_.tetrahedra[t], h_))
+          inverted.emplace_back(t, true);
+      for(std::size_t f = 0; f < tris_.size(); ++f)
+        if(is_flipped_triangle(tris_[f], labels_[f], h_))
+          inverted.emplace_back(f, false);
+      // nested paired moves only when few elements are left inverted (they branch)
+      const unsigned int depth = inverted.size() <= 20 ? 3u : 0u;
+      std::size_t gained = 0;
+      for(const Element& E : inverted)
       {
-        Vec3 q = at;
-        q[std::size_t(a)] += 1.;
-        g[std::size_t(a)] = measure(e, tet, v, q) - m0;
+        if(!is_inverted(E))
+          continue;
+        Journal j;
+        gained += paired_move(E, depth, j) ? 1 : 0;
       }
-    return g;
-  };
-  auto best_point_on_line = [&](std::size_t v, const Vec3& old, const Vec3& d, double reach) {
-    const Vec3 one{{old[0] + d[0], old[1] + d[1], old[2] + d[2]}};
-    std::vector<std::pair<double, double> > affine;
-    auto add = [&](std::size_t e, bool tet) {
-      const double m0 = measure(e, tet, v, old);
-      affine.emplace_back(m0, measure(e, tet, v, one) - m0);
-    };
-    for(std::size_t t : vertex_tets[v])
-      add(t, true);
-    if(v < ns)
-      for(std::size_t f : vertex_tris[v])
-        add(f, false);
-    return best_parameter_on_line(affine, reach);
-  };
-  // the best single move of v (see above); applied when its star then has fewer inverted elements
-  auto improve = [&](std::size_t v) -> bool {
+      kept += gained;
+      if(gained == 0)
+        break;
+    }
+    return kept;
+  }
+
+  // the best single move of v: applied when its star then has fewer inverted elements
+  bool improve(std::size_t v)
+  {
     const std::array<bool, 3> free = free_axes(v);
     if(!free[0] && !free[1] && !free[2])
       return false;
@@ -204,227 +184,316 @@ inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const s
     Vec3 centroid{{0., 0., 0.}};
     for(std::size_t u : nb)
       for(int a = 0; a < 3; ++a)
-        centroid[a] += h[u][a] / double(nb.size());
-    const Vec3 old = h[v];
-    std::size_t best = before;
-    double best_step = 0.;
-    for(double step : {1., 0.5, 0.25, 0.75, 1.5})
+        centroid[a] += h_[u][a] / double(nb.size());
+    double reach = 0.;
+    for(std::size_t u : nb)
+      reach = std::max(reach, norm3(sub3(h_[u], h_[v])));
+    Move best{h_[v], before};
+    steps_toward(v, centroid, free, best);
+    if(best.inverted > 0)
+      best_points_on_lines(v, centroid, free, reach, best);
+    if(best.inverted > 0)
+      relaxation(v, free, reach, best);
+    if(best.inverted < before)
     {
-      for(int a = 0; a < 3; ++a)
-        if(free[std::size_t(a)])
-          h[v][a] = old[a] + step * (centroid[a] - old[a]);
-      const std::size_t after = inverted_in_star(v);
-      if(after < best)
-      {
-        best = after;
-        best_step = step;
-      }
-      h[v] = old;
-    }
-    Vec3 best_position = old;
-    if(best_step != 0.)
-      for(int a = 0; a < 3; ++a)
-        if(free[std::size_t(a)])
-          best_position[a] = old[a] + best_step * (centroid[a] - old[a]);
-    // the best point of a few lines through the vertex (each free axis, and toward the centroid)
-    if(best > 0)
-    {
-      double reach = 0.;
-      for(std::size_t u : nb)
-        reach = std::max(reach, norm3(sub3(h[u], old)));
-      std::vector<Vec3> lines;
-      for(int a = 0; a < 3; ++a)
-        if(free[std::size_t(a)])
-        {
-          Vec3 e{{0., 0., 0.}};
-          e[std::size_t(a)] = 1.;
-          lines.push_back(e);
-        }
-      Vec3 toward{{0., 0., 0.}};
-      for(int a = 0; a < 3; ++a)
-        if(free[std::size_t(a)])
-          toward[a] = centroid[a] - old[a];
-      auto add_line = [&lines](const Vec3& d) {
-        const double length = norm3(d);
-        if(length > 0.)
-          lines.push_back(Vec3{{d[0] / length, d[1] / length, d[2] / length}});
-      };
-      add_line(toward);
-      // and the direction in which each inverted element of the star grows fastest
-      if(free[0] + free[1] + free[2] > 1)
-      {
-        auto add_gradient = [&](std::size_t e, bool tet) { add_line(gradient(e, tet, v, old, free)); };
-        for(std::size_t t : vertex_tets[v])
-          if(is_inverted_tetrahedron(tets.tetrahedra[t], h))
-            add_gradient(t, true);
-        if(v < ns)
-          for(std::size_t f : vertex_tris[v])
-            if(is_flipped_triangle(tris[f], labels[f], h))
-              add_gradient(f, false);
-      }
-      for(const Vec3& d : lines)
-      {
-        const double t = best_point_on_line(v, old, d, reach);
-        if(t == 0.)
-          continue;
-        for(int a = 0; a < 3; ++a)
-          h[v][a] = old[a] + t * d[a];
-        const std::size_t after = inverted_in_star(v);
-        if(after < best)
-        {
-          best = after;
-          best_position = h[v];
-        }
-        h[v] = old;
-      }
-    }
-    // relaxation (Agmon, Motzkin and Schoenberg): from the best point so far, projected in turn
-    // on the most violated half-space of its star (within the free axes), with a small margin
-    if(best > 0)
-    {
-      double reach = 0.;
-      for(std::size_t u : nb)
-        reach = std::max(reach, norm3(sub3(h[u], old)));
-      Vec3 q = best_position;
-      for(int iteration = 0; iteration < 60; ++iteration)
-      {
-        double worst = 0.;
-        Vec3 worst_gradient{{0., 0., 0.}};
-        double worst_value = 0.;
-        auto consider = [&](std::size_t e, bool tet) {
-          const double m0 = measure(e, tet, v, q);
-          const Vec3 g = gradient(e, tet, v, q, free);
-          const double length = norm3(g);
-          if(length == 0.)
-            return;
-          // signed distance to the half-space boundary, minus the margin
-          const double gap = m0 / length - 0.01 * reach;
-          if(gap < worst)
-          {
-            worst = gap;
-            worst_gradient = g;
-            worst_value = m0;
-          }
-        };
-        for(std::size_t t : vertex_tets[v])
-          consider(t, true);
-        if(v < ns)
-          for(std::size_t f : vertex_tris[v])
-            consider(f, false);
-        if(worst >= 0.)
-          break;
-        const double g2 = dot3(worst_gradient, worst_gradient);
-        const double target = 0.01 * reach * std::sqrt(g2);
-        for(int a = 0; a < 3; ++a)
-          q[std::size_t(a)] += (target - worst_value) / g2 * worst_gradient[std::size_t(a)];
-      }
-      h[v] = q;
-      const std::size_t after = inverted_in_star(v);
-      if(after < best)
-      {
-        best = after;
-        best_position = q;
-      }
-      h[v] = old;
-    }
-    if(best < before)
-    {
-      h[v] = best_position;
+      h_[v] = best.position;
       return true;
     }
     return false;
-  };
-  std::size_t kept = 0;
-  for(unsigned int pass = 0; pass < max_passes; ++pass)
-  {
-    std::set<std::size_t> candidates;
-    for(const Tet& T : tets.tetrahedra)
-      if(is_inverted_tetrahedron(T, h))
-        candidates.insert(T.begin(), T.end());
-    for(std::size_t f = 0; f < tris.size(); ++f)
-      if(is_flipped_triangle(tris[f], labels[f], h))
-        candidates.insert(tris[f].begin(), tris[f].end());
-    std::size_t moved = 0;
-    for(std::size_t v : candidates)
-      moved += improve(v) ? 1 : 0;
-    kept += moved;
-    if(moved == 0)
-      break;
   }
-  // Pairs: when no single move helps, a vertex v of an inverted element E goes to the best point of
-  // a line where E is positive (its star may get other inverted elements), then each vertex of the
-  // elements inverted around v makes its best single move; kept when the stars involved have fewer
-  // inverted elements together.
-  auto inverted_in = [&](const std::set<std::size_t>& star_tets, const std::set<std::size_t>& star_tris) {
-    std::size_t k = 0;
-    for(std::size_t t : star_tets)
-      k += is_inverted_tetrahedron(tets.tetrahedra[t], h) ? 1 : 0;
-    for(std::size_t f : star_tris)
-      k += is_flipped_triangle(tris[f], labels[f], h) ? 1 : 0;
-    return k;
-  };
+
+private:
   // moves made while a paired move is tried: (vertex, its position before), to undo them
   typedef std::vector<std::pair<std::size_t, Vec3> > Journal;
-  typedef std::pair<std::size_t, bool> Element; // (index, is a tetrahedron)
-  auto is_inverted = [&](const Element& E) {
-    return E.second ? is_inverted_tetrahedron(tets.tetrahedra[E.first], h) : is_flipped_triangle(tris[E.first], labels[E.first], h);
+
+  // a position of a vertex and the number of inverted elements of its star there
+  struct Move
+  {
+    Vec3 position;
+    std::size_t inverted;
   };
-  auto stars = [&](const Journal& j, std::size_t mark, std::set<std::size_t>& star_tets, std::set<std::size_t>& star_tris) {
+
+  // the axes along which a vertex may move: a surface vertex keeps the planes of its charts
+  std::array<bool, 3> free_axes(std::size_t v) const
+  {
+    std::array<bool, 3> free{{true, true, true}};
+    if(v < ns_)
+      for(std::size_t f : vertex_tris_[v])
+        free[label_axis(labels_[f])] = false;
+    return free;
+  }
+
+  // the neighbours a vertex is moved toward: through the tetrahedra for an interior vertex, along
+  // the surface for a surface vertex
+  std::set<std::size_t> neighbours(std::size_t v) const
+  {
+    std::set<std::size_t> nb;
+    if(v < ns_)
+    {
+      for(std::size_t f : vertex_tris_[v])
+        for(std::size_t u : tris_[f])
+          nb.insert(u);
+    }
+    else
+    {
+      for(std::size_t t : vertex_tets_[v])
+        for(std::size_t u : tets_.tetrahedra[t])
+          nb.insert(u);
+    }
+    nb.erase(v);
+    return nb;
+  }
+
+  bool is_inverted(const Element& E) const
+  {
+    return E.second ? is_inverted_tetrahedron(tets_.tetrahedra[E.first], h_)
+                    : is_flipped_triangle(tris_[E.first], labels_[E.first], h_);
+  }
+
+  std::size_t inverted_in_star(std::size_t v) const
+  {
+    std::size_t k = 0;
+    for(std::size_t t : vertex_tets_[v])
+      k += is_inverted_tetrahedron(tets_.tetrahedra[t], h_) ? 1 : 0;
+    if(v < ns_)
+      for(std::size_t f : vertex_tris_[v])
+        k += is_flipped_triangle(tris_[f], labels_[f], h_) ? 1 : 0;
+    return k;
+  }
+
+  // calls f(element) for each element of the star of v
+  template <typename F>
+  void for_each_in_star(std::size_t v, F f) const
+  {
+    for(std::size_t t : vertex_tets_[v])
+      f(Element(t, true));
+    if(v < ns_)
+      for(std::size_t x : vertex_tris_[v])
+        f(Element(x, false));
+  }
+
+  // the orientation of element E with its vertex v at q (floating point: along a line through v it
+  // is affine; the callers check the moves with the exact predicates)
+  double measure(const Element& E, std::size_t v, const Vec3& q) const
+  {
+    const std::size_t e = E.first;
+    if(E.second)
+    {
+      std::array<Vec3, 4> x;
+      for(int k = 0; k < 4; ++k)
+        x[std::size_t(k)] = tets_.tetrahedra[e][std::size_t(k)] == v ? q : h_[tets_.tetrahedra[e][std::size_t(k)]];
+      return dot3(cross3(sub3(x[1], x[0]), sub3(x[2], x[0])), sub3(x[3], x[0]));
+    }
+    std::array<Vec3, 3> x;
+    for(int k = 0; k < 3; ++k)
+      x[std::size_t(k)] = tris_[e][std::size_t(k)] == v ? q : h_[tris_[e][std::size_t(k)]];
+    const int a = int(label_axis(labels_[e])), i = (a + 1) % 3, j = (a + 2) % 3;
+    const double o = (x[1][i] - x[0][i]) * (x[2][j] - x[0][j]) - (x[1][j] - x[0][j]) * (x[2][i] - x[0][i]);
+    return o * double(label_sign(labels_[e]));
+  }
+
+  // the gradient of measure(E, v, .) at `at` within the free axes (it is affine in that position)
+  Vec3 gradient(const Element& E, std::size_t v, const Vec3& at, const std::array<bool, 3>& free) const
+  {
+    const double m0 = measure(E, v, at);
+    Vec3 g{{0., 0., 0.}};
+    for(int a = 0; a < 3; ++a)
+      if(free[std::size_t(a)])
+      {
+        Vec3 q = at;
+        q[std::size_t(a)] += 1.;
+        g[std::size_t(a)] = measure(E, v, q) - m0;
+      }
+    return g;
+  }
+
+  // the affine functions of t of the elements of the star of v along the line h[v] + t d, and
+  // `extra` times the one of E when E is given
+  std::vector<std::pair<double, double> > star_on_line(std::size_t v, const Vec3& d, const Element* E = nullptr,
+                                                       std::size_t extra = 0) const
+  {
+    const Vec3 old = h_[v], one{{old[0] + d[0], old[1] + d[1], old[2] + d[2]}};
+    std::vector<std::pair<double, double> > affine;
+    for_each_in_star(v, [&](const Element& x) {
+      const double m0 = measure(x, v, old);
+      affine.emplace_back(m0, measure(x, v, one) - m0);
+    });
+    if(E)
+    {
+      const double m0 = measure(*E, v, old);
+      for(std::size_t k = 0; k < extra; ++k)
+        affine.emplace_back(m0, measure(*E, v, one) - m0);
+    }
+    return affine;
+  }
+
+  // tries h[v] at `q`: `best` takes it when its star has fewer inverted elements there
+  void try_position(std::size_t v, const Vec3& q, Move& best)
+  {
+    const Vec3 old = h_[v];
+    h_[v] = q;
+    const std::size_t after = inverted_in_star(v);
+    if(after < best.inverted)
+      best = Move{q, after};
+    h_[v] = old;
+  }
+
+  // steps of a few lengths toward the centroid of the neighbours, within the free axes
+  void steps_toward(std::size_t v, const Vec3& centroid, const std::array<bool, 3>& free, Move& best)
+  {
+    const Vec3 old = h_[v];
+    for(double step : {1., 0.5, 0.25, 0.75, 1.5})
+    {
+      Vec3 q = old;
+      for(int a = 0; a < 3; ++a)
+        if(free[std::size_t(a)])
+          q[a] = old[a] + step * (centroid[a] - old[a]);
+      try_position(v, q, best);
+    }
+  }
+
+  // the best point of a few lines through the vertex: each free axis, toward the centroid, and
+  // the direction in which each inverted element of its star grows fastest
+  void best_points_on_lines(std::size_t v, const Vec3& centroid, const std::array<bool, 3>& free, double reach,
+                            Move& best)
+  {
+    const Vec3 old = h_[v];
+    std::vector<Vec3> lines;
+    for(int a = 0; a < 3; ++a)
+      if(free[std::size_t(a)])
+      {
+        Vec3 e{{0., 0., 0.}};
+        e[std::size_t(a)] = 1.;
+        lines.push_back(e);
+      }
+    auto add_line = [&lines](const Vec3& d) {
+      const double length = norm3(d);
+      if(length > 0.)
+        lines.push_back(Vec3{{d[0] / length, d[1] / length, d[2] / length}});
+    };
+    Vec3 toward{{0., 0., 0.}};
+    for(int a = 0; a < 3; ++a)
+      if(free[std::size_t(a)])
+        toward[a] = centroid[a] - old[a];
+    add_line(toward);
+    if(free[0] + free[1] + free[2] > 1)
+      for_each_in_star(v, [&](const Element& x) {
+        if(is_inverted(x))
+          add_line(gradient(x, v, old, free));
+      });
+    for(const Vec3& d : lines)
+    {
+      const double t = best_parameter_on_line(star_on_line(v, d), reach);
+      if(t != 0.)
+        try_position(v, Vec3{{old[0] + t * d[0], old[1] + t * d[1], old[2] + t * d[2]}}, best);
+    }
+  }
+
+  // relaxation (Agmon, Motzkin and Schoenberg): from the best point so far, projected in turn on
+  // the most violated half-space of the star (within the free axes), with a small margin
+  void relaxation(std::size_t v, const std::array<bool, 3>& free, double reach, Move& best)
+  {
+    Vec3 q = best.position;
+    for(int iteration = 0; iteration < 60; ++iteration)
+    {
+      double worst = 0., worst_value = 0.;
+      Vec3 worst_gradient{{0., 0., 0.}};
+      for_each_in_star(v, [&](const Element& x) {
+        const double m0 = measure(x, v, q);
+        const Vec3 g = gradient(x, v, q, free);
+        const double length = norm3(g);
+        if(length == 0.)
+          return;
+        // signed distance to the half-space boundary, minus the margin
+        const double gap = m0 / length - 0.01 * reach;
+        if(gap < worst)
+        {
+          worst = gap;
+          worst_gradient = g;
+          worst_value = m0;
+        }
+      });
+      if(worst >= 0.)
+        break;
+      const double g2 = dot3(worst_gradient, worst_gradient);
+      const double target = 0.01 * reach * std::sqrt(g2);
+      for(int a = 0; a < 3; ++a)
+        q[std::size_t(a)] += (target - worst_value) / g2 * worst_gradient[std::size_t(a)];
+    }
+    try_position(v, q, best);
+  }
+
+  // the tetrahedra and triangles around the vertices moved since `mark`
+  void stars(const Journal& j, std::size_t mark, std::set<std::size_t>& star_tets, std::set<std::size_t>& star_tris) const
+  {
     for(std::size_t k = mark; k < j.size(); ++k)
     {
       const std::size_t v = j[k].first;
-      star_tets.insert(vertex_tets[v].begin(), vertex_tets[v].end());
-      if(v < ns)
-        star_tris.insert(vertex_tris[v].begin(), vertex_tris[v].end());
+      star_tets.insert(vertex_tets_[v].begin(), vertex_tets_[v].end());
+      if(v < ns_)
+        star_tris.insert(vertex_tris_[v].begin(), vertex_tris_[v].end());
     }
-  };
-  auto undo = [&](Journal& j, std::size_t mark) {
+  }
+
+  std::size_t inverted_in(const std::set<std::size_t>& star_tets, const std::set<std::size_t>& star_tris) const
+  {
+    std::size_t k = 0;
+    for(std::size_t t : star_tets)
+      k += is_inverted_tetrahedron(tets_.tetrahedra[t], h_) ? 1 : 0;
+    for(std::size_t f : star_tris)
+      k += is_flipped_triangle(tris_[f], labels_[f], h_) ? 1 : 0;
+    return k;
+  }
+
+  void undo(Journal& j, std::size_t mark)
+  {
     while(j.size() > mark)
     {
-      h[j.back().first] = j.back().second;
+      h_[j.back().first] = j.back().second;
       j.pop_back();
     }
-  };
+  }
+
   // inverted elements around the vertices moved since `mark`: before those moves and now
-  auto counts_since = [&](const Journal& j, std::size_t mark) {
+  std::pair<std::size_t, std::size_t> counts_since(const Journal& j, std::size_t mark)
+  {
     std::set<std::size_t> star_tets, star_tris;
     stars(j, mark, star_tets, star_tris);
     const std::size_t now = inverted_in(star_tets, star_tris);
     std::vector<std::pair<std::size_t, Vec3> > current;
     for(std::size_t k = j.size(); k-- > mark;)
     {
-      current.emplace_back(j[k].first, h[j[k].first]);
-      h[j[k].first] = j[k].second;
+      current.emplace_back(j[k].first, h_[j[k].first]);
+      h_[j[k].first] = j[k].second;
     }
     const std::size_t before = inverted_in(star_tets, star_tris);
     for(std::size_t k = current.size(); k-- > 0;)
-      h[current[k].first] = current[k].second;
+      h_[current[k].first] = current[k].second;
     return std::make_pair(before, now);
-  };
-  // a paired move for E (see above); with depth > 0, elements the single moves leave inverted get a
-  // paired move of their own. The moves are kept (in `j`) when the stars they touch have fewer
-  // inverted elements; returns whether they were.
-  // a deterministic bound on the work: the nested moves branch
-  std::size_t paired_calls = 0;
-  const std::size_t max_paired_calls = 5000;
-  std::function<bool(const Element&, unsigned int, Journal&)> paired_move = [&](const Element& E, unsigned int depth,
-                                                                                Journal& j) -> bool {
-    if(++paired_calls > max_paired_calls)
-      return false;
+  }
+
+  // A paired move for E: a vertex v of E goes to the best point of a line where E is positive (its
+  // star may get other inverted elements), then each vertex of the elements inverted around v
+  // makes its best single move; with depth > 0, elements left inverted get a paired move of their
+  // own. The moves are kept (in `j`) when the stars they touch have fewer inverted elements
+  // together; returns whether they were.
+  bool paired_move(const Element& E, unsigned int depth, Journal& j)
+  {
+    if(++paired_calls_ > max_paired_calls)
+      return false; // a deterministic bound on the work: the nested moves branch
     std::vector<std::size_t> vertices;
     if(E.second)
-      vertices.assign(tets.tetrahedra[E.first].begin(), tets.tetrahedra[E.first].end());
+      vertices.assign(tets_.tetrahedra[E.first].begin(), tets_.tetrahedra[E.first].end());
     else
-      vertices.assign(tris[E.first].begin(), tris[E.first].end());
+      vertices.assign(tris_[E.first].begin(), tris_[E.first].end());
     for(std::size_t v : vertices)
     {
       const std::array<bool, 3> free = free_axes(v);
       if(!free[0] && !free[1] && !free[2])
         continue;
-      const Vec3 old = h[v];
+      const Vec3 old = h_[v];
       // the lines: the free axes and the gradient of E
       std::vector<Vec3> lines;
-      const double m0 = measure(E.first, E.second, v, old);
       for(int a = 0; a < 3; ++a)
         if(free[std::size_t(a)])
         {
@@ -432,38 +501,23 @@ inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const s
           e[std::size_t(a)] = 1.;
           lines.push_back(e);
         }
-      const Vec3 g = gradient(E.first, E.second, v, old, free);
+      const Vec3 g = gradient(E, v, old, free);
       if(norm3(g) > 0.)
         lines.push_back(Vec3{{g[0] / norm3(g), g[1] / norm3(g), g[2] / norm3(g)}});
       double reach = 0.;
       for(std::size_t u : neighbours(v))
-        reach = std::max(reach, norm3(sub3(h[u], old)));
+        reach = std::max(reach, norm3(sub3(h_[u], old)));
+      const std::size_t star_size = vertex_tets_[v].size() + (v < ns_ ? vertex_tris_[v].size() : 0);
       for(const Vec3& d : lines)
       {
         // the star of v, E weighted so that the point found makes it positive if a point can
-        const Vec3 one{{old[0] + d[0], old[1] + d[1], old[2] + d[2]}};
-        std::vector<std::pair<double, double> > affine;
-        const std::size_t star_size = vertex_tets[v].size() + (v < ns ? vertex_tris[v].size() : 0);
-        for(std::size_t t : vertex_tets[v])
-        {
-          const double a0 = measure(t, true, v, old);
-          affine.emplace_back(a0, measure(t, true, v, one) - a0);
-        }
-        if(v < ns)
-          for(std::size_t f : vertex_tris[v])
-          {
-            const double a0 = measure(f, false, v, old);
-            affine.emplace_back(a0, measure(f, false, v, one) - a0);
-          }
-        for(std::size_t k = 0; k < star_size; ++k)
-          affine.emplace_back(m0, measure(E.first, E.second, v, one) - m0);
-        const double t = best_parameter_on_line(affine, reach);
+        const double t = best_parameter_on_line(star_on_line(v, d, &E, star_size), reach);
         if(t == 0.)
           continue;
         const std::size_t mark = j.size();
         j.emplace_back(v, old);
         for(int a = 0; a < 3; ++a)
-          h[v][a] = old[a] + t * d[a];
+          h_[v][a] = old[a] + t * d[a];
         if(is_inverted(E))
         {
           undo(j, mark);
@@ -471,17 +525,18 @@ inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const s
         }
         // the vertices of what this inverts around v make their best single moves
         std::set<std::size_t> others;
-        for(std::size_t x : vertex_tets[v])
-          if(is_inverted_tetrahedron(tets.tetrahedra[x], h))
-            others.insert(tets.tetrahedra[x].begin(), tets.tetrahedra[x].end());
-        if(v < ns)
-          for(std::size_t x : vertex_tris[v])
-            if(is_flipped_triangle(tris[x], labels[x], h))
-              others.insert(tris[x].begin(), tris[x].end());
+        for_each_in_star(v, [&](const Element& x) {
+          if(!is_inverted(x))
+            return;
+          if(x.second)
+            others.insert(tets_.tetrahedra[x.first].begin(), tets_.tetrahedra[x.first].end());
+          else
+            others.insert(tris_[x.first].begin(), tris_[x.first].end());
+        });
         others.erase(v);
         for(std::size_t u : others)
         {
-          const Vec3 keep = h[u];
+          const Vec3 keep = h_[u];
           if(improve(u))
             j.emplace_back(u, keep);
         }
@@ -491,11 +546,11 @@ inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const s
           stars(j, mark, star_tets, star_tris);
           for(std::size_t x : star_tets)
             if(x != E.first || !E.second)
-              if(is_inverted_tetrahedron(tets.tetrahedra[x], h))
+              if(is_inverted_tetrahedron(tets_.tetrahedra[x], h_))
                 paired_move(Element(x, true), depth - 1, j);
           for(std::size_t x : star_tris)
             if(x != E.first || E.second)
-              if(is_flipped_triangle(tris[x], labels[x], h))
+              if(is_flipped_triangle(tris_[x], labels_[x], h_))
                 paired_move(Element(x, false), depth - 1, j);
         }
         const std::pair<std::size_t, std::size_t> c = counts_since(j, mark);
@@ -505,31 +560,31 @@ inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const s
       }
     }
     return false;
-  };
-  for(unsigned int round = 0; round < 4; ++round)
-  {
-    std::vector<Element> inverted;
-    for(std::size_t t = 0; t < tets.tetrahedra.size(); ++t)
-      if(is_inverted_tetrahedron(tets.tetrahedra[t], h))
-        inverted.emplace_back(t, true);
-    for(std::size_t f = 0; f < tris.size(); ++f)
-      if(is_flipped_triangle(tris[f], labels[f], h))
-        inverted.emplace_back(f, false);
-    // nested paired moves only when few elements are left inverted (they branch)
-    const unsigned int depth = inverted.size() <= 20 ? 3u : 0u;
-    std::size_t gained = 0;
-    for(const Element& E : inverted)
-    {
-      if(!is_inverted(E))
-        continue;
-      Journal j;
-      gained += paired_move(E, depth, j) ? 1 : 0;
-    }
-    kept += gained;
-    if(gained == 0)
-      break;
   }
-  return kept;
+
+  static constexpr std::size_t max_paired_calls = 5000;
+
+  const Tetrahedral_mesh& tets_;
+  const std::vector<Tri>& tris_;
+  const std::vector<std::size_t>& labels_;
+  const std::size_t ns_;
+  std::vector<Vec3>& h_;
+  std::vector<std::vector<std::size_t> > vertex_tets_, vertex_tris_;
+  std::size_t paired_calls_ = 0;
+};
+
+// Moves the points `h` of the tetrahedral mesh (the first `number_of_surface_points` are the
+// surface, whose triangles `tris` carry `labels`) as described above, at most `max_passes` passes
+// of single moves over the vertices of inverted elements, then at most four rounds of paired moves
+// (nested three levels deep when at most 20 elements are inverted; 5000 paired moves tried at
+// most). Returns the number of moves kept (a paired move counts once).
+inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const std::vector<Tri>& tris,
+                                           const std::vector<std::size_t>& labels, std::size_t number_of_surface_points,
+                                           std::vector<Vec3>& h, unsigned int max_passes = 10)
+{
+  Greedy_local_untangler untangler(tets, tris, labels, number_of_surface_points, h);
+  const std::size_t kept = untangler.single_passes(max_passes);
+  return kept + untangler.paired_rounds(4);
 }
 
 // Sets the axis coordinate of each vertex of `faces` to the plane of every chart of `labels` it

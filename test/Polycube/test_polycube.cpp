@@ -935,45 +935,100 @@ TEST(ExactPolycube, BestParameterOnALine)
 // the split of interior edges of inverted tetrahedra: an interior vertex of the cube's exact
 // PolyCube pushed out of the cube inverts tetrahedra around it; splits lower their number, keep
 // the input tetrahedra positive and their total volume, and leave the surface alone
-TEST(ExactPolycube, EdgeSplitsAroundInvertedTetrahedra)
+namespace {
+
+// the total volume of `t` at the points `p`, and the number of its tetrahedra that are not positive
+std::pair<double, std::size_t> total_and_negative_volume(const PC::Tetrahedral_mesh& t, const std::vector<V3>& p)
 {
-  const Mesh m = make_subdivided_cube(3);
-  const std::vector<std::size_t> labels = normal_labeling(m);
-  const PC::Polycube_result r = PC::compute_exact_polycube(m, labels);
-  ASSERT_EQ(r.flipped_tetrahedra + r.flipped_triangles, 0u);
-  EXPECT_EQ(r.refined_edges, 0u); // nothing inverted: nothing split
-  std::vector<V3> pts;
-  std::vector<PC::internal::Tri> tris;
-  surface_arrays(m, pts, tris);
-  const std::size_t ns = pts.size();
-  ASSERT_GT(r.polycube_points.size(), ns);
-  PC::Tetrahedral_mesh tets = r.tets;
-  std::vector<V3> h = r.polycube_points;
-  h[ns][0] = 1.6; // the first interior vertex, out through the +X side
-  const std::size_t before = PC::internal::count_inverted_tetrahedra(tets, h);
-  ASSERT_GT(before, 0u);
-  const auto volume = [](const PC::Tetrahedral_mesh& t, const std::vector<V3>& p) {
-    double total = 0.;
-    std::size_t negative = 0;
-    for(const auto& T : t.tetrahedra)
+  double total = 0.;
+  std::size_t negative = 0;
+  for(const auto& T : t.tetrahedra)
+  {
+    const V3 a = p[T[0]], b = p[T[1]], c = p[T[2]], d = p[T[3]];
+    const V3 u{{b[0] - a[0], b[1] - a[1], b[2] - a[2]}}, v{{c[0] - a[0], c[1] - a[1], c[2] - a[2]}},
+      w{{d[0] - a[0], d[1] - a[1], d[2] - a[2]}};
+    const double det = u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0]);
+    total += det / 6.;
+    negative += det <= 0. ? 1 : 0;
+  }
+  return std::make_pair(total, negative);
+}
+
+// each surface triangle is a facet of exactly one tetrahedron, every other facet of exactly two,
+// and every point is a vertex of some tetrahedron
+void expect_tetrahedral_mesh_of_the_surface(const PC::Tetrahedral_mesh& tets, const std::vector<PC::internal::Tri>& tris)
+{
+  std::map<std::array<std::size_t, 3>, std::size_t> facets;
+  std::vector<char> used(tets.points.size(), 0);
+  for(const auto& T : tets.tetrahedra)
+    for(int k = 0; k < 4; ++k)
     {
-      const V3 a = p[T[0]], b = p[T[1]], c = p[T[2]], d = p[T[3]];
-      const V3 u{{b[0] - a[0], b[1] - a[1], b[2] - a[2]}}, v{{c[0] - a[0], c[1] - a[1], c[2] - a[2]}},
-        w{{d[0] - a[0], d[1] - a[1], d[2] - a[2]}};
-      const double det = u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0]);
-      total += det / 6.;
-      negative += det <= 0. ? 1 : 0;
+      ASSERT_LT(T[k], tets.points.size());
+      used[T[k]] = 1;
+      std::array<std::size_t, 3> f{{T[(k + 1) % 4], T[(k + 2) % 4], T[(k + 3) % 4]}};
+      std::sort(f.begin(), f.end());
+      ++facets[f];
     }
-    return std::make_pair(total, negative);
-  };
-  const double input_volume = volume(tets, tets.points).first;
+  std::size_t surface = 0;
+  for(const PC::internal::Tri& t : tris)
+  {
+    std::array<std::size_t, 3> f{{t[0], t[1], t[2]}};
+    std::sort(f.begin(), f.end());
+    EXPECT_EQ(facets[f], 1u);
+    ++surface;
+  }
+  std::size_t single = 0;
+  for(const auto& fc : facets)
+  {
+    EXPECT_LE(fc.second, 2u);
+    single += fc.second == 1 ? 1 : 0;
+  }
+  EXPECT_EQ(single, surface);
+  EXPECT_EQ(std::count(used.begin(), used.end(), char(0)), 0);
+}
+
+} // namespace
+
+// the exact PolyCube of a subdivided cube (clean), with its first interior vertex then pushed out
+// through the +X side in the PolyCube, which inverts tetrahedra of its star
+struct ExactPolycubeDisplacedVertex : ::testing::Test
+{
+  void SetUp() override
+  {
+    const Mesh m = make_subdivided_cube(3);
+    r = PC::compute_exact_polycube(m, normal_labeling(m));
+    ASSERT_EQ(r.flipped_tetrahedra + r.flipped_triangles, 0u);
+    EXPECT_EQ(r.refined_edges, 0u); // nothing inverted: nothing split
+    EXPECT_EQ(r.collapsed_edges, 0u); // nor collapsed
+    std::vector<V3> pts;
+    surface_arrays(m, pts, tris);
+    ns = pts.size();
+    ASSERT_GT(r.polycube_points.size(), ns);
+    tets = r.tets;
+    h = r.polycube_points;
+    h[ns][0] = 1.6;
+    before = PC::internal::count_inverted_tetrahedra(tets, h);
+    ASSERT_GT(before, 0u);
+  }
+
+  PC::Polycube_result r;
+  std::vector<PC::internal::Tri> tris;
+  std::size_t ns = 0;
+  PC::Tetrahedral_mesh tets;
+  std::vector<V3> h;
+  std::size_t before = 0;
+};
+
+TEST_F(ExactPolycubeDisplacedVertex, EdgeSplitsAroundInvertedTetrahedra)
+{
+  const double input_volume = total_and_negative_volume(tets, tets.points).first;
   const std::size_t splits = PC::internal::split_edges_of_inverted_tetrahedra(tets, h, tris);
   EXPECT_GT(splits, 0u);
   EXPECT_EQ(tets.points.size(), h.size());
   EXPECT_EQ(tets.points.size(), r.tets.points.size() + splits);
   EXPECT_GT(tets.tetrahedra.size(), r.tets.tetrahedra.size());
   EXPECT_LT(PC::internal::count_inverted_tetrahedra(tets, h), before);
-  const auto after_input = volume(tets, tets.points);
+  const auto after_input = total_and_negative_volume(tets, tets.points);
   EXPECT_EQ(after_input.second, 0u); // the input tetrahedra stay positive
   EXPECT_NEAR(after_input.first, input_volume, 1e-12);
   for(std::size_t v = 0; v < ns; ++v)
@@ -981,21 +1036,33 @@ TEST(ExactPolycube, EdgeSplitsAroundInvertedTetrahedra)
     EXPECT_EQ(tets.points[v], r.tets.points[v]);
     EXPECT_EQ(h[v], r.polycube_points[v]);
   }
-  // each surface triangle is still a facet of exactly one tetrahedron
-  std::map<std::array<std::size_t, 3>, std::size_t> facets;
-  for(const auto& T : tets.tetrahedra)
-    for(int k = 0; k < 4; ++k)
-    {
-      std::array<std::size_t, 3> f{{T[(k + 1) % 4], T[(k + 2) % 4], T[(k + 3) % 4]}};
-      std::sort(f.begin(), f.end());
-      ++facets[f];
-    }
-  for(const PC::internal::Tri& t : tris)
+  expect_tetrahedral_mesh_of_the_surface(tets, tris);
+}
+
+// an interior vertex pushed out through a side: collapsing one of its edges removes it, and with it
+// the tetrahedra it inverts
+TEST_F(ExactPolycubeDisplacedVertex, EdgeCollapsesRemoveInvertedTetrahedra)
+{
+  const double input_volume = total_and_negative_volume(tets, tets.points).first;
+  const std::size_t collapses = PC::internal::collapse_edges_of_inverted_tetrahedra(tets, h);
+  EXPECT_GT(collapses, 0u);
+  EXPECT_EQ(tets.points.size(), h.size());
+  EXPECT_EQ(tets.points.size() + collapses, r.tets.points.size()); // one interior point fewer each
+  EXPECT_LT(tets.tetrahedra.size(), r.tets.tetrahedra.size());
+  EXPECT_EQ(PC::internal::count_inverted_tetrahedra(tets, h), 0u);
+  const auto after_input = total_and_negative_volume(tets, tets.points);
+  EXPECT_EQ(after_input.second, 0u); // the input tetrahedra stay positive
+  EXPECT_NEAR(after_input.first, input_volume, 1e-12);
+  for(std::size_t v = 0; v < ns; ++v)
   {
-    std::array<std::size_t, 3> f{{t[0], t[1], t[2]}};
-    std::sort(f.begin(), f.end());
-    EXPECT_EQ(facets[f], 1u);
+    EXPECT_EQ(tets.points[v], r.tets.points[v]);
+    EXPECT_EQ(h[v], r.polycube_points[v]);
   }
+  expect_tetrahedral_mesh_of_the_surface(tets, tris);
+  // nothing inverted: nothing to collapse
+  const PC::Tetrahedral_mesh unchanged = tets;
+  EXPECT_EQ(PC::internal::collapse_edges_of_inverted_tetrahedra(tets, h), 0u);
+  EXPECT_EQ(tets.tetrahedra, unchanged.tetrahedra);
 }
 
 // --- chart polygons, straight boundaries, small-chart merge (§4) ------------------------------

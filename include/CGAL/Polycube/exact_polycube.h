@@ -16,6 +16,7 @@
 #include <CGAL/Polycube/internal/collapsed_triangles.h>
 #include <CGAL/Polycube/internal/deformation_corner_repair.h>
 #include <CGAL/Polycube/internal/deformation_hard_planarity.h>
+#include <CGAL/Polycube/internal/deformation_edge_collapse.h>
 #include <CGAL/Polycube/internal/deformation_edge_split.h>
 #include <CGAL/Polycube/internal/deformation_local_moves.h>
 #include <CGAL/Polycube/internal/deformation_unfold_sides.h>
@@ -75,6 +76,7 @@ struct Polycube_result
   std::size_t local_moves = 0;                       ///< vertices moved by the last greedy clean-up of the inverted elements
   std::size_t unfolded_sides = 0;                    ///< chart sides whose vertices were out of order along their PolyCube edge after the untangling, placed again by arc length
   std::size_t refined_edges = 0;                     ///< interior edges of tetrahedra inverted after the untangling split at a new vertex (midpoint in the input), each kept when fewer tetrahedra around it are inverted; counted in `tets`
+  std::size_t collapsed_edges = 0;                   ///< edges of tetrahedra inverted after the edge splits collapsed into one of their ends, removing an interior vertex, each when the input stays positive and fewer tetrahedra of its star are inverted; counted in `tets`
   std::size_t locally_relabeled_faces = 0;           ///< faces alone in their chart at a corner, inverted after the untangling, relabeled with their vertices snapped to the planes of their new charts (they count in `relabeled_faces`)
   std::size_t contradictory_chart_sides = 0;         ///< chart sides whose required plane order contradicts others (a cycle of orders) after the first hard solve: the labeling cannot realize them
   bool untangling_time_limit_reached = false;         ///< the untangling stopped at `untangling_time_limit` (wall clock)
@@ -155,7 +157,12 @@ struct Polycube_result
  * elements (`Polycube_result::locally_relabeled_faces`). Tetrahedra still inverted have interior
  * edges split at a new vertex (midpoint in the input), each kept when fewer tetrahedra around the
  * edge are inverted, and the greedy pass runs again (`Polycube_result::refined_edges`; `tets`
- * includes the new points and tetrahedra).
+ * includes the new points and tetrahedra). Tetrahedra inverted after that have an edge collapsed
+ * into one of its ends, which removes an interior vertex: the other tetrahedra of its star take that
+ * end in its place, in the input and in the PolyCube; a collapse is made when the input tetrahedra
+ * stay positive (the star is then the same ball, cut anew) and fewer tetrahedra of the star are
+ * inverted in the PolyCube, and the greedy pass runs again (`Polycube_result::collapsed_edges`;
+ * `tets` no longer has the removed points).
  *
  * \tparam TriangleMesh a model of `FaceListGraph`
  * \tparam NamedParameters a sequence of \ref Polycube_namedparameters "Named Parameters"
@@ -623,6 +630,19 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
         std::cerr << "polycube: " << res.refined_edges << " edges of inverted tetrahedra split: "
                   << internal::count_inverted_tetrahedra(res.tets, h) << " tetrahedra inverted" << std::endl;
     }
+    // tetrahedra still inverted: edges from one of their interior vertices collapsed, when the
+    // input stays positive and fewer tetrahedra of the star are inverted, then the greedy moves again
+    for(unsigned int pass = 0; pass < 4 && internal::count_inverted_tetrahedra(res.tets, h) > 0; ++pass)
+    {
+      const std::size_t collapsed = internal::collapse_edges_of_inverted_tetrahedra(res.tets, h, 1);
+      if(collapsed == 0)
+        break;
+      res.collapsed_edges += collapsed;
+      res.local_moves += internal::greedy_local_untangling(res.tets, tris, work_labels, points.size(), h);
+    }
+    if(verbose && res.collapsed_edges > 0)
+      std::cerr << "polycube: " << res.collapsed_edges << " edges of inverted tetrahedra collapsed: "
+                << internal::count_inverted_tetrahedra(res.tets, h) << " tetrahedra inverted" << std::endl;
   }
   for(std::size_t f = 0; f < tris.size(); ++f)
     res.relabeled_faces += work_labels[f] != labels[f] ? 1 : 0;

@@ -101,6 +101,8 @@ int run(const polycut::Options& opt)
   parameters["slivers"] = opt.absorb_slivers ? "absorb" : "keep";
   parameters["realizability_iterations"] = opt.realizability_iterations;
   parameters["repair_realizability"] = opt.repair_realizability ? "on" : "off";
+  parameters["untangling_work_limit"] = opt.untangling_work_limit;
+  parameters["compactness_retries"] = polycut::Json::array(opt.compactness_retries);
 
   // --- graph cut (§3.1) ----------------------------------------------------------------
   progress.begin("graphcut");
@@ -108,13 +110,21 @@ int run(const polycut::Options& opt)
   parameters["max_corner_split_rounds"] = rounds;
   parameters["perturbation_delta"] = 0.01;
   parameters["perturbation_radius"] = 0.05;
-  const auto np = PC::parameters::max_corner_split_rounds(
-    rounds, PC::parameters::compactness(opt.compactness, PC::parameters::energy_weighting(weighting)));
+  // the named parameters of the topological step at compactness c
+  const auto parameters_at = [&](double c) {
+    return PC::parameters::max_corner_split_rounds(
+      rounds, PC::parameters::compactness(c, PC::parameters::energy_weighting(weighting)));
+  };
+  typedef decltype(parameters_at(1.)) Labeling_parameters;
+  // the graph cut of §3.1 at compactness c: labels and the result
+  const auto graph_cut = [&](const PC::Labeling_energy& e, std::vector<std::size_t>& l) {
+    // the reader collects garbage: face indices are 0..n-1 in input order
+    return PC::internal::label_faces_impl(e, PC::internal::face_one_rings(mesh, get(CGAL::face_index, mesh)), rounds, l);
+  };
+  const Labeling_parameters np = parameters_at(opt.compactness);
   const PC::Labeling_energy energy(mesh, np);
   std::vector<std::size_t> labels;
-  // the reader collects garbage: face indices are 0..n-1 in input order
-  const PC::Initial_labeling_result lr =
-    PC::internal::label_faces_impl(energy, PC::internal::face_one_rings(mesh, get(CGAL::face_index, mesh)), rounds, labels);
+  const PC::Initial_labeling_result lr = graph_cut(energy, labels);
   timing["graphcut"] = progress.end("graphcut", "energy " + std::to_string(lr.energy) + ", " +
                                                   std::to_string(lr.split_corners) + " corners split");
   if(!lr.success)
@@ -133,26 +143,30 @@ int run(const polycut::Options& opt)
   // --- hill climbing (§3.2) -------------------------------------------------------------
   // when the search went on for realizability: the first valid, all-monotone labeling it met
   std::vector<std::size_t> first_valid_monotone_labels;
+  const PC::Hill_climbing_mode mode = opt.hill_climbing == "none" ? PC::Hill_climbing_mode::NONE
+                                      : opt.hill_climbing == "restartable" ? PC::Hill_climbing_mode::RESTARTABLE
+                                                                          : PC::Hill_climbing_mode::FAST;
+  // the hill climbing of §3.2 from the labels l, with energy e of parameters p; progress under `step`
+  const auto hill_climb = [&](const PC::Labeling_energy& e, const Labeling_parameters& p, std::vector<std::size_t>& l,
+                              const std::string& step) {
+    const std::function<void(const PC::Hill_climbing_progress&)> on_iteration =
+      [&progress, step](const PC::Hill_climbing_progress& hp) {
+        progress.update(step, "iteration " + std::to_string(hp.iteration) + ", " +
+                                std::to_string(hp.frozen_charts) + " charts frozen, " +
+                                std::to_string(hp.turning_points) + " turning points and " +
+                                std::to_string(hp.defects) + " defects left");
+      };
+    return PC::hill_climb(mesh, e, l,
+                          PC::parameters::hill_climbing_mode(
+                            mode, PC::parameters::hill_climbing_callback(
+                                    on_iteration, PC::parameters::absorb_sliver_charts(
+                                                    opt.absorb_slivers, PC::parameters::max_realizability_iterations(
+                                                                          std::size_t(opt.realizability_iterations), p)))));
+  };
   if(opt.stage != polycut::Stage::GRAPHCUT)
   {
     progress.begin("hill climbing");
-    const PC::Hill_climbing_mode mode = opt.hill_climbing == "none" ? PC::Hill_climbing_mode::NONE
-                                        : opt.hill_climbing == "restartable" ? PC::Hill_climbing_mode::RESTARTABLE
-                                                                            : PC::Hill_climbing_mode::FAST;
-    const std::function<void(const PC::Hill_climbing_progress&)> on_iteration =
-      [&progress](const PC::Hill_climbing_progress& p) {
-        progress.update("hill climbing", "iteration " + std::to_string(p.iteration) + ", " +
-                                           std::to_string(p.frozen_charts) + " charts frozen, " +
-                                           std::to_string(p.turning_points) + " turning points and " +
-                                           std::to_string(p.defects) + " defects left");
-      };
-    const PC::Hill_climbing_result hc =
-      PC::hill_climb(mesh, energy, labels,
-                     PC::parameters::hill_climbing_mode(
-                       mode, PC::parameters::hill_climbing_callback(
-                               on_iteration, PC::parameters::absorb_sliver_charts(
-                                               opt.absorb_slivers, PC::parameters::max_realizability_iterations(
-                                                                     std::size_t(opt.realizability_iterations), np)))));
+    const PC::Hill_climbing_result hc = hill_climb(energy, np, labels, "hill climbing");
     polycut::Json& h = labeling["hill_climbing"];
     h["mode"] = PC::hill_climbing_mode_name(hc.mode);
     h["iterations"] = hc.iterations;
@@ -184,6 +198,7 @@ int run(const polycut::Options& opt)
   struct Candidate
   {
     std::string source;
+    double compactness = 0.; // of the topological step that made `labels`
     std::vector<std::size_t> labels;
     bool repair_realizability = true;
     bool shared_boundary_optimization = false; // the boundary optimization is another candidate's
@@ -213,7 +228,7 @@ int run(const polycut::Options& opt)
       const std::vector<std::array<double, 3> > deformed(
         d.points.begin(), d.points.begin() + std::ptrdiff_t(mesh.number_of_vertices()));
       const PC::Boundary_optimization_result bo = PC::optimize_chart_boundaries(
-        mesh, c.labels, deformed, PC::parameters::boundary_alignment_sigma(sigma, np));
+        mesh, c.labels, deformed, PC::parameters::boundary_alignment_sigma(sigma, parameters_at(c.compactness)));
       b = polycut::boundary_optimization_section(bo);
       b["deformation_misalignment"] = d.misalignment;
       c.time_boundary_optimization = bo.time;
@@ -237,8 +252,10 @@ int run(const polycut::Options& opt)
     c.polycube.reset(new PC::Polycube_result(PC::compute_exact_polycube(
       mesh, c.labels,
       PC::parameters::approximate_polycube(
-        c.approximate.get(), PC::parameters::repair_unrealizable_labeling(opt.repair_realizability && c.repair_realizability,
-                                                                          PC::parameters::verbose(opt.verbose))))));
+        c.approximate.get(),
+        PC::parameters::repair_unrealizable_labeling(
+          opt.repair_realizability && c.repair_realizability,
+          PC::parameters::untangling_work_limit(opt.untangling_work_limit, PC::parameters::verbose(opt.verbose)))))));
     const PC::Polycube_result& pc = *c.polycube;
     progress.end("polycube", std::to_string(pc.tets.tetrahedra.size()) + " tetrahedra, " +
                                std::to_string(pc.flipped_tetrahedra) + " inverted, " +
@@ -247,12 +264,15 @@ int run(const polycut::Options& opt)
   };
   std::unique_ptr<Candidate> kept;
   polycut::Json candidates = polycut::Json::array();
+  polycut::Json compactness_retries = polycut::Json::array();
+  std::size_t retries_run = 0;
   std::size_t candidates_tried = 0;
   if(opt.stage == polycut::Stage::POLYCUBE)
   {
     const auto describe = [](const Candidate& c) {
       polycut::Json e = polycut::Json::object();
       e["labeling"] = c.source;
+      e["compactness"] = c.compactness;
       e["repair_realizability"] = c.repair_realizability;
       e["realizability_moves"] = c.polycube->realizability_moves;
       e["flipped_tetrahedra"] = c.polycube->flipped_tetrahedra;
@@ -274,6 +294,7 @@ int run(const polycut::Options& opt)
       {
         again.reset(new Candidate);
         again->source = c->source;
+        again->compactness = c->compactness;
         again->labels = c->labels; // after the boundary optimization
         again->repair_realizability = false;
         again->shared_boundary_optimization = true;
@@ -287,17 +308,62 @@ int run(const polycut::Options& opt)
       if(again)
         solve(std::move(again));
     };
-    std::unique_ptr<Candidate> search(new Candidate);
-    search->source = "search";
-    search->labels = labels;
-    solve(std::move(search));
-    if(kept->inverted() > 0 && !first_valid_monotone_labels.empty())
+    // the labeling of the search at compactness c, then, while inverted elements remain, the first
+    // valid, all-monotone one of that search
+    const auto solve_labelings = [&](double c, const std::vector<std::size_t>& search_labels,
+                                     const std::vector<std::size_t>& first_labels) {
+      std::unique_ptr<Candidate> search(new Candidate);
+      search->source = "search";
+      search->compactness = c;
+      search->labels = search_labels;
+      solve(std::move(search));
+      if(kept->inverted() > 0 && !first_labels.empty())
+      {
+        std::unique_ptr<Candidate> other(new Candidate);
+        other->source = "first_valid_monotone";
+        other->compactness = c;
+        other->labels = first_labels;
+        solve(std::move(other));
+      }
+    };
+    solve_labelings(opt.compactness, labels, first_valid_monotone_labels);
+    // while inverted elements remain: the topological step again at other compactness values
+    double retry_time = 0.;
+    for(double factor : opt.compactness_retries)
     {
-      std::unique_ptr<Candidate> other(new Candidate);
-      other->source = "first_valid_monotone";
-      other->labels = first_valid_monotone_labels;
-      solve(std::move(other));
+      if(kept->inverted() == 0)
+        break;
+      const double c = factor * opt.compactness;
+      const std::string step = "labeling at compactness " + std::to_string(c);
+      progress.begin(step);
+      const Labeling_parameters p = parameters_at(c);
+      const PC::Labeling_energy e(mesh, p);
+      std::vector<std::size_t> l;
+      const PC::Initial_labeling_result r = graph_cut(e, l);
+      polycut::Json retry = polycut::Json::object();
+      retry["compactness"] = c;
+      ++retries_run;
+      if(!r.success)
+      {
+        retry["graphcut_failed"] = r.message;
+        const double t = progress.end(step, "graph cut failed");
+        retry["time_s"] = t;
+        retry_time += t;
+        progress.warning(step + ": graph cut failed: " + r.message);
+        compactness_retries.push_back(retry);
+        continue;
+      }
+      const PC::Hill_climbing_result hr = hill_climb(e, p, l, step);
+      retry["iterations"] = hr.iterations;
+      retry["stop_reason"] = hr.stop_reason;
+      const double t = progress.end(step, std::to_string(hr.iterations) + " iterations, " + hr.stop_reason);
+      retry["time_s"] = t;
+      retry_time += t;
+      compactness_retries.push_back(retry);
+      solve_labelings(c, l, hr.first_valid_monotone_labels);
     }
+    if(!opt.compactness_retries.empty())
+      timing["compactness_retries"] = retry_time;
     labels = kept->labels;
     if(opt.boundary_optimization)
     {
@@ -312,8 +378,16 @@ int run(const polycut::Options& opt)
 
   // --- outputs ---------------------------------------------------------------------------
   progress.begin("write");
+  // the final labeling's energy is the one of the compactness that made it
+  const Labeling_parameters final_np = parameters_at(kept ? kept->compactness : opt.compactness);
+  std::unique_ptr<PC::Labeling_energy> retry_energy;
+  if(kept && kept->compactness != opt.compactness)
+    retry_energy.reset(new PC::Labeling_energy(mesh, final_np));
+  const PC::Labeling_energy& final_energy = retry_energy ? *retry_energy : energy;
+  if(retries_run > 0)
+    labeling["compactness_retries"] = compactness_retries;
   PC::Monotonicity_analysis final_mono;
-  labeling["final"] = polycut::labeling_section(seg, energy, labels, np, &final_mono);
+  labeling["final"] = polycut::labeling_section(seg, final_energy, labels, final_np, &final_mono);
   const bool valid = seg.is_valid(), monotone = final_mono.all_monotone();
   const auto write_or_throw = [](bool ok, const fs::path& p) {
     if(!ok)
@@ -339,6 +413,7 @@ int run(const polycut::Options& opt)
     const PC::Polycube_result& pc = *kept->polycube;
     polycut::Json& j = report["polycube"];
     j["labeling"] = kept->source;
+    j["compactness"] = kept->compactness;
     j["repair_realizability"] = kept->repair_realizability && opt.repair_realizability;
     j["candidates"] = candidates;
     j["tetrahedra"] = pc.tets.tetrahedra.size();
@@ -375,7 +450,7 @@ int run(const polycut::Options& opt)
       // faces relabeled at chart corners so that they can be untangled: the PolyCube's labeling is
       // the final one
       labels = pc.labels;
-      labeling["final"] = polycut::labeling_section(seg, energy, labels, np, &final_mono);
+      labeling["final"] = polycut::labeling_section(seg, final_energy, labels, final_np, &final_mono);
       write_or_throw(PC::IO::write_labels((outdir / "labels.txt").string(), labels), outdir / "labels.txt");
       write_or_throw(PC::IO::write_segmentation_PLY((outdir / "segmentation.ply").string(), mesh, labels),
                      outdir / "segmentation.ply");
@@ -403,6 +478,7 @@ int run(const polycut::Options& opt)
       progress.message("kept the exact PolyCube of the " +
                        std::string(kept->source == "search" ? "labeling of the search"
                                                             : "first valid, all-monotone labeling") +
+                       (kept->compactness != opt.compactness ? " at compactness " + std::to_string(kept->compactness) : std::string()) +
                        (kept->repair_realizability ? "" : " without relabelings for realizability") +
                        " (fewer inverted elements)");
     for(const std::string& w : pc.warnings)

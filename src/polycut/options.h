@@ -34,6 +34,8 @@ struct Options
   bool absorb_slivers = true;        // hill climbing
   unsigned realizability_iterations = 30; // hill climbing: more iterations for a realizable labeling
   bool repair_realizability = true; // exact PolyCube (stage polycube)
+  double untangling_work_limit = 1.2e8; // stage polycube: element evaluations of the untangling (compute_exact_polycube's default)
+  std::vector<double> compactness_retries{2.}; // stage polycube: factors of `compactness` labeled again when inverted elements remain
   unsigned threads = 0; // 0: all cores
   bool quiet = false;
   bool verbose = false; // detailed log of the exact PolyCube stage
@@ -47,8 +49,8 @@ inline const char* usage()
 "usage: polycut INPUT [-o OUTDIR] [--compactness C] [--stage graphcut|label|polycube]\n"
 "               [--hill-climbing fast|restartable|none] [--energy-weighting none|area_length|scale_free]\n"
 "               [--slivers absorb|keep] [--realizability-iterations N] [--boundary-optimization on|off]\n"
-"               [--repair-realizability on|off] [--threads N] [--quiet] [--verbose] [--help]\n"
-"               [--version]\n"
+"               [--repair-realizability on|off] [--compactness-retries F,...|none]\n"
+"               [--untangling-work-limit W] [--threads N] [--quiet] [--verbose] [--help] [--version]\n"
 "\n"
 "Computes a PolyCube labeling of the closed triangle mesh INPUT (OFF, OBJ, PLY or STL) with the\n"
 "PolyCut method (Livesu et al., SIGGRAPH Asia 2013): every triangle gets one of the six axis\n"
@@ -95,6 +97,16 @@ inline const char* usage()
 "                          unless the next hard solve has fewer invalid faces (default on). When\n"
 "                          such relabelings leave inverted elements, the labeling is also solved\n"
 "                          without them and the PolyCube with fewer inverted elements is kept\n"
+"  --compactness-retries F,...|none\n"
+"                          stage polycube: when every exact PolyCube so far keeps inverted elements,\n"
+"                          run the graph cut and the hill climbing again at compactness F x C for\n"
+"                          each factor F in turn, and solve those labelings too, until one is clean;\n"
+"                          the PolyCube with the fewest inverted elements is kept (default 2; none:\n"
+"                          only compactness C)\n"
+"  --untangling-work-limit W\n"
+"                          stage polycube: a deterministic bound on the work of the untangling of each\n"
+"                          exact PolyCube, in element evaluations, W > 0 (default 1.2e8; larger: slower,\n"
+"                          fewer inverted elements on hard inputs)\n"
 "  --threads N             worker threads (default: all cores); results do not depend on it\n"
 "  -q, --quiet             no progress on stderr (errors are still printed)\n"
 "  -v, --verbose           stage polycube: a detailed log of the exact PolyCube on stderr (passes,\n"
@@ -222,6 +234,33 @@ inline Parse_outcome parse_options(const std::vector<std::string>& args, Options
       if(v != "on" && v != "off")
       { error = "--repair-realizability expects on or off, got '" + v + "'"; return Parse_outcome::ERROR; }
       opt.repair_realizability = v == "on";
+    }
+    else if(a == "--compactness-retries")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      opt.compactness_retries.clear();
+      if(v != "none")
+      {
+        std::size_t start = 0;
+        for(;;)
+        {
+          const std::size_t comma = v.find(',', start);
+          const std::string item = v.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+          double f = 0.;
+          if(!detail::parse_double(item, f) || f <= 0.)
+          { error = "--compactness-retries expects positive factors separated by commas, or none, got '" + v + "'"; return Parse_outcome::ERROR; }
+          opt.compactness_retries.push_back(f);
+          if(comma == std::string::npos)
+            break;
+          start = comma + 1;
+        }
+      }
+    }
+    else if(a == "--untangling-work-limit")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      if(!detail::parse_double(v, opt.untangling_work_limit) || opt.untangling_work_limit <= 0.)
+      { error = "--untangling-work-limit expects a positive number, got '" + v + "'"; return Parse_outcome::ERROR; }
     }
     else if(a == "--realizability-iterations")
     {

@@ -255,6 +255,17 @@ TEST(PolycutOptions, DefaultsAndValues)
   polycut::Options ri12;
   ASSERT_EQ(polycut::parse_options({"m.off", "--realizability-iterations=12"}, ri12, err), polycut::Parse_outcome::RUN) << err;
   EXPECT_EQ(ri12.realizability_iterations, 12u);
+  EXPECT_EQ(ri12.compactness_retries, std::vector<double>({2.})); // the default
+  EXPECT_EQ(ri12.untangling_work_limit, 1.2e8);                    // the default
+  polycut::Options cr;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--compactness-retries", "2,0.5,4"}, cr, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_EQ(cr.compactness_retries, std::vector<double>({2., 0.5, 4.}));
+  polycut::Options cr_none;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--compactness-retries=none"}, cr_none, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_TRUE(cr_none.compactness_retries.empty());
+  polycut::Options uw;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--untangling-work-limit", "5e6"}, uw, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_EQ(uw.untangling_work_limit, 5e6);
 }
 
 TEST(PolycutOptions, HelpVersionAndErrors)
@@ -287,6 +298,11 @@ TEST(PolycutOptions, HelpVersionAndErrors)
     {"a.off", "--repair-realizability", "yes"},    // not on/off
     {"a.off", "--realizability-iterations", "-1"}, // not a non-negative integer
     {"a.off", "--realizability-iterations"},       // missing value
+    {"a.off", "--compactness-retries", "2,,4"},    // empty factor
+    {"a.off", "--compactness-retries", "2,-1"},    // not positive
+    {"a.off", "--compactness-retries", "two"},     // not a number
+    {"a.off", "--compactness-retries"},            // missing value
+    {"a.off", "--untangling-work-limit", "0"},     // not positive
   };
   for(const auto& args : bad)
   {
@@ -304,7 +320,7 @@ TEST(PolycutOptions, HelpExplainsEveryOption)
   for(const char* opt : {"-o", "--compactness", "--stage", "graphcut", "label", "--hill-climbing", "--threads",
                          "--quiet", "--verbose", "--help", "--version", "--energy-weighting", "labels.txt", "report.json",
                          "--boundary-optimization", "--slivers", "--repair-realizability",
-                         "--realizability-iterations"})
+                         "--realizability-iterations", "--compactness-retries", "--untangling-work-limit"})
     EXPECT_NE(u.find(opt), std::string::npos) << opt;
 }
 
@@ -436,14 +452,31 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   if(cands.array[0]["flipped_tetrahedra"].number + cands.array[0]["flipped_triangles"].number == 0.)
     EXPECT_EQ(cands.array.size(), 1u); // a clean first candidate is kept without trying another
   // a candidate is solved again without relabelings for realizability only when it made some and
-  // kept inverted elements; the kept one has the fewest inverted elements
-  double fewest = 1e300;
+  // kept inverted elements; the kept one (the first with the fewest inverted elements) has them.
+  // Labelings at compactness 2 x 3 (the default retry) come only after every candidate at 3 kept
+  // inverted elements (on this mesh they do)
+  const double c0 = rep["parameters"]["compactness"].number;
+  EXPECT_EQ(c0, 3.);
+  double fewest = 1e300, kept_compactness = 0.;
+  bool retried = false, clean_before = false;
   for(std::size_t i = 0; i < cands.array.size(); ++i)
   {
     const Value& c = cands.array[i];
-    for(const char* k : {"repair_realizability", "realizability_moves", "time_s"})
+    for(const char* k : {"repair_realizability", "realizability_moves", "time_s", "compactness"})
       EXPECT_TRUE(c.has(k)) << k;
-    fewest = std::min(fewest, c["flipped_tetrahedra"].number + c["flipped_triangles"].number);
+    const double inverted = c["flipped_tetrahedra"].number + c["flipped_triangles"].number;
+    if(c["compactness"].number != c0)
+    {
+      EXPECT_EQ(c["compactness"].number, 2. * c0);
+      EXPECT_FALSE(clean_before) << "a retry after a clean candidate";
+      retried = true;
+    }
+    clean_before = clean_before || inverted == 0.;
+    if(inverted < fewest)
+    {
+      fewest = inverted;
+      kept_compactness = c["compactness"].number;
+    }
     if(!c["repair_realizability"].b)
     {
       ASSERT_GE(i, 1u);
@@ -456,6 +489,22 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
     }
   }
   EXPECT_EQ(rep["polycube"]["flipped_tetrahedra"].number + rep["polycube"]["flipped_triangles"].number, fewest);
+  EXPECT_EQ(rep["polycube"]["compactness"].number, kept_compactness);
+  bool all_at_c0_inverted = true;
+  for(const Value& c : cands.array)
+    if(c["compactness"].number == c0 && c["flipped_tetrahedra"].number + c["flipped_triangles"].number == 0.)
+      all_at_c0_inverted = false;
+  EXPECT_EQ(retried, all_at_c0_inverted);
+  EXPECT_EQ(rep["labeling"].has("compactness_retries"), retried);
+  if(retried)
+  {
+    const Value& r = rep["labeling"]["compactness_retries"];
+    ASSERT_EQ(r.kind, Value::ARRAY);
+    ASSERT_EQ(r.array.size(), 1u);
+    EXPECT_EQ(r.array[0]["compactness"].number, 2. * c0);
+    EXPECT_GT(r.array[0]["iterations"].number, 0.);
+    EXPECT_TRUE(rep["timing_s"].has("compactness_retries"));
+  }
   EXPECT_GT(rep["polycube"]["tetrahedra"].number, 0.);
   EXPECT_LE(rep["polycube"]["max_planarity_deviation"].number, 1e-9);
   ASSERT_TRUE(rep.has("metrics"));

@@ -1011,6 +1011,21 @@ struct ExactPolycubeDisplacedVertex : ::testing::Test
     ASSERT_GT(before, 0u);
   }
 
+  // after a change of `tets`: the input tetrahedra are positive and fill the same volume, the
+  // surface points are where they were in both embeddings, and `tets` is a mesh of the surface
+  void expect_same_surface_and_positive_input(double input_volume) const
+  {
+    const auto after_input = total_and_negative_volume(tets, tets.points);
+    EXPECT_EQ(after_input.second, 0u);
+    EXPECT_NEAR(after_input.first, input_volume, 1e-12);
+    for(std::size_t v = 0; v < ns; ++v)
+    {
+      EXPECT_EQ(tets.points[v], r.tets.points[v]);
+      EXPECT_EQ(h[v], r.polycube_points[v]);
+    }
+    expect_tetrahedral_mesh_of_the_surface(tets, tris);
+  }
+
   PC::Polycube_result r;
   std::vector<PC::internal::Tri> tris;
   std::size_t ns = 0;
@@ -1028,15 +1043,7 @@ TEST_F(ExactPolycubeDisplacedVertex, EdgeSplitsAroundInvertedTetrahedra)
   EXPECT_EQ(tets.points.size(), r.tets.points.size() + splits);
   EXPECT_GT(tets.tetrahedra.size(), r.tets.tetrahedra.size());
   EXPECT_LT(PC::internal::count_inverted_tetrahedra(tets, h), before);
-  const auto after_input = total_and_negative_volume(tets, tets.points);
-  EXPECT_EQ(after_input.second, 0u); // the input tetrahedra stay positive
-  EXPECT_NEAR(after_input.first, input_volume, 1e-12);
-  for(std::size_t v = 0; v < ns; ++v)
-  {
-    EXPECT_EQ(tets.points[v], r.tets.points[v]);
-    EXPECT_EQ(h[v], r.polycube_points[v]);
-  }
-  expect_tetrahedral_mesh_of_the_surface(tets, tris);
+  expect_same_surface_and_positive_input(input_volume);
 }
 
 // an interior vertex pushed out through a side: collapsing one of its edges removes it, and with it
@@ -1050,15 +1057,7 @@ TEST_F(ExactPolycubeDisplacedVertex, EdgeCollapsesRemoveInvertedTetrahedra)
   EXPECT_EQ(tets.points.size() + collapses, r.tets.points.size()); // one interior point fewer each
   EXPECT_LT(tets.tetrahedra.size(), r.tets.tetrahedra.size());
   EXPECT_EQ(PC::internal::count_inverted_tetrahedra(tets, h), 0u);
-  const auto after_input = total_and_negative_volume(tets, tets.points);
-  EXPECT_EQ(after_input.second, 0u); // the input tetrahedra stay positive
-  EXPECT_NEAR(after_input.first, input_volume, 1e-12);
-  for(std::size_t v = 0; v < ns; ++v)
-  {
-    EXPECT_EQ(tets.points[v], r.tets.points[v]);
-    EXPECT_EQ(h[v], r.polycube_points[v]);
-  }
-  expect_tetrahedral_mesh_of_the_surface(tets, tris);
+  expect_same_surface_and_positive_input(input_volume);
   // nothing inverted: nothing to collapse
   const PC::Tetrahedral_mesh unchanged = tets;
   EXPECT_EQ(PC::internal::collapse_edges_of_inverted_tetrahedra(tets, h), 0u);

@@ -223,6 +223,20 @@ private:
     return free;
   }
 
+  // the unit vectors of the free axes
+  static std::vector<Vec3> axis_lines(const std::array<bool, 3>& free)
+  {
+    std::vector<Vec3> lines;
+    for(int a = 0; a < 3; ++a)
+      if(free[std::size_t(a)])
+      {
+        Vec3 e{{0., 0., 0.}};
+        e[std::size_t(a)] = 1.;
+        lines.push_back(e);
+      }
+    return lines;
+  }
+
   // the neighbours a vertex is moved toward: through the tetrahedra for an interior vertex, along
   // the surface for a surface vertex
   std::set<std::size_t> neighbours(std::size_t v) const
@@ -358,14 +372,7 @@ private:
                             Move& best)
   {
     const Vec3 old = h_[v];
-    std::vector<Vec3> lines;
-    for(int a = 0; a < 3; ++a)
-      if(free[std::size_t(a)])
-      {
-        Vec3 e{{0., 0., 0.}};
-        e[std::size_t(a)] = 1.;
-        lines.push_back(e);
-      }
+    std::vector<Vec3> lines = axis_lines(free);
     auto add_line = [&lines](const Vec3& d) {
       const double length = norm3(d);
       if(length > 0.)
@@ -493,14 +500,7 @@ private:
         continue;
       const Vec3 old = h_[v];
       // the lines: the free axes and the gradient of E
-      std::vector<Vec3> lines;
-      for(int a = 0; a < 3; ++a)
-        if(free[std::size_t(a)])
-        {
-          Vec3 e{{0., 0., 0.}};
-          e[std::size_t(a)] = 1.;
-          lines.push_back(e);
-        }
+      std::vector<Vec3> lines = axis_lines(free);
       const Vec3 g = gradient(E, v, old, free);
       if(norm3(g) > 0.)
         lines.push_back(Vec3{{g[0] / norm3(g), g[1] / norm3(g), g[2] / norm3(g)}});

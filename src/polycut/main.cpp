@@ -440,6 +440,7 @@ int run(const polycut::Options& opt)
     j["locally_relabeled_faces"] = pc.locally_relabeled_faces;
     j["refined_edges"] = pc.refined_edges;
     j["collapsed_edges"] = pc.collapsed_edges;
+    j["reembedded_charts"] = pc.reembedded_charts;
     j["unfolded_sides"] = pc.unfolded_sides;
     j["surface_self_intersects"] = pc.surface_self_intersects;
     j["untangling_time_limit_reached"] = pc.untangling_time_limit_reached;

@@ -1064,6 +1064,62 @@ TEST_F(ExactPolycubeDisplacedVertex, EdgeCollapsesRemoveInvertedTetrahedra)
   EXPECT_EQ(tets.tetrahedra, unchanged.tetrahedra);
 }
 
+// a chart-interior vertex pushed out of its PolyCube face, past a side: the chart is embedded
+// again with mean value weights, the other charts and the boundary stay, and the volume follows
+TEST_F(ExactPolycubeDisplacedVertex, ChartEmbeddedAgainAfterAnInteriorVertexLeftItsFace)
+{
+  namespace I = PC::internal;
+  const std::vector<V3> exact = r.polycube_points;
+  const std::vector<V3> input(r.tets.points.begin(), r.tets.points.begin() + std::ptrdiff_t(ns));
+  const I::Chart_decomposition cd = I::compute_charts(tris, r.labels);
+  ASSERT_EQ(cd.chart_label.size(), 6u);
+  const I::Chart_loops cl = I::chart_loops(cd, tris, ns);
+  // an interior vertex of the +X chart, moved in y past the chart's side (beyond the cube)
+  std::size_t moved = ns;
+  for(std::size_t v : cd.chart_vertices[cd.face_chart[0]])
+    if(cl.charts_at[v] == 1)
+      moved = v;
+  ASSERT_LT(moved, ns);
+  const std::size_t chart = cd.face_chart[0];
+  const int axis = int(PC::label_axis(cd.chart_label[chart]));
+  const int i = (axis + 1) % 3;
+  double lo = exact[0][i], hi = exact[0][i];
+  for(std::size_t v = 0; v < ns; ++v)
+  {
+    lo = std::min(lo, exact[v][i]);
+    hi = std::max(hi, exact[v][i]);
+  }
+  std::vector<V3> moved_out = exact;
+  moved_out[moved][i] = hi + 0.5 * (hi - lo);
+  ASSERT_GT(I::count_flipped_triangles(tris, r.labels, moved_out), 0u);
+  I::Foldover_free_untangler::Settings fs;
+  const I::Chart_reembedding re = I::reembed_inverted_charts(r.tets, cd, tris, input, r.labels, moved_out, 1., fs);
+  EXPECT_EQ(re.charts, 1u);
+  std::size_t interior = 0;
+  for(std::size_t v : cd.chart_vertices[chart])
+    interior += cl.charts_at[v] == 1 ? 1 : 0;
+  EXPECT_EQ(re.moved_vertices, interior); // the boundary was in order: kept
+  EXPECT_EQ(I::count_flipped_triangles(tris, r.labels, re.points), 0u);
+  EXPECT_EQ(I::count_inverted_tetrahedra(r.tets, re.points), 0u);
+  for(std::size_t v = 0; v < ns; ++v)
+  {
+    if(cl.charts_at[v] == 1 &&
+       std::binary_search(cd.chart_vertices[chart].begin(), cd.chart_vertices[chart].end(), v))
+    {
+      // inside the face, on the chart's plane
+      EXPECT_EQ(re.points[v][axis], exact[v][axis]);
+      EXPECT_GT(re.points[v][i], lo);
+      EXPECT_LT(re.points[v][i], hi);
+    }
+    else
+      EXPECT_EQ(re.points[v], exact[v]) << v; // the boundary and the other charts stay
+  }
+  // nothing inverted on the surface: nothing embedded again
+  const I::Chart_reembedding none = I::reembed_inverted_charts(r.tets, cd, tris, input, r.labels, exact, 1., fs);
+  EXPECT_EQ(none.charts, 0u);
+  EXPECT_EQ(none.points, exact);
+}
+
 // --- chart polygons, straight boundaries, small-chart merge (§4) ------------------------------
 
 namespace {

@@ -440,7 +440,7 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   for(const char* k : {"tetrahedra", "flipped_tetrahedra", "flipped_triangles", "max_planarity_deviation", "iterations",
                        "relabeled_faces", "merged_charts", "invalid_chart_polygons", "straightened_boundary_vertices",
                        "enforced_side_orders", "contradictory_chart_sides", "realizability_moves", "local_moves",
-                       "unfolded_sides", "locally_relabeled_faces", "refined_edges", "collapsed_edges", "labeling", "repair_realizability", "candidates"})
+                       "unfolded_sides", "locally_relabeled_faces", "refined_edges", "collapsed_edges", "reembedded_charts", "labeling", "repair_realizability", "candidates"})
     EXPECT_TRUE(rep["polycube"].has(k)) << k;
   // the labeling of the search first; the first valid, all-monotone one only when that leaves inverted elements
   const std::string kept = rep["polycube"]["labeling"].string;

@@ -14,6 +14,7 @@
 #include <CGAL/Polycube/polycube_deformation.h>
 #include <CGAL/Polycube/turning_points.h>
 #include <CGAL/Polycube/internal/collapsed_triangles.h>
+#include <CGAL/Polycube/internal/deformation_chart_embedding.h>
 #include <CGAL/Polycube/internal/deformation_corner_repair.h>
 #include <CGAL/Polycube/internal/deformation_hard_planarity.h>
 #include <CGAL/Polycube/internal/deformation_edge_collapse.h>
@@ -77,6 +78,7 @@ struct Polycube_result
   std::size_t unfolded_sides = 0;                    ///< chart sides whose vertices were out of order along their PolyCube edge after the untangling, placed again by arc length
   std::size_t refined_edges = 0;                     ///< interior edges of tetrahedra inverted after the untangling split at a new vertex (midpoint in the input), each kept when fewer tetrahedra around it are inverted; counted in `tets`
   std::size_t collapsed_edges = 0;                   ///< edges of tetrahedra inverted after the edge splits collapsed into one of their ends, removing an interior vertex, each when the input stays positive and fewer tetrahedra of its star are inverted; counted in `tets`
+  std::size_t reembedded_charts = 0;                  ///< charts with inverted triangles after the untangling embedded again in their PolyCube face (mean value weights on the input, boundary kept or placed by arc length), the volume untangled with the surface fixed; kept when that leaves fewer inverted elements
   std::size_t locally_relabeled_faces = 0;           ///< faces alone in their chart at a corner, inverted after the untangling, relabeled with their vertices snapped to the planes of their new charts (they count in `relabeled_faces`)
   std::size_t contradictory_chart_sides = 0;         ///< chart sides whose required plane order contradicts others (a cycle of orders) after the first hard solve: the labeling cannot realize them
   bool untangling_time_limit_reached = false;         ///< the untangling stopped at `untangling_time_limit` (wall clock)
@@ -613,6 +615,41 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
         std::cerr << "polycube: " << res.locally_relabeled_faces << " faces relabeled at corners after the untangling: "
                   << internal::count_inverted_tetrahedra(res.tets, h) + internal::count_flipped_triangles(tris, work_labels, h)
                   << " inverted elements" << std::endl;
+    }
+    // charts with inverted triangles embedded again in their PolyCube face (mean value weights),
+    // the volume untangled with the surface fixed, then the greedy moves; kept when that ends with
+    // fewer inverted elements (its untangling has a quarter of the untangling work of its own)
+    if(internal::count_flipped_triangles(tris, work_labels, h) > 0 && n_untangle > 0)
+    {
+      internal::Foldover_free_untangler::Settings fs;
+      fs.max_outer_iterations = n_untangle;
+      fs.max_seconds = std::max(0., untangle_seconds - std::chrono::duration<double>(Clock::now() - t_untangle).count());
+      fs.max_work = 0.25 * untangle_work;
+      if(verbose)
+        fs.log = &std::cerr;
+      internal::Chart_reembedding re =
+        internal::reembed_inverted_charts(res.tets, internal::compute_charts(tris, work_labels), tris, points, work_labels, h, diag, fs);
+      if(verbose && re.charts == 0)
+        std::cerr << "polycube: no chart embedded again (" << re.inverted_charts << " charts with inverted triangles, "
+                  << re.invalid_charts << " of them with an invalid PolyCube face)" << std::endl;
+      if(re.charts > 0)
+      {
+        const std::size_t moves = internal::greedy_local_untangling(res.tets, tris, work_labels, points.size(), re.points);
+        const std::size_t with = internal::count_inverted_tetrahedra(res.tets, re.points) +
+                                 internal::count_flipped_triangles(tris, work_labels, re.points);
+        const std::size_t without = internal::count_inverted_tetrahedra(res.tets, h) +
+                                    internal::count_flipped_triangles(tris, work_labels, h);
+        if(verbose)
+          std::cerr << "polycube: " << re.charts << " charts embedded again (" << re.moved_vertices
+                    << " surface vertices), the volume untangled and " << moves << " greedy local moves: " << with
+                    << " inverted elements, against " << without << std::endl;
+        if(with < without)
+        {
+          h.swap(re.points);
+          res.reembedded_charts = re.charts;
+          res.local_moves += moves;
+        }
+      }
     }
     // tetrahedra still inverted: interior edges around them split at a new free vertex, then the
     // greedy moves again

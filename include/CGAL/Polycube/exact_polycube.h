@@ -156,7 +156,14 @@ struct Polycube_result
  * greedy pass alone (`Polycube_result::unfolded_sides`). Faces alone in their chart at a corner
  * that are still inverted then are relabeled as in a repair round, their vertices snapped to the
  * planes of their new charts, and the greedy pass runs again, when that leaves fewer inverted
- * elements (`Polycube_result::locally_relabeled_faces`). Tetrahedra still inverted have interior
+ * elements (`Polycube_result::locally_relabeled_faces`). A chart that still has inverted
+ * triangles, and whose PolyCube face is a valid polygon, is then embedded again as in §4 of the
+ * paper: its interior vertices at the mean value combination (weights measured on the input) of
+ * their neighbours, with its boundary kept, or its sides out of order placed by arc length, or all
+ * of its sides placed by arc length (the variant without inverted triangles in the chart with the
+ * fewest in its neighbours); the charts embedded again stay fixed while the other charts (in their
+ * planes) and the volume are untangled around them and the greedy pass runs; this is kept when it
+ * leaves fewer inverted elements (`Polycube_result::reembedded_charts`). Tetrahedra still inverted have interior
  * edges split at a new vertex (midpoint in the input), each kept when fewer tetrahedra around the
  * edge are inverted, and the greedy pass runs again (`Polycube_result::refined_edges`; `tets`
  * includes the new points and tetrahedra). Tetrahedra inverted after that have an edge collapsed

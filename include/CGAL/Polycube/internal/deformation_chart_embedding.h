@@ -8,8 +8,8 @@
 // using arc-length parameterization. We then use ... mean-value coordinates to position the
 // interior chart vertices"). The interior vertices of a chart are placed at the convex combination
 // of their neighbours with Floater's mean value weights, measured on the input surface: with a
-// convex face (a rectangle) and ordered sides the result has no inverted triangle (Floater 2003);
-// with a concave face it may have some. The boundary is kept where it is, or its sides out of order
+// convex face (a rectangle) and ordered sides the result has no inverted triangle, unless an
+// interior edge joins two vertices of one side (Floater 2003); with a concave face it may have some. The boundary is kept where it is, or its sides out of order
 // along their PolyCube edges are placed again by arc length, or all of its sides are. A chart takes
 // the variant without inverted triangles in it that has the fewest in its neighbours. The charts
 // embedded again are then fixed, and the other charts (in their planes) and the volume untangled

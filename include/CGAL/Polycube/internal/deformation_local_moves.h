@@ -388,9 +388,15 @@ private:
         if(is_inverted(x))
           add_line(gradient(x, v, old, free));
       });
+    // the measures of the star are affine in the position of v: m0 + t g . d along h[v] + t d
+    std::vector<std::pair<double, Vec3> > affine;
+    for_each_in_star(v, [&](const Element& x) { affine.emplace_back(measure(x, v, old), gradient(x, v, old, free)); });
+    std::vector<std::pair<double, double> > on_line(affine.size());
     for(const Vec3& d : lines)
     {
-      const double t = best_parameter_on_line(star_on_line(v, d), reach);
+      for(std::size_t k = 0; k < affine.size(); ++k)
+        on_line[k] = std::make_pair(affine[k].first, dot3(affine[k].second, d));
+      const double t = best_parameter_on_line(on_line, reach);
       if(t != 0.)
         try_position(v, Vec3{{old[0] + t * d[0], old[1] + t * d[1], old[2] + t * d[2]}}, best);
     }
@@ -400,26 +406,39 @@ private:
   // the most violated half-space of the star (within the free axes), with a small margin
   void relaxation(std::size_t v, const std::array<bool, 3>& free, double reach, Move& best)
   {
-    Vec3 q = best.position;
+    const Vec3 q0 = best.position;
+    Vec3 q = q0;
+    // the measure of each element of the star is affine in the position of v: m0 + g . (q - q0)
+    struct Affine
+    {
+      double m0;
+      Vec3 g;
+      double length;
+    };
+    std::vector<Affine> affine;
+    for_each_in_star(v, [&](const Element& x) {
+      const Vec3 g = gradient(x, v, q0, free);
+      const double length = norm3(g);
+      if(length > 0.)
+        affine.push_back(Affine{measure(x, v, q0), g, length});
+    });
     for(int iteration = 0; iteration < 60; ++iteration)
     {
       double worst = 0., worst_value = 0.;
       Vec3 worst_gradient{{0., 0., 0.}};
-      for_each_in_star(v, [&](const Element& x) {
-        const double m0 = measure(x, v, q);
-        const Vec3 g = gradient(x, v, q, free);
-        const double length = norm3(g);
-        if(length == 0.)
-          return;
+      const Vec3 dq = sub3(q, q0);
+      for(const Affine& e : affine)
+      {
+        const double m = e.m0 + dot3(e.g, dq);
         // signed distance to the half-space boundary, minus the margin
-        const double gap = m0 / length - 0.01 * reach;
+        const double gap = m / e.length - 0.01 * reach;
         if(gap < worst)
         {
           worst = gap;
-          worst_gradient = g;
-          worst_value = m0;
+          worst_gradient = e.g;
+          worst_value = m;
         }
-      });
+      }
       if(worst >= 0.)
         break;
       const double g2 = dot3(worst_gradient, worst_gradient);

@@ -217,23 +217,14 @@ inline Chart_reembedding reembed_inverted_charts(const Tetrahedral_mesh& tets, c
   // untangled
   const std::array<Axis_variables, 3> avs = all_axis_variables(cd, tris, h.size());
   const Reduced_coordinates rc = reduced_coordinates(avs);
-  std::vector<char> fixed(rc.size, 0);
-  std::vector<double> x(rc.size, 0.);
-  for(std::size_t v = 0; v < h.size(); ++v)
-    for(int a = 0; a < 3; ++a)
-    {
-      x[rc.index(v, a)] = p[v][a];
-      if(v < input.size() && embedded[v])
-        fixed[rc.index(v, a)] = 1;
-    }
+  std::vector<char> fixed;
+  std::vector<double> x = rc.unknowns(p, embedded, fixed);
   Foldover_free_untangler::Settings s = settings;
   s.fixed_planes = true;
   s.fixed_unknowns = &fixed;
   Foldover_free_untangler untangler(tets, tris, labels, rc, s);
   untangler.run(x);
-  for(std::size_t v = 0; v < h.size(); ++v)
-    for(int a = 0; a < 3; ++a)
-      p[v][a] = x[rc.index(v, a)];
+  rc.points(x, p);
   re.untangling = untangler.statistics();
   return re;
 }

@@ -58,6 +58,31 @@ struct Reduced_coordinates
   std::size_t size = 0;
 
   std::size_t index(std::size_t v, int a) const { return offset[a] + var[a][v]; }
+
+  // the unknowns at the points p (p planar chart by chart); `fixed` receives, per unknown, whether
+  // it belongs to a point v with fixed_point[v] nonzero (fixed_point may be shorter than p)
+  std::vector<double> unknowns(const std::vector<Vec3>& p, const std::vector<char>& fixed_point,
+                               std::vector<char>& fixed) const
+  {
+    std::vector<double> x(size, 0.);
+    fixed.assign(size, 0);
+    for(std::size_t v = 0; v < p.size(); ++v)
+      for(int a = 0; a < 3; ++a)
+      {
+        x[index(v, a)] = p[v][a];
+        if(v < fixed_point.size() && fixed_point[v])
+          fixed[index(v, a)] = 1;
+      }
+    return x;
+  }
+
+  // the points of the unknowns x
+  void points(const std::vector<double>& x, std::vector<Vec3>& p) const
+  {
+    for(std::size_t v = 0; v < p.size(); ++v)
+      for(int a = 0; a < 3; ++a)
+        p[v][a] = x[index(v, a)];
+  }
 };
 
 struct Foldover_free_statistics

@@ -490,14 +490,10 @@ inline void untangle_planar(Planar_untangled& pu, const Tetrahedral_mesh& tets, 
       fs.log = &std::cerr;
     const Reduced_coordinates rc = reduced_coordinates(all_axis_variables(cd, tris, h.size()));
     Foldover_free_untangler untangler(tets, tris, labels, rc, fs);
-    std::vector<double> x(rc.size, 0.);
-    for(std::size_t v = 0; v < h.size(); ++v)
-      for(int a = 0; a < 3; ++a)
-        x[rc.index(v, a)] = h[v][a];
+    std::vector<char> none;
+    std::vector<double> x = rc.unknowns(h, {}, none);
     untangler.run(x);
-    for(std::size_t v = 0; v < h.size(); ++v)
-      for(int a = 0; a < 3; ++a)
-        h[v][a] = x[rc.index(v, a)];
+    rc.points(x, h);
     pu.untangling = untangler.statistics();
     if(verbose)
       std::cerr << "polycube: untangling: " << pu.untangling.outer_iterations << " outer iterations, "

@@ -97,27 +97,15 @@ inline Straight_boundaries straighten_boundaries_and_untangle(const Tetrahedral_
     sb.placed_vertices += f ? 1 : 0;
   const std::array<Axis_variables, 3> avs = all_axis_variables(cd, tris, h.size());
   const Reduced_coordinates rc = reduced_coordinates(avs);
-  std::vector<char> fixed(rc.size, 0);
-  std::vector<double> x(rc.size, 0.);
-  for(std::size_t v = 0; v < h.size(); ++v)
-    for(int a = 0; a < 3; ++a)
-    {
-      x[rc.index(v, a)] = sb.points[v][a];
-      if(fixed_point[v])
-        fixed[rc.index(v, a)] = 1;
-    }
+  std::vector<char> fixed;
+  std::vector<double> x = rc.unknowns(sb.points, fixed_point, fixed);
   Foldover_free_untangler::Settings s = settings;
   s.fixed_planes = true;
   s.fixed_unknowns = &fixed;
   {
     Foldover_free_untangler untangler(tets, tris, labels, rc, s);
     untangler.run(x);
-    auto copy_back = [&]() {
-      for(std::size_t v = 0; v < h.size(); ++v)
-        for(int a = 0; a < 3; ++a)
-          sb.points[v][a] = x[rc.index(v, a)];
-    };
-    copy_back();
+    rc.points(x, sb.points);
     // an interior vertex next to a concave corner may have no valid position between fixed
     // boundary vertices: the boundary vertices within two rings of what is still inverted slide
     // along their PolyCube edges (the planes, and so the edges, stay) and the untangling runs again
@@ -153,7 +141,7 @@ inline Straight_boundaries straighten_boundaries_and_untangle(const Tetrahedral_
       if(released > 0)
       {
         untangler.run(x);
-        copy_back();
+        rc.points(x, sb.points);
         sb.released_vertices = released;
       }
     }

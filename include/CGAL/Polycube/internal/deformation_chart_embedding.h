@@ -119,15 +119,16 @@ struct Chart_reembedding
   std::size_t inverted_charts = 0; // charts with inverted triangles (first pass)
   std::size_t invalid_charts = 0;  // of these, those whose PolyCube face is not a valid polygon
   std::size_t charts = 0;         // charts embedded again
-  std::size_t moved_vertices = 0; // surface vertices moved (of those charts and of the neighbours embedded with them)
+  std::size_t moved_vertices = 0; // surface vertices moved by the embeddings (before the untangling)
   Foldover_free_statistics untangling;
 };
 
 // `h` is an exact PolyCube configuration of the tetrahedral mesh whose first `input.size()` points
 // are the surface. The charts with inverted triangles whose PolyCube face is a valid polygon are
-// embedded again (two passes: a chart's new boundary can invert triangles of its neighbours), then
-// the interior of the volume is untangled with the surface fixed. `charts` is 0 (and the points
-// are h) when no chart had fewer inverted triangles after it.
+// embedded again when a variant leaves none in the chart (two passes: a placed side can invert
+// triangles of a neighbour, which the second pass may embed again), then the embedded charts are
+// fixed and the other charts (in their planes) and the volume are untangled with `settings`.
+// `charts` is 0 (and the points are h) when no chart was embedded again.
 inline Chart_reembedding reembed_inverted_charts(const Tetrahedral_mesh& tets, const Chart_decomposition& cd,
                                                  const std::vector<Tri>& tris, const std::vector<Vec3>& input,
                                                  const std::vector<std::size_t>& labels, const std::vector<Vec3>& h,

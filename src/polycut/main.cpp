@@ -14,6 +14,7 @@
 #include <CGAL/Polycube/exact_polycube.h>
 #include <CGAL/Polycube/hill_climbing.h>
 #include <CGAL/Polycube/label_faces.h>
+#include <CGAL/Polycube/polycube_candidates.h>
 #include <CGAL/Polycube/polycube_deformation.h>
 #include <CGAL/Polycube/turning_points.h>
 #include <CGAL/Polycube/read_input_mesh.h>
@@ -194,144 +195,83 @@ int run(const polycut::Options& opt)
   // on for realizability, also of the first valid, all-monotone labeling (where the paper's search
   // stops). When relabelings for realizability were made in a PolyCube that keeps inverted
   // elements, the same labeling is also solved without them (the measure of realizability is
-  // necessary, not sufficient). The candidate with the fewest inverted elements is kept.
-  struct Candidate
-  {
-    std::string source;
-    double compactness = 0.; // of the topological step that made `labels`
-    std::vector<std::size_t> labels;
-    bool repair_realizability = true;
-    bool shared_boundary_optimization = false; // the boundary optimization is another candidate's
-    std::shared_ptr<PC::Polycube_deformation_result> approximate; // its tetrahedral mesh is reused
-    polycut::Json boundary_optimization = polycut::Json::object();
-    double time_approximate = 0., time_boundary_optimization = 0.;
-    std::unique_ptr<PC::Polycube_result> polycube;
-    std::size_t inverted() const { return polycube->flipped_tetrahedra + polycube->flipped_triangles; }
-    // the seconds this candidate added: its boundary optimization unless shared, and its exact PolyCube
-    double own_time() const
-    {
-      return (shared_boundary_optimization ? 0. : time_approximate + time_boundary_optimization) +
-             polycube->time_tet_mesh + polycube->time_deformation;
-    }
-  };
-  const auto optimize_boundaries = [&](Candidate& c) {
-    progress.begin("boundary optimization");
+  // necessary, not sufficient: PC::solve_polycube_labeling()). The candidate with the fewest
+  // inverted elements is kept.
+  const auto solve_labeling = [&](const PC::Polycube_labeling& l, std::vector<PC::Polycube_candidate>& made) {
+    const std::string step =
+      "polycube (" + l.source +
+      (l.compactness != opt.compactness ? ", compactness " + std::to_string(l.compactness) : std::string()) + ")";
+    progress.begin(step);
     const double sigma = 0.25;
-    parameters["boundary_alignment_sigma"] = sigma;
-    polycut::Json& b = c.boundary_optimization;
-    try
-    {
-      c.approximate.reset(new PC::Polycube_deformation_result(PC::compute_polycube_deformation(mesh, c.labels)));
-      const PC::Polycube_deformation_result& d = *c.approximate;
-      // TetGen runs here (the exact PolyCube reuses its mesh): it is counted in tet_mesh below
-      c.time_approximate = d.time_deformation;
-      const std::vector<std::array<double, 3> > deformed(
-        d.points.begin(), d.points.begin() + std::ptrdiff_t(mesh.number_of_vertices()));
-      const PC::Boundary_optimization_result bo = PC::optimize_chart_boundaries(
-        mesh, c.labels, deformed, PC::parameters::boundary_alignment_sigma(sigma, parameters_at(c.compactness)));
-      b = polycut::boundary_optimization_section(bo);
-      b["deformation_misalignment"] = d.misalignment;
-      c.time_boundary_optimization = bo.time;
-      progress.end("boundary optimization",
-                   std::to_string(bo.faces_changed) + " faces changed, alignment " + std::to_string(bo.alignment_before) +
-                     " -> " + std::to_string(bo.alignment_after));
-    }
-    catch(const std::exception& e)
-    {
-      // the exact PolyCube below meets the same problem and reports it
-      c.approximate.reset();
-      b = polycut::Json::object();
-      b["ran"] = false;
-      b["reason"] = std::string(e.what());
-      progress.end("boundary optimization", "skipped");
-      progress.warning(std::string("boundary optimization skipped: ") + e.what());
-    }
-  };
-  const auto exact_polycube = [&](Candidate& c) {
-    progress.begin("polycube");
-    c.polycube.reset(new PC::Polycube_result(PC::compute_exact_polycube(
-      mesh, c.labels,
-      PC::parameters::approximate_polycube(
-        c.approximate.get(),
+    if(opt.boundary_optimization)
+      parameters["boundary_alignment_sigma"] = sigma;
+    PC::solve_polycube_labeling(
+      mesh, l, made,
+      PC::parameters::optimize_boundaries(
+        opt.boundary_optimization,
         PC::parameters::repair_unrealizable_labeling(
-          opt.repair_realizability && c.repair_realizability,
-          PC::parameters::untangling_work_limit(opt.untangling_work_limit, PC::parameters::verbose(opt.verbose)))))));
-    const PC::Polycube_result& pc = *c.polycube;
-    progress.end("polycube", std::to_string(pc.tets.tetrahedra.size()) + " tetrahedra, " +
-                               std::to_string(pc.flipped_tetrahedra) + " inverted, " +
-                               std::to_string(pc.flipped_triangles) + " flipped triangles (" + c.source +
-                               (c.repair_realizability ? "" : ", without relabelings for realizability") + ")");
+          opt.repair_realizability,
+          PC::parameters::untangling_work_limit(
+            opt.untangling_work_limit,
+            PC::parameters::boundary_alignment_sigma(sigma, parameters_at(l.compactness)).verbose(opt.verbose)))));
+    std::string summary;
+    for(const PC::Polycube_candidate& c : made)
+    {
+      if(!c.boundary_optimization_error.empty() && !c.shared_boundary_optimization)
+        progress.warning(std::string("boundary optimization skipped: ") + c.boundary_optimization_error);
+      if(c.boundary_optimization_ran && !c.shared_boundary_optimization)
+        summary += "boundary optimization: " + std::to_string(c.boundary_optimization.faces_changed) + " faces changed; ";
+      summary += std::to_string(c.polycube.tets.tetrahedra.size()) + " tetrahedra, " +
+                 std::to_string(c.polycube.flipped_tetrahedra) + " inverted, " +
+                 std::to_string(c.polycube.flipped_triangles) + " flipped triangles" +
+                 (c.repair_realizability ? "" : " (without relabelings for realizability)") + "; ";
+    }
+    progress.end(step, summary.substr(0, summary.size() - 2));
   };
-  std::unique_ptr<Candidate> kept;
+  std::unique_ptr<PC::Polycube_candidate> kept;
   polycut::Json candidates = polycut::Json::array();
   polycut::Json compactness_retries = polycut::Json::array();
   std::size_t retries_run = 0;
   std::size_t candidates_tried = 0;
   if(opt.stage == polycut::Stage::POLYCUBE)
   {
-    const auto describe = [](const Candidate& c) {
+    const auto describe = [](const PC::Polycube_candidate& c) {
       polycut::Json e = polycut::Json::object();
       e["labeling"] = c.source;
       e["compactness"] = c.compactness;
       e["repair_realizability"] = c.repair_realizability;
-      e["realizability_moves"] = c.polycube->realizability_moves;
-      e["flipped_tetrahedra"] = c.polycube->flipped_tetrahedra;
-      e["flipped_triangles"] = c.polycube->flipped_triangles;
+      e["realizability_moves"] = c.polycube.realizability_moves;
+      e["flipped_tetrahedra"] = c.polycube.flipped_tetrahedra;
+      e["flipped_triangles"] = c.polycube.flipped_triangles;
       e["time_s"] = c.own_time();
       return e;
     };
-    // solves a candidate (after its boundary optimization unless shared), keeps it if it has fewer
-    // inverted elements than the kept one, then, if it made relabelings for realizability and kept
-    // inverted elements, solves its labeling again without them
-    std::function<void(std::unique_ptr<Candidate>)> solve = [&](std::unique_ptr<Candidate> c) {
-      if(opt.boundary_optimization && !c->shared_boundary_optimization)
-        optimize_boundaries(*c);
-      exact_polycube(*c);
-      candidates.push_back(describe(*c));
-      ++candidates_tried;
-      std::unique_ptr<Candidate> again;
-      if(c->repair_realizability && c->polycube->realizability_moves > 0 && c->inverted() > 0)
+    // solves a labeling and keeps a candidate of it that has fewer inverted elements than the kept one
+    const auto solve = [&](const std::string& source, double c, const std::vector<std::size_t>& l) {
+      std::vector<PC::Polycube_candidate> made;
+      solve_labeling(PC::Polycube_labeling{source, c, l}, made);
+      for(PC::Polycube_candidate& m : made)
       {
-        again.reset(new Candidate);
-        again->source = c->source;
-        again->compactness = c->compactness;
-        again->labels = c->labels; // after the boundary optimization
-        again->repair_realizability = false;
-        again->shared_boundary_optimization = true;
-        again->approximate = c->approximate;
-        again->boundary_optimization = c->boundary_optimization;
-        again->time_approximate = c->time_approximate;
-        again->time_boundary_optimization = c->time_boundary_optimization;
+        candidates.push_back(describe(m));
+        ++candidates_tried;
+        if(!kept || m.inverted_elements() < kept->inverted_elements())
+          kept.reset(new PC::Polycube_candidate(std::move(m)));
       }
-      if(!kept || c->inverted() < kept->inverted())
-        kept.swap(c);
-      if(again)
-        solve(std::move(again));
     };
     // the labeling of the search at compactness c, then, while inverted elements remain, the first
     // valid, all-monotone one of that search
     const auto solve_labelings = [&](double c, const std::vector<std::size_t>& search_labels,
                                      const std::vector<std::size_t>& first_labels) {
-      std::unique_ptr<Candidate> search(new Candidate);
-      search->source = "search";
-      search->compactness = c;
-      search->labels = search_labels;
-      solve(std::move(search));
-      if(kept->inverted() > 0 && !first_labels.empty())
-      {
-        std::unique_ptr<Candidate> other(new Candidate);
-        other->source = "first_valid_monotone";
-        other->compactness = c;
-        other->labels = first_labels;
-        solve(std::move(other));
-      }
+      solve("search", c, search_labels);
+      if(kept->inverted_elements() > 0 && !first_labels.empty())
+        solve("first_valid_monotone", c, first_labels);
     };
     solve_labelings(opt.compactness, labels, first_valid_monotone_labels);
     // while inverted elements remain: the topological step again at other compactness values
     double retry_time = 0.;
     for(double factor : opt.compactness_retries)
     {
-      if(kept->inverted() == 0)
+      if(kept->inverted_elements() == 0)
         break;
       const double c = factor * opt.compactness;
       const std::string step = "labeling at compactness " + std::to_string(c);
@@ -367,12 +307,20 @@ int run(const polycut::Options& opt)
     labels = kept->labels;
     if(opt.boundary_optimization)
     {
-      report["boundary_optimization"] = kept->boundary_optimization;
-      if(kept->approximate)
+      polycut::Json b = polycut::Json::object();
+      if(kept->boundary_optimization_ran)
       {
+        b = polycut::boundary_optimization_section(kept->boundary_optimization);
+        b["deformation_misalignment"] = kept->approximate->misalignment;
         timing["approximate_deformation"] = kept->time_approximate;
         timing["boundary_optimization"] = kept->time_boundary_optimization;
       }
+      else
+      {
+        b["ran"] = false;
+        b["reason"] = kept->boundary_optimization_error;
+      }
+      report["boundary_optimization"] = b;
     }
   }
 
@@ -410,7 +358,7 @@ int run(const polycut::Options& opt)
   // --- exact PolyCube (§4): the kept candidate ------------------------------------------
   if(kept)
   {
-    const PC::Polycube_result& pc = *kept->polycube;
+    const PC::Polycube_result& pc = kept->polycube;
     polycut::Json& j = report["polycube"];
     j["labeling"] = kept->source;
     j["compactness"] = kept->compactness;

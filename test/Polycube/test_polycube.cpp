@@ -9,6 +9,7 @@
 #include "test_shapes.h"
 
 #include <CGAL/Polycube/exact_polycube.h>
+#include <CGAL/Polycube/polycube_candidates.h>
 #include <CGAL/Polycube/polycube_deformation.h>
 #include <CGAL/Polycube/surface_metrics.h>
 
@@ -292,6 +293,44 @@ TEST(ExactPolycube, LShapeKeepsItsConcaveCorner)
   const PC::internal::Chart_decomposition cd = PC::internal::compute_charts(tris, labels);
   EXPECT_EQ(cd.chart_label.size(), 8u);
   EXPECT_EQ(chart_order(cd, p), chart_order(cd, r.polycube_points));
+}
+
+// the geometric step of one labeling as polycut runs it: boundary optimization on the approximate
+// PolyCube, then the exact PolyCube, which reuses the approximate one's tetrahedral mesh; a clean
+// result makes no second candidate
+TEST(PolycubeCandidates, OneLabelingWithAndWithoutBoundaryOptimization)
+{
+  const Mesh m = make_l_shape(3);
+  const PC::Polycube_labeling l{"normal", 3., normal_labeling(m)};
+  std::vector<PC::Polycube_candidate> made;
+  ASSERT_EQ(PC::solve_polycube_labeling(m, l, made), 1u);
+  ASSERT_EQ(made.size(), 1u);
+  const PC::Polycube_candidate& c = made[0];
+  EXPECT_EQ(c.source, "normal");
+  EXPECT_EQ(c.compactness, 3.);
+  EXPECT_TRUE(c.repair_realizability);
+  EXPECT_TRUE(c.boundary_optimization_ran);
+  EXPECT_TRUE(c.boundary_optimization_error.empty());
+  ASSERT_TRUE(c.approximate);
+  EXPECT_EQ(c.polycube.tets.tetrahedra, c.approximate->tets.tetrahedra); // no second TetGen run
+  EXPECT_EQ(c.boundary_optimization.faces_changed, 0u); // the normal labeling of a polycube is optimal
+  EXPECT_EQ(c.labels, l.labels);
+  EXPECT_EQ(c.inverted_elements(), 0u);
+  expect_exact_polycube(m, c.labels, c.polycube);
+  EXPECT_GE(c.own_time(), c.polycube.time_deformation);
+  // the same without the boundary optimization: nothing of it, the same exact PolyCube
+  ASSERT_EQ(PC::solve_polycube_labeling(m, l, made, PC::parameters::optimize_boundaries(false)), 1u);
+  ASSERT_EQ(made.size(), 2u);
+  EXPECT_FALSE(made[1].boundary_optimization_ran);
+  EXPECT_FALSE(made[1].approximate);
+  EXPECT_EQ(made[1].time_approximate + made[1].time_boundary_optimization, 0.);
+  EXPECT_EQ(made[1].polycube.polycube_points.size(), made[1].polycube.tets.points.size());
+  EXPECT_EQ(made[1].inverted_elements(), 0u);
+  // the first of the fewest inverted elements
+  EXPECT_EQ(PC::fewest_inverted_candidate(made), 0u);
+  made[0].polycube.flipped_triangles = 2;
+  EXPECT_EQ(PC::fewest_inverted_candidate(made), 1u);
+  EXPECT_EQ(PC::fewest_inverted_candidate({}), 0u);
 }
 
 TEST(ExactPolycube, SteppedKeepsItsConcaveCorners)

@@ -1,0 +1,198 @@
+// Copyright (c) 2026 CGAL Polycube contributors.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// Author(s) : CGAL Polycube team
+//
+// The geometric step of PolyCut for one labeling, as the `polycut` command runs it: the boundary
+// optimization of §3.2.2 on an approximate PolyCube, then the exact PolyCube of §4; when that
+// PolyCube was computed with relabelings for realizability and keeps inverted elements, the same
+// labeling again without them (the measure of realizability is necessary, not sufficient). The
+// caller chooses among the candidates (e.g. `fewest_inverted_candidate()`).
+
+#ifndef CGAL_POLYCUBE_POLYCUBE_CANDIDATES_H
+#define CGAL_POLYCUBE_POLYCUBE_CANDIDATES_H
+
+#include <CGAL/Polycube/boundary_optimization.h>
+#include <CGAL/Polycube/exact_polycube.h>
+#include <CGAL/Polycube/parameters.h>
+#include <CGAL/Polycube/polycube_deformation.h>
+
+#include <array>
+#include <cstddef>
+#include <exception>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace CGAL {
+namespace Polycube {
+
+/// \cond SKIP_IN_MANUAL
+namespace internal_np {
+enum optimize_boundaries_t { optimize_boundaries };
+} // namespace internal_np
+namespace parameters {
+CGAL_POLYCUBE_ADD_NAMED_PARAMETER(optimize_boundaries_t, optimize_boundaries)
+} // namespace parameters
+/// \endcond
+
+/*!
+ * \ingroup PkgPolycubeRef
+ * A labeling to turn into exact PolyCubes with `solve_polycube_labeling()`.
+ */
+struct Polycube_labeling
+{
+  std::string source;              ///< a name for reports, e.g. `"search"` or `"first_valid_monotone"`
+  double compactness = 3.;         ///< the compactness of the topological step that made it: the energy of its boundary optimization
+  std::vector<std::size_t> labels; ///< one label (0..5) per face, indexed by face index
+};
+
+/*!
+ * \ingroup PkgPolycubeRef
+ * One exact PolyCube made by `solve_polycube_labeling()`, with what led to it.
+ */
+struct Polycube_candidate
+{
+  std::string source;                 ///< `Polycube_labeling::source`
+  double compactness = 0.;            ///< `Polycube_labeling::compactness`
+  bool repair_realizability = true;   ///< whether the exact PolyCube could relabel for realizability (`repair_unrealizable_labeling`)
+  std::vector<std::size_t> labels;    ///< the labeling given to the exact PolyCube: after the boundary optimization when it ran
+  bool boundary_optimization_ran = false;   ///< the boundary optimization ran (it was asked and its approximate PolyCube could be computed)
+  std::string boundary_optimization_error;  ///< why it did not run although it was asked (the exact PolyCube then meets the same problem)
+  Boundary_optimization_result boundary_optimization; ///< what the boundary optimization did, when it ran
+  bool shared_boundary_optimization = false; ///< the boundary optimization and the approximate PolyCube are those of the candidate before (same labeling)
+  std::shared_ptr<const Polycube_deformation_result> approximate; ///< the approximate PolyCube of the boundary optimization (its tetrahedral mesh is reused), when it ran
+  double time_approximate = 0.;           ///< seconds of the approximate PolyCube's deformation (TetGen counts in `polycube.time_tet_mesh`)
+  double time_boundary_optimization = 0.; ///< seconds of the boundary optimization
+  Polycube_result polycube;              ///< the exact PolyCube
+
+  /// the inverted tetrahedra and triangles of the exact PolyCube
+  std::size_t inverted_elements() const { return polycube.flipped_tetrahedra + polycube.flipped_triangles; }
+
+  /// the seconds this candidate added: its boundary optimization unless shared, and its exact PolyCube
+  double own_time() const
+  {
+    return (shared_boundary_optimization ? 0. : time_approximate + time_boundary_optimization) + polycube.time_tet_mesh +
+           polycube.time_deformation;
+  }
+};
+
+/*!
+ * \ingroup PkgPolycubeRef
+ * Computes the exact PolyCubes of a labeling as the `polycut` command does, and appends them to
+ * `candidates`:
+ * 1. when `optimize_boundaries` is true, the approximate PolyCube of the labeling
+ *    (`compute_polycube_deformation()`) and the boundary optimization on it
+ *    (`optimize_chart_boundaries()`, §3.2.2) with the labeling's compactness; when the approximate
+ *    PolyCube cannot be computed, the reason is kept and the labeling goes on unchanged;
+ * 2. the exact PolyCube of the (optimized) labeling (`compute_exact_polycube()`, §4), reusing the
+ *    tetrahedral mesh of the approximate PolyCube;
+ * 3. when that PolyCube was computed with relabelings for realizability and keeps inverted
+ *    elements, the exact PolyCube of the same optimized labeling without them.
+ *
+ * \tparam TriangleMesh a model of `FaceListGraph`
+ * \tparam NamedParameters a sequence of \ref Polycube_namedparameters "Named Parameters"
+ * \param tm a closed, outward-oriented triangle mesh without self-intersections
+ * \param labeling the labeling, one label per face indexed by face index
+ * \param candidates receives one or two candidates, in the order they were computed
+ * \param np the named parameters of `optimize_chart_boundaries()` (the compactness is the
+ *        labeling's) and of `compute_exact_polycube()`, and:
+ * \cgalNamedParamsBegin
+ *   \cgalParamNBegin{optimize_boundaries}
+ *     \cgalParamDescription{whether the boundary optimization runs first}
+ *     \cgalParamType{`bool`}
+ *     \cgalParamDefault{`true`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{repair_unrealizable_labeling}
+ *     \cgalParamDescription{passed to `compute_exact_polycube()` for the first candidate; when false, no second candidate is made}
+ *     \cgalParamType{`bool`}
+ *     \cgalParamDefault{`true`}
+ *   \cgalParamNEnd
+ * \cgalNamedParamsEnd
+ * \returns the number of candidates appended (1 or 2)
+ * \pre `labeling.labels.size() == num_faces(tm)`
+ */
+template <typename TriangleMesh, typename NamedParameters = parameters::Default_named_parameters>
+std::size_t solve_polycube_labeling(const TriangleMesh& tm, const Polycube_labeling& labeling,
+                                    std::vector<Polycube_candidate>& candidates,
+                                    const NamedParameters& np = parameters::default_values())
+{
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  CGAL_precondition(labeling.labels.size() == static_cast<std::size_t>(num_faces(tm)));
+  const bool optimize = choose_parameter(get_parameter(np, internal_np::optimize_boundaries), true);
+  const bool repair = choose_parameter(get_parameter(np, internal_np::repair_unrealizable_labeling), true);
+
+  Polycube_candidate c;
+  c.source = labeling.source;
+  c.compactness = labeling.compactness;
+  c.repair_realizability = repair;
+  c.labels = labeling.labels;
+  if(optimize)
+  {
+    std::shared_ptr<Polycube_deformation_result> d;
+    try
+    {
+      d = std::make_shared<Polycube_deformation_result>(compute_polycube_deformation(tm, c.labels, np));
+    }
+    catch(const std::exception& e)
+    {
+      c.boundary_optimization_error = e.what();
+    }
+    if(d)
+    {
+      c.time_approximate = d->time_deformation;
+      const std::vector<std::array<double, 3> > deformed(d->points.begin(),
+                                                         d->points.begin() + std::ptrdiff_t(num_vertices(tm)));
+      c.boundary_optimization =
+        optimize_chart_boundaries(tm, c.labels, deformed, parameters::compactness(labeling.compactness, np));
+      c.time_boundary_optimization = c.boundary_optimization.time;
+      c.boundary_optimization_ran = true;
+      c.approximate = d;
+    }
+  }
+  c.polycube = compute_exact_polycube(
+    tm, c.labels,
+    parameters::approximate_polycube(c.approximate.get(), parameters::repair_unrealizable_labeling(repair, np)));
+  const bool again = repair && c.polycube.realizability_moves > 0 && c.inverted_elements() > 0;
+  candidates.push_back(std::move(c));
+  if(!again)
+    return 1;
+  const Polycube_candidate& first = candidates.back();
+  Polycube_candidate w;
+  w.source = first.source;
+  w.compactness = first.compactness;
+  w.repair_realizability = false;
+  w.labels = first.labels; // after the boundary optimization
+  w.boundary_optimization_ran = first.boundary_optimization_ran;
+  w.boundary_optimization_error = first.boundary_optimization_error;
+  w.boundary_optimization = first.boundary_optimization;
+  w.shared_boundary_optimization = true;
+  w.approximate = first.approximate;
+  w.time_approximate = first.time_approximate;
+  w.time_boundary_optimization = first.time_boundary_optimization;
+  w.polycube = compute_exact_polycube(
+    tm, w.labels,
+    parameters::approximate_polycube(w.approximate.get(), parameters::repair_unrealizable_labeling(false, np)));
+  candidates.push_back(std::move(w));
+  return 2;
+}
+
+/*!
+ * \ingroup PkgPolycubeRef
+ * The index of the candidate with the fewest inverted elements (the first of those), or
+ * `candidates.size()` when there is none.
+ */
+inline std::size_t fewest_inverted_candidate(const std::vector<Polycube_candidate>& candidates)
+{
+  std::size_t best = candidates.size();
+  for(std::size_t i = 0; i < candidates.size(); ++i)
+    if(best == candidates.size() || candidates[i].inverted_elements() < candidates[best].inverted_elements())
+      best = i;
+  return best;
+}
+
+} // namespace Polycube
+} // namespace CGAL
+
+#endif // CGAL_POLYCUBE_POLYCUBE_CANDIDATES_H

@@ -99,6 +99,35 @@ TEST(PlaneOrder, SidesOfExactPolycubes)
 
 // a side taken the wrong way (with its twin, seen from the neighbour) and an uncertain convexity
 // is turned back by the quarter-turn correction; correct sides are left alone
+// the hole of an annular chart stays inside its outer loop: on the 3 x 3 slab with a hole, the top
+// and bottom annuli each give, along x and along y, the hole's lowest plane above the outer loop's
+// and its highest below, with the input distance (1) as gap; the exact PolyCube keeps them
+TEST(PlaneOrder, HolesStayInsideTheirOuterLoops)
+{
+  const Mesh m = make_box_with_hole(2);
+  const Surface s = polycube_surface(m);
+  const std::array<std::vector<PC::internal::Order_pair>, 3> holes =
+    PC::internal::hole_order_pairs(s.cd, s.tris, s.pts, s.av);
+  std::size_t annuli = 0;
+  for(const auto& loops : s.cl.loops)
+    annuli += loops.size() == 2 ? 1 : 0;
+  EXPECT_EQ(annuli, 2u);
+  EXPECT_EQ(holes[0].size(), 4u);
+  EXPECT_EQ(holes[1].size(), 4u);
+  EXPECT_TRUE(holes[2].empty()); // the annuli are the z charts
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, s.labels);
+  ASSERT_EQ(r.flipped_tetrahedra + r.flipped_triangles, 0u);
+  for(int a = 0; a < 2; ++a)
+    for(const PC::internal::Order_pair& o : holes[std::size_t(a)])
+    {
+      EXPECT_DOUBLE_EQ(o.gap, 1.);
+      const std::size_t hi = s.av[std::size_t(a)].group_vertices[o.hi].front();
+      const std::size_t lo = s.av[std::size_t(a)].group_vertices[o.lo].front();
+      EXPECT_EQ(s.pts[hi][std::size_t(a)] - s.pts[lo][std::size_t(a)], 1.); // as on the input
+      EXPECT_GT(r.polycube_points[hi][std::size_t(a)], r.polycube_points[lo][std::size_t(a)]);
+    }
+}
+
 TEST(PlaneOrder, QuarterTurnCorrection)
 {
   const Surface s = polycube_surface(make_l_shape(3));

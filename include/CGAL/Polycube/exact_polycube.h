@@ -102,8 +102,9 @@ struct Polycube_result
  * planar; this solve keeps the edge vectors of the soft solution as close as possible, i.e. Eq. 4
  * with identity rotations on the soft result). The order of the chart planes is kept: a boundary
  * between two charts runs along the third axis in the direction it has on the input, and the planes
- * through its end corners are ordered accordingly (plus the orders of the soft solution that do not
- * contradict these).
+ * through its end corners are ordered accordingly; a hole of a chart stays inside its outer loop
+ * (along each in-plane axis, the hole's lowest and highest planes lie between the outer loop's, as
+ * on the input); plus the orders of the soft solution that do not contradict these.
  *
  * Inverted tetrahedra and triangles are counted with exact orientation predicates and, when there
  * are any, untangled: the regularized barrier energy of Garanzha et al. ("Foldover-free maps in 50

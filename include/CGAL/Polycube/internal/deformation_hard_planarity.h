@@ -242,6 +242,77 @@ inline std::array<std::vector<Order_pair>, 3> boundary_order_pairs(const Chart_d
   return pairs;
 }
 
+// the orders that keep each hole of a chart inside its outer loop: along each in-plane axis a, the
+// lowest plane of axis a met by the hole lies above the lowest one met by the outer loop, and the
+// highest below the highest, as on the input (`points`; the outer loop is the one of largest area
+// there). Returns the pairs of plane groups for each axis, with the input distance as gap.
+inline std::array<std::vector<Order_pair>, 3> hole_order_pairs(const Chart_decomposition& cd, const std::vector<Tri>& tris,
+                                                               const std::vector<Vec3>& points,
+                                                               const std::array<Axis_variables, 3>& av)
+{
+  std::array<std::vector<Order_pair>, 3> pairs;
+  const Chart_loops cl = chart_loops(cd, tris, points.size());
+  for(std::size_t c = 0; c < cd.chart_label.size(); ++c)
+  {
+    const std::vector<Chart_loop>& loops = cl.loops[c];
+    if(loops.size() < 2)
+      continue;
+    std::size_t outer = 0;
+    for(std::size_t i = 1; i < loops.size(); ++i)
+      if(std::abs(corner_polygon_area2(loops[i], cd.chart_label[c], points)) >
+         std::abs(corner_polygon_area2(loops[outer], cd.chart_label[c], points)))
+        outer = i;
+    for(int a = 0; a < 3; ++a)
+    {
+      if(a == int(label_axis(cd.chart_label[c])))
+        continue;
+      // per loop: its lowest and highest plane groups of axis a, by the mean input coordinate of
+      // the loop's vertices on each group
+      std::vector<std::pair<std::pair<double, std::size_t>, std::pair<double, std::size_t> > > extremes;
+      bool complete = true;
+      for(const Chart_loop& loop : loops)
+      {
+        std::map<std::size_t, std::pair<double, std::size_t> > mean;
+        for(std::size_t v : loop.vertices)
+          if(av[a].var[v] < av[a].number_of_groups)
+          {
+            std::pair<double, std::size_t>& m = mean[av[a].var[v]];
+            m.first += points[v][a];
+            ++m.second;
+          }
+        if(mean.empty())
+        {
+          complete = false;
+          break;
+        }
+        std::pair<double, std::size_t> lo(std::numeric_limits<double>::max(), 0), hi(-std::numeric_limits<double>::max(), 0);
+        for(const auto& g : mean)
+        {
+          const double z = g.second.first / double(g.second.second);
+          if(z < lo.first)
+            lo = std::make_pair(z, g.first);
+          if(z > hi.first)
+            hi = std::make_pair(z, g.first);
+        }
+        extremes.emplace_back(lo, hi);
+      }
+      if(!complete)
+        continue;
+      for(std::size_t h = 0; h < loops.size(); ++h)
+      {
+        if(h == outer)
+          continue;
+        const auto &o = extremes[outer], &e = extremes[h];
+        if(e.first.second != o.first.second && e.first.first > o.first.first)
+          pairs[std::size_t(a)].push_back(Order_pair{e.first.second, o.first.second, e.first.first - o.first.first});
+        if(e.second.second != o.second.second && o.second.first > e.second.first)
+          pairs[std::size_t(a)].push_back(Order_pair{o.second.second, e.second.second, o.second.first - e.second.first});
+      }
+    }
+  }
+  return pairs;
+}
+
 // the unknowns of the untangling: per axis, the plane groups first, then the free coordinates
 inline Reduced_coordinates reduced_coordinates(const std::array<Axis_variables, 3>& avs)
 {
@@ -388,7 +459,12 @@ Planar_untangled hard_planar_solve(const Tetrahedral_mesh& tets, Deformation& de
   const std::array<Axis_variables, 3> avs = all_axis_variables(cd, tris, h.size());
   for(const Axis_variables& av : avs)
     pu.merged_opposite_labels = pu.merged_opposite_labels || av.merged_opposite_labels;
-  const std::array<std::vector<Order_pair>, 3> required = boundary_order_pairs(cd, tris, points, avs);
+  std::array<std::vector<Order_pair>, 3> required = boundary_order_pairs(cd, tris, points, avs);
+  {
+    const std::array<std::vector<Order_pair>, 3> holes = hole_order_pairs(cd, tris, points, avs);
+    for(int a = 0; a < 3; ++a)
+      required[std::size_t(a)].insert(required[std::size_t(a)].end(), holes[std::size_t(a)].begin(), holes[std::size_t(a)].end());
+  }
   for(int a = 0; a < 3; ++a)
   {
     const Axis_variables& av = avs[std::size_t(a)];

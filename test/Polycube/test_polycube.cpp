@@ -1159,6 +1159,69 @@ TEST_F(ExactPolycubeDisplacedVertex, ChartEmbeddedAgainAfterAnInteriorVertexLeft
   EXPECT_EQ(none.points, exact);
 }
 
+// a concave PolyCube face (an L): the mean value embedding of a square grid inverts triangles at
+// the concave corner; untangled in the plane with the boundary fixed, none is inverted, the
+// boundary and the chart plane stay
+TEST(ChartEmbedding, ConcaveFaceUntangledInItsPlane)
+{
+  namespace I = PC::internal;
+  const std::size_t n = 5; // a 5 x 5 grid of [0, 4]^2 in the plane z = 1, label +Z
+  std::vector<V3> input;
+  for(std::size_t j = 0; j < n; ++j)
+    for(std::size_t i = 0; i < n; ++i)
+      input.push_back({{double(i), double(j), 1.}});
+  std::vector<I::Tri> tris;
+  for(std::size_t j = 0; j + 1 < n; ++j)
+    for(std::size_t i = 0; i + 1 < n; ++i)
+    {
+      const std::size_t a = j * n + i, b = a + 1, c = a + n, d = c + 1;
+      tris.push_back({{a, b, d}});
+      tris.push_back({{a, d, c}});
+    }
+  // the square's boundary, counterclockwise from (0, 0), placed on the L [0,4]^2 minus ]2,4]^2
+  // with the same unit steps
+  std::vector<std::size_t> walk;
+  for(std::size_t i = 0; i < 4; ++i)
+    walk.push_back(i);
+  for(std::size_t j = 0; j < 4; ++j)
+    walk.push_back(j * n + 4);
+  for(std::size_t i = 4; i > 0; --i)
+    walk.push_back(4 * n + i);
+  for(std::size_t j = 4; j > 0; --j)
+    walk.push_back(j * n);
+  const double L[16][2] = {{0, 0}, {1, 0}, {2, 0}, {3, 0}, {4, 0}, {4, 1}, {4, 2}, {3, 2},
+                           {2, 2}, {2, 3}, {2, 4}, {1, 4}, {0, 4}, {0, 3}, {0, 2}, {0, 1}};
+  std::vector<V3> p = input;
+  std::vector<std::size_t> charts_at(input.size(), 1);
+  for(std::size_t k = 0; k < walk.size(); ++k)
+  {
+    p[walk[k]] = {{L[k][0], L[k][1], 1.}};
+    charts_at[walk[k]] = 2;
+  }
+  std::vector<std::size_t> faces(tris.size());
+  for(std::size_t f = 0; f < faces.size(); ++f)
+    faces[f] = f;
+  const std::vector<std::size_t> labels(tris.size(), 4);
+  ASSERT_TRUE(I::embed_chart_interior(faces, tris, charts_at, 4, input, p));
+  ASSERT_GT(I::count_flipped_triangles(tris, labels, p), 0u); // the mean value embedding folds
+  const std::vector<V3> embedded = p;
+  I::untangle_chart_in_plane(faces, tris, charts_at, 4, input, p, I::Foldover_free_untangler::Settings());
+  EXPECT_EQ(I::count_flipped_triangles(tris, labels, p), 0u);
+  for(std::size_t v = 0; v < p.size(); ++v)
+  {
+    EXPECT_EQ(p[v][2], 1.);
+    if(charts_at[v] != 1)
+      EXPECT_EQ(p[v], embedded[v]) << v;
+    else
+    {
+      // inside the L
+      EXPECT_GT(std::min(p[v][0], p[v][1]), 0.);
+      EXPECT_LT(std::max(p[v][0], p[v][1]), 4.);
+      EXPECT_FALSE(p[v][0] > 2. && p[v][1] > 2.) << v;
+    }
+  }
+}
+
 // --- chart polygons, straight boundaries, small-chart merge (§4) ------------------------------
 
 namespace {

@@ -10,8 +10,11 @@
 // of their neighbours with Floater's mean value weights, measured on the input surface: with a
 // convex face (a rectangle) and ordered sides the result has no inverted triangle, unless an
 // interior edge joins two vertices of one side (Floater 2003); with a concave face it may have some. The boundary is kept where it is, or its sides out of order
-// along their PolyCube edges are placed again by arc length, or all of its sides are. A chart takes
-// the variant without inverted triangles in it that has the fewest in its neighbours. The charts
+// along their PolyCube edges are placed again by arc length, or all of its sides are. On a concave
+// face the mean value embedding can fold: the chart's triangles are then untangled in their plane,
+// the boundary fixed (the two-dimensional problem of Garanzha et al.), from the mean value
+// embedding or from where the interior vertices were. A chart takes the variant with the fewest
+// inverted triangles in it, when fewer than before, then the fewest in its neighbours. The charts
 // embedded again are then fixed, and the other charts (in their planes) and the volume untangled
 // around them.
 
@@ -28,6 +31,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace CGAL {
@@ -113,6 +117,77 @@ inline bool embed_chart_interior(const std::vector<std::size_t>& faces, const st
   return true;
 }
 
+// untangles the triangles `faces` of one chart (label `label`) in its plane, the vertices on other
+// charts too (the boundary) fixed: the two-dimensional problem of Garanzha et al. (a simple
+// polygon with a fixed boundary), which the mean value embedding does not solve on a concave
+// face. The reference shapes are the input triangles `ref`; only the in-plane coordinates of the
+// interior vertices of the chart move in p.
+inline Foldover_free_statistics untangle_chart_in_plane(const std::vector<std::size_t>& faces, const std::vector<Tri>& tris,
+                                                        const std::vector<std::size_t>& charts_at, std::size_t label,
+                                                        const std::vector<Vec3>& ref, std::vector<Vec3>& p,
+                                                        const Foldover_free_untangler::Settings& settings)
+{
+  // the chart's vertices, numbered locally; one unknown per coordinate
+  std::vector<std::size_t> local, index_of(p.size(), std::size_t(-1));
+  std::vector<Tri> chart_tris;
+  chart_tris.reserve(faces.size());
+  for(std::size_t f : faces)
+  {
+    Tri t = tris[f];
+    for(std::size_t& v : t)
+    {
+      if(index_of[v] == std::size_t(-1))
+      {
+        index_of[v] = local.size();
+        local.push_back(v);
+      }
+      v = index_of[v];
+    }
+    chart_tris.push_back(t);
+  }
+  const std::size_t n = local.size();
+  Tetrahedral_mesh reference;
+  reference.points.resize(n);
+  reference.number_of_surface_points = n;
+  std::vector<Vec3> q(n);
+  for(std::size_t i = 0; i < n; ++i)
+  {
+    reference.points[i] = ref[local[i]];
+    q[i] = p[local[i]];
+  }
+  Reduced_coordinates rc;
+  for(int a = 0; a < 3; ++a)
+  {
+    rc.var[std::size_t(a)].resize(n);
+    for(std::size_t i = 0; i < n; ++i)
+      rc.var[std::size_t(a)][i] = i;
+    rc.offset[std::size_t(a)] = std::size_t(a) * n;
+  }
+  rc.size = 3 * n;
+  const std::pair<int, int> ij = in_plane_axes(label);
+  std::vector<double> x(rc.size);
+  std::vector<char> fixed(rc.size, 1);
+  for(std::size_t i = 0; i < n; ++i)
+    for(int a = 0; a < 3; ++a)
+    {
+      x[rc.index(i, a)] = q[i][a];
+      if(charts_at[local[i]] == 1 && (a == ij.first || a == ij.second))
+        fixed[rc.index(i, a)] = 0;
+    }
+  Foldover_free_untangler::Settings s = settings;
+  s.fixed_planes = true;
+  s.rings = 0;
+  s.fixed_unknowns = &fixed;
+  s.log = nullptr;
+  const std::vector<std::size_t> chart_labels(chart_tris.size(), label);
+  Foldover_free_untangler untangler(reference, chart_tris, chart_labels, rc, s);
+  untangler.run(x);
+  rc.points(x, q);
+  for(std::size_t i = 0; i < n; ++i)
+    p[local[i]] = q[i];
+  return untangler.statistics();
+}
+
 struct Chart_reembedding
 {
   std::vector<Vec3> points;
@@ -125,7 +200,7 @@ struct Chart_reembedding
 
 // `h` is an exact PolyCube configuration of the tetrahedral mesh whose first `input.size()` points
 // are the surface. The charts with inverted triangles whose PolyCube face is a valid polygon are
-// embedded again when a variant leaves none in the chart (two passes: a placed side can invert
+// embedded again when a variant leaves fewer in the chart (two passes: a placed side can invert
 // triangles of a neighbour, which the second pass may embed again), then the embedded charts are
 // fixed and the other charts (in their planes) and the volume are untangled with `settings`.
 // `charts` is 0 (and the points are h) when no chart was embedded again.
@@ -172,9 +247,10 @@ inline Chart_reembedding reembed_inverted_charts(const Tetrahedral_mesh& tets, c
         continue;
       }
       // the boundary kept, its sides out of order placed by arc length, or all of it: the variant
-      // without inverted triangles in c that has the fewest in its neighbours (the untangling
-      // below then works on these); a vertex of a chart embedded before must stay
-      std::size_t best = std::size_t(-1);
+      // with the fewest inverted triangles in c (fewer than before), then the fewest in its
+      // neighbours (the untangling below then works on these); a vertex of a chart embedded before
+      // must stay
+      std::pair<std::size_t, std::size_t> best(0, 0);
       std::vector<Vec3> best_points;
       for(int variant = 0; variant < 3; ++variant)
       {
@@ -189,14 +265,27 @@ inline Chart_reembedding reembed_inverted_charts(const Tetrahedral_mesh& tets, c
         for(const Chart_loop& loop : cl.loops[c])
           for(std::size_t v : loop.vertices)
             kept = kept && (!embedded[v] || q[v] == p[v]);
-        if(!kept || !embed_chart_interior(chart_faces[c], tris, cl.charts_at, cd.chart_label[c], input, q) ||
-           flipped_in(c, q) > 0)
+        if(!kept)
           continue;
-        const std::size_t k = flipped_around(c, q);
-        if(k < best)
+        // the interior where it is, or at its mean value embedding; untangled in the plane when
+        // triangles of c are inverted
+        for(int interior = 0; interior < 2; ++interior)
         {
-          best = k;
-          best_points.swap(q);
+          std::vector<Vec3> r = q;
+          if(interior == 1 && !embed_chart_interior(chart_faces[c], tris, cl.charts_at, cd.chart_label[c], input, r))
+            continue;
+          if(flipped_in(c, r) > 0)
+            untangle_chart_in_plane(chart_faces[c], tris, cl.charts_at, cd.chart_label[c], input, r, settings);
+          // fewer inverted triangles in c than before, then the fewest around
+          const std::size_t in = flipped_in(c, r);
+          if(in >= before)
+            continue;
+          const std::pair<std::size_t, std::size_t> k(in, flipped_around(c, r));
+          if(best_points.empty() || k < best)
+          {
+            best = k;
+            best_points.swap(r);
+          }
         }
       }
       if(best_points.empty())

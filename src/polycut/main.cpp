@@ -224,7 +224,8 @@ int run(const polycut::Options& opt)
       summary += std::to_string(c.polycube.tets.tetrahedra.size()) + " tetrahedra, " +
                  std::to_string(c.polycube.flipped_tetrahedra) + " inverted, " +
                  std::to_string(c.polycube.flipped_triangles) + " flipped triangles" +
-                 (c.repair_realizability ? "" : " (without relabelings for realizability)") + "; ";
+                 (c.repair_realizability ? "" : " (without relabelings for realizability)") +
+                 (c.solved_again ? " (its final labeling solved again)" : "") + "; ";
     }
     progress.end(step, summary.substr(0, summary.size() - 2));
   };
@@ -240,6 +241,8 @@ int run(const polycut::Options& opt)
       e["labeling"] = c.source;
       e["compactness"] = c.compactness;
       e["repair_realizability"] = c.repair_realizability;
+      e["solved_again"] = c.solved_again;
+      e["relabeled_faces"] = c.polycube.relabeled_faces;
       e["realizability_moves"] = c.polycube.realizability_moves;
       e["flipped_tetrahedra"] = c.polycube.flipped_tetrahedra;
       e["flipped_triangles"] = c.polycube.flipped_triangles;
@@ -363,6 +366,7 @@ int run(const polycut::Options& opt)
     j["labeling"] = kept->source;
     j["compactness"] = kept->compactness;
     j["repair_realizability"] = kept->repair_realizability && opt.repair_realizability;
+    j["solved_again"] = kept->solved_again;
     j["candidates"] = candidates;
     j["tetrahedra"] = pc.tets.tetrahedra.size();
     j["points"] = pc.tets.points.size();
@@ -429,6 +433,7 @@ int run(const polycut::Options& opt)
                                                             : "first valid, all-monotone labeling") +
                        (kept->compactness != opt.compactness ? " at compactness " + std::to_string(kept->compactness) : std::string()) +
                        (kept->repair_realizability ? "" : " without relabelings for realizability") +
+                       (kept->solved_again ? " (its final labeling solved again)" : "") +
                        " (fewer inverted elements)");
     for(const std::string& w : pc.warnings)
       progress.warning(w);

@@ -440,7 +440,7 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   for(const char* k : {"tetrahedra", "flipped_tetrahedra", "flipped_triangles", "max_planarity_deviation", "iterations",
                        "relabeled_faces", "merged_charts", "invalid_chart_polygons", "straightened_boundary_vertices",
                        "enforced_side_orders", "contradictory_chart_sides", "realizability_moves", "local_moves",
-                       "unfolded_sides", "locally_relabeled_faces", "refined_edges", "collapsed_edges", "reembedded_charts", "labeling", "repair_realizability", "candidates"})
+                       "unfolded_sides", "locally_relabeled_faces", "refined_edges", "collapsed_edges", "reembedded_charts", "labeling", "repair_realizability", "solved_again", "candidates"})
     EXPECT_TRUE(rep["polycube"].has(k)) << k;
   // the labeling of the search first; the first valid, all-monotone one only when that leaves inverted elements
   const std::string kept = rep["polycube"]["labeling"].string;
@@ -462,7 +462,7 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   for(std::size_t i = 0; i < cands.array.size(); ++i)
   {
     const Value& c = cands.array[i];
-    for(const char* k : {"repair_realizability", "realizability_moves", "time_s", "compactness"})
+    for(const char* k : {"repair_realizability", "solved_again", "relabeled_faces", "realizability_moves", "time_s", "compactness"})
       EXPECT_TRUE(c.has(k)) << k;
     const double inverted = c["flipped_tetrahedra"].number + c["flipped_triangles"].number;
     if(c["compactness"].number != c0)
@@ -477,7 +477,7 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
       fewest = inverted;
       kept_compactness = c["compactness"].number;
     }
-    if(!c["repair_realizability"].b)
+    if(!c["repair_realizability"].b && !c["solved_again"].b) // (a labeling solved again is checked below)
     {
       ASSERT_GE(i, 1u);
       const Value& before = cands.array[i - 1];
@@ -486,6 +486,49 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
       EXPECT_GT(before["realizability_moves"].number, 0.);
       EXPECT_GT(before["flipped_tetrahedra"].number + before["flipped_triangles"].number, 0.);
       EXPECT_EQ(c["realizability_moves"].number, 0.);
+    }
+  }
+  // the candidates of one labeling (same source and compactness): when the one of them with the
+  // fewest inverted elements relabeled faces and kept inverted elements, its final labeling is
+  // solved again, after them; that one's too when it has fewer inverted elements, relabeled faces
+  // and keeps inverted elements
+  const auto inverted_of = [](const Value& c) { return c["flipped_tetrahedra"].number + c["flipped_triangles"].number; };
+  const auto to_solve_again = [&](const Value& c) { return c["relabeled_faces"].number > 0. && inverted_of(c) > 0.; };
+  for(std::size_t i = 0; i < cands.array.size(); ++i)
+  {
+    const Value& c = cands.array[i];
+    if(i > 0 && cands.array[i - 1]["labeling"].string == c["labeling"].string &&
+       cands.array[i - 1]["compactness"].number == c["compactness"].number)
+      continue; // not the first of its labeling
+    std::size_t end = i, best = i, again = 0;
+    while(end < cands.array.size() && cands.array[end]["labeling"].string == c["labeling"].string &&
+          cands.array[end]["compactness"].number == c["compactness"].number)
+      ++end;
+    for(std::size_t j = i; j < end; ++j)
+    {
+      if(cands.array[j]["solved_again"].b)
+        ++again;
+      else
+      {
+        EXPECT_EQ(again, 0u) << "solved again before another candidate of its labeling";
+        if(inverted_of(cands.array[j]) < inverted_of(cands.array[best]))
+          best = j;
+      }
+    }
+    EXPECT_LE(again, 2u);
+    EXPECT_EQ(again > 0, to_solve_again(cands.array[best])) << i;
+    if(again > 0)
+      EXPECT_EQ(cands.array[end - again]["repair_realizability"].b, cands.array[best]["repair_realizability"].b);
+    if(again == 1)
+    {
+      const Value& last = cands.array[end - 1];
+      EXPECT_FALSE(inverted_of(last) < inverted_of(cands.array[best]) && to_solve_again(last)) << "not solved again";
+    }
+    if(again == 2)
+    {
+      const Value& first_again = cands.array[end - 2];
+      EXPECT_LT(inverted_of(first_again), inverted_of(cands.array[best]));
+      EXPECT_TRUE(to_solve_again(first_again));
     }
   }
   EXPECT_EQ(rep["polycube"]["flipped_tetrahedra"].number + rep["polycube"]["flipped_triangles"].number, fewest);

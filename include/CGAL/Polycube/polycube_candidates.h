@@ -56,6 +56,7 @@ struct Polycube_candidate
   std::string source;                 ///< `Polycube_labeling::source`
   double compactness = 0.;            ///< `Polycube_labeling::compactness`
   bool repair_realizability = true;   ///< whether the exact PolyCube could relabel for realizability (`repair_unrealizable_labeling`)
+  bool solved_again = false;          ///< the labeling is the final one (its relabelings included) of the candidate before, solved again
   std::vector<std::size_t> labels;    ///< the labeling given to the exact PolyCube: after the boundary optimization when it ran
   bool boundary_optimization_ran = false;   ///< the boundary optimization ran (it was asked and its approximate PolyCube could be computed)
   std::string boundary_optimization_error;  ///< why it did not run although it was asked (the exact PolyCube then meets the same problem)
@@ -77,6 +78,30 @@ struct Polycube_candidate
   }
 };
 
+/// \cond SKIP_IN_MANUAL
+namespace internal {
+
+// a new candidate with the source, the compactness, the boundary optimization and the approximate
+// PolyCube of `from` (its labels and exact PolyCube to be set)
+inline Polycube_candidate candidate_sharing_boundary_optimization(const Polycube_candidate& from)
+{
+  Polycube_candidate c;
+  c.source = from.source;
+  c.compactness = from.compactness;
+  c.repair_realizability = from.repair_realizability;
+  c.boundary_optimization_ran = from.boundary_optimization_ran;
+  c.boundary_optimization_error = from.boundary_optimization_error;
+  c.boundary_optimization = from.boundary_optimization;
+  c.shared_boundary_optimization = true;
+  c.approximate = from.approximate;
+  c.time_approximate = from.time_approximate;
+  c.time_boundary_optimization = from.time_boundary_optimization;
+  return c;
+}
+
+} // namespace internal
+/// \endcond
+
 /*!
  * \ingroup PkgPolycubeRef
  * Computes the exact PolyCubes of a labeling as the `polycut` command does, and appends them to
@@ -88,13 +113,21 @@ struct Polycube_candidate
  * 2. the exact PolyCube of the (optimized) labeling (`compute_exact_polycube()`, §4), reusing the
  *    tetrahedral mesh of the approximate PolyCube;
  * 3. when that PolyCube was computed with relabelings for realizability and keeps inverted
- *    elements, the exact PolyCube of the same optimized labeling without them.
+ *    elements, the exact PolyCube of the same optimized labeling without them;
+ * 4. when the candidate with the fewest inverted elements so far keeps some and its exact PolyCube
+ *    relabeled faces (`Polycube_result::relabeled_faces`: the relabelings at corners, for
+ *    realizability, the merges of small charts), the exact PolyCube of its final labeling
+ *    (`Polycube_result::labels`), with the same `repair_unrealizable_labeling`
+ *    (`Polycube_candidate::solved_again`); once more from that one when it has fewer inverted
+ *    elements, relabeled faces and keeps inverted elements. Started from the final labeling, the
+ *    deformation, the hard planarity and the untangling no longer go through the configurations of
+ *    the labels replaced.
  *
  * \tparam TriangleMesh a model of `FaceListGraph`
  * \tparam NamedParameters a sequence of \ref Polycube_namedparameters "Named Parameters"
  * \param tm a closed, outward-oriented triangle mesh without self-intersections
  * \param labeling the labeling, one label per face indexed by face index
- * \param candidates receives one or two candidates, in the order they were computed
+ * \param candidates receives one to four candidates, in the order they were computed
  * \param np the named parameters of `optimize_chart_boundaries()` (the compactness is the
  *        labeling's) and of `compute_exact_polycube()`, and:
  * \cgalNamedParamsBegin
@@ -109,7 +142,7 @@ struct Polycube_candidate
  *     \cgalParamDefault{`true`}
  *   \cgalParamNEnd
  * \cgalNamedParamsEnd
- * \returns the number of candidates appended (1 or 2)
+ * \returns the number of candidates appended (1 to 4)
  * \pre `labeling.labels.size() == num_faces(tm)`
  */
 template <typename TriangleMesh, typename NamedParameters = parameters::Default_named_parameters>
@@ -155,27 +188,42 @@ std::size_t solve_polycube_labeling(const TriangleMesh& tm, const Polycube_label
     tm, c.labels,
     parameters::approximate_polycube(c.approximate.get(), parameters::repair_unrealizable_labeling(repair, np)));
   const bool again = repair && c.polycube.realizability_moves > 0 && c.inverted_elements() > 0;
+  const std::size_t first_index = candidates.size();
   candidates.push_back(std::move(c));
-  if(!again)
-    return 1;
-  const Polycube_candidate& first = candidates.back();
-  Polycube_candidate w;
-  w.source = first.source;
-  w.compactness = first.compactness;
-  w.repair_realizability = false;
-  w.labels = first.labels; // after the boundary optimization
-  w.boundary_optimization_ran = first.boundary_optimization_ran;
-  w.boundary_optimization_error = first.boundary_optimization_error;
-  w.boundary_optimization = first.boundary_optimization;
-  w.shared_boundary_optimization = true;
-  w.approximate = first.approximate;
-  w.time_approximate = first.time_approximate;
-  w.time_boundary_optimization = first.time_boundary_optimization;
-  w.polycube = compute_exact_polycube(
-    tm, w.labels,
-    parameters::approximate_polycube(w.approximate.get(), parameters::repair_unrealizable_labeling(false, np)));
-  candidates.push_back(std::move(w));
-  return 2;
+  if(again)
+  {
+    // the same optimized labeling without relabelings for realizability
+    Polycube_candidate w = internal::candidate_sharing_boundary_optimization(candidates.back());
+    w.repair_realizability = false;
+    w.labels = candidates.back().labels;
+    w.polycube = compute_exact_polycube(
+      tm, w.labels,
+      parameters::approximate_polycube(w.approximate.get(), parameters::repair_unrealizable_labeling(false, np)));
+    candidates.push_back(std::move(w));
+  }
+  // the best of these, when it relabeled faces and keeps inverted elements: its final labeling
+  // solved again, and that one's too while the result has fewer inverted elements
+  std::size_t best = first_index;
+  for(std::size_t i = first_index; i < candidates.size(); ++i)
+    if(candidates[i].inverted_elements() < candidates[best].inverted_elements())
+      best = i;
+  for(unsigned int round = 0; round < 2; ++round)
+  {
+    if(candidates[best].inverted_elements() == 0 || candidates[best].polycube.relabeled_faces == 0)
+      break;
+    Polycube_candidate r = internal::candidate_sharing_boundary_optimization(candidates[best]);
+    r.solved_again = true;
+    r.labels = candidates[best].polycube.labels;
+    r.polycube = compute_exact_polycube(
+      tm, r.labels,
+      parameters::approximate_polycube(r.approximate.get(),
+                                       parameters::repair_unrealizable_labeling(r.repair_realizability, np)));
+    candidates.push_back(std::move(r));
+    if(candidates.back().inverted_elements() >= candidates[best].inverted_elements())
+      break;
+    best = candidates.size() - 1;
+  }
+  return candidates.size() - first_index;
 }
 
 /*!

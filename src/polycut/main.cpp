@@ -195,9 +195,11 @@ int run(const polycut::Options& opt)
   // on for realizability, also of the first valid, all-monotone labeling (where the paper's search
   // stops). When relabelings for realizability were made in a PolyCube that keeps inverted
   // elements, the same labeling is also solved without them (the measure of realizability is
-  // necessary, not sufficient: PC::solve_polycube_labeling()). The candidate with the fewest
-  // inverted elements is kept.
-  const auto solve_labeling = [&](const PC::Polycube_labeling& l, std::vector<PC::Polycube_candidate>& made) {
+  // necessary, not sufficient: PC::solve_polycube_labeling()); when the best of these relabeled
+  // faces, keeps inverted elements and has fewer than the kept candidate, its final labeling is
+  // solved again. The candidate with the fewest inverted elements is kept.
+  const auto solve_labeling = [&](const PC::Polycube_labeling& l, std::vector<PC::Polycube_candidate>& made,
+                                  std::size_t solve_again_below) {
     const std::string step =
       "polycube (" + l.source +
       (l.compactness != opt.compactness ? ", compactness " + std::to_string(l.compactness) : std::string()) + ")";
@@ -207,13 +209,15 @@ int run(const polycut::Options& opt)
       parameters["boundary_alignment_sigma"] = sigma;
     PC::solve_polycube_labeling(
       mesh, l, made,
-      PC::parameters::optimize_boundaries(
-        opt.boundary_optimization,
-        PC::parameters::repair_unrealizable_labeling(
-          opt.repair_realizability,
-          PC::parameters::untangling_work_limit(
-            opt.untangling_work_limit,
-            PC::parameters::boundary_alignment_sigma(sigma, parameters_at(l.compactness)).verbose(opt.verbose)))));
+      PC::parameters::solve_again_below(
+        solve_again_below,
+        PC::parameters::optimize_boundaries(
+          opt.boundary_optimization,
+          PC::parameters::repair_unrealizable_labeling(
+            opt.repair_realizability,
+            PC::parameters::untangling_work_limit(
+              opt.untangling_work_limit,
+              PC::parameters::boundary_alignment_sigma(sigma, parameters_at(l.compactness)).verbose(opt.verbose))))));
     std::string summary;
     for(const PC::Polycube_candidate& c : made)
     {
@@ -252,7 +256,8 @@ int run(const polycut::Options& opt)
     // solves a labeling and keeps a candidate of it that has fewer inverted elements than the kept one
     const auto solve = [&](const std::string& source, double c, const std::vector<std::size_t>& l) {
       std::vector<PC::Polycube_candidate> made;
-      solve_labeling(PC::Polycube_labeling{source, c, l}, made);
+      // its final labeling is solved again only when that can give the kept candidate
+      solve_labeling(PC::Polycube_labeling{source, c, l}, made, kept ? kept->inverted_elements() : std::size_t(-1));
       for(PC::Polycube_candidate& m : made)
       {
         candidates.push_back(describe(m));

@@ -333,6 +333,67 @@ TEST(PolycubeCandidates, OneLabelingWithAndWithoutBoundaryOptimization)
   EXPECT_EQ(PC::fewest_inverted_candidate({}), 0u);
 }
 
+// a labeling whose exact PolyCube relabels faces and keeps inverted elements (the argmax-normal
+// labeling of gearwheel, without boundary optimization): its final labeling is solved again,
+// once more only when that helped; never with solve_again_below at or under the best candidate
+TEST(PolycubeCandidates, FinalLabelingSolvedAgain)
+{
+  const std::string path = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/gearwheel.off";
+  Mesh m;
+  if(!std::ifstream(path) || !CGAL::IO::read_OFF(path, m))
+    GTEST_SKIP() << "no " << path << " (shared data absent)";
+  const PC::Polycube_labeling l{"normal", 3., normal_labeling(m)};
+  std::vector<PC::Polycube_candidate> made;
+  const std::size_t n = PC::solve_polycube_labeling(m, l, made, PC::parameters::optimize_boundaries(false));
+  ASSERT_EQ(n, made.size());
+  // the candidates of the labeling itself, then those solved again
+  std::size_t first_again = 0;
+  while(first_again < made.size() && !made[first_again].solved_again)
+    ++first_again;
+  ASSERT_GE(first_again, 1u);
+  std::size_t best = 0;
+  for(std::size_t i = 0; i < first_again; ++i)
+  {
+    EXPECT_EQ(made[i].labels, l.labels);
+    if(made[i].inverted_elements() < made[best].inverted_elements())
+      best = i;
+  }
+  const PC::Polycube_candidate& b = made[best];
+  ASSERT_GT(b.polycube.relabeled_faces, 0u) << "this labeling no longer needs relabelings: the test needs another";
+  ASSERT_GT(b.inverted_elements(), 0u) << "this labeling has a clean PolyCube now: the test needs another";
+  ASSERT_GE(made.size(), first_again + 1);
+  ASSERT_LE(made.size(), first_again + 2);
+  const PC::Polycube_candidate& again = made[first_again];
+  EXPECT_TRUE(again.solved_again);
+  EXPECT_EQ(again.labels, b.polycube.labels);
+  EXPECT_NE(again.labels, l.labels);
+  EXPECT_EQ(again.repair_realizability, b.repair_realizability);
+  EXPECT_EQ(again.source, "normal");
+  EXPECT_FALSE(again.boundary_optimization_ran);
+  EXPECT_TRUE(again.shared_boundary_optimization);
+  EXPECT_LE(again.polycube.max_planarity_deviation, 1e-9);
+  EXPECT_EQ(PC::internal::count_inverted_tetrahedra(again.polycube.tets, again.polycube.polycube_points),
+            again.polycube.flipped_tetrahedra);
+  const bool twice = again.inverted_elements() < b.inverted_elements() && again.polycube.relabeled_faces > 0 &&
+                     again.inverted_elements() > 0;
+  EXPECT_EQ(made.size(), first_again + (twice ? 2u : 1u));
+  if(twice)
+  {
+    EXPECT_TRUE(made.back().solved_again);
+    EXPECT_EQ(made.back().labels, again.polycube.labels);
+  }
+  // not solved again when its best candidate cannot beat solve_again_below
+  std::vector<PC::Polycube_candidate> bounded;
+  PC::solve_polycube_labeling(m, l, bounded,
+                              PC::parameters::solve_again_below(b.inverted_elements(), PC::parameters::optimize_boundaries(false)));
+  ASSERT_EQ(bounded.size(), first_again);
+  for(std::size_t i = 0; i < first_again; ++i)
+  {
+    EXPECT_FALSE(bounded[i].solved_again);
+    EXPECT_EQ(bounded[i].inverted_elements(), made[i].inverted_elements()); // deterministic
+  }
+}
+
 TEST(ExactPolycube, SteppedKeepsItsConcaveCorners)
 {
   const Mesh m = make_stepped(3, 2);

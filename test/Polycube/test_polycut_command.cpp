@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <cstdio>
@@ -489,9 +490,9 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
     }
   }
   // the candidates of one labeling (same source and compactness): when the one of them with the
-  // fewest inverted elements relabeled faces and kept inverted elements, its final labeling is
-  // solved again, after them; that one's too when it has fewer inverted elements, relabeled faces
-  // and keeps inverted elements
+  // fewest inverted elements relabeled faces, kept inverted elements and has fewer than every
+  // candidate before them, its final labeling is solved again, after them; that one's too when it
+  // has fewer inverted elements, relabeled faces and keeps inverted elements
   const auto inverted_of = [](const Value& c) { return c["flipped_tetrahedra"].number + c["flipped_triangles"].number; };
   const auto to_solve_again = [&](const Value& c) { return c["relabeled_faces"].number > 0. && inverted_of(c) > 0.; };
   for(std::size_t i = 0; i < cands.array.size(); ++i)
@@ -515,8 +516,11 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
           best = j;
       }
     }
+    double fewest_before = 1e300;
+    for(std::size_t j = 0; j < i; ++j)
+      fewest_before = std::min(fewest_before, inverted_of(cands.array[j]));
     EXPECT_LE(again, 2u);
-    EXPECT_EQ(again > 0, to_solve_again(cands.array[best])) << i;
+    EXPECT_EQ(again > 0, to_solve_again(cands.array[best]) && inverted_of(cands.array[best]) < fewest_before) << i;
     if(again > 0)
       EXPECT_EQ(cands.array[end - again]["repair_realizability"].b, cands.array[best]["repair_realizability"].b);
     if(again == 1)

@@ -30,9 +30,11 @@ namespace Polycube {
 /// \cond SKIP_IN_MANUAL
 namespace internal_np {
 enum optimize_boundaries_t { optimize_boundaries };
+enum solve_again_below_t { solve_again_below };
 } // namespace internal_np
 namespace parameters {
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(optimize_boundaries_t, optimize_boundaries)
+CGAL_POLYCUBE_ADD_NAMED_PARAMETER(solve_again_below_t, solve_again_below)
 } // namespace parameters
 /// \endcond
 
@@ -118,8 +120,9 @@ inline Polycube_candidate candidate_sharing_boundary_optimization(const Polycube
  *    relabeled faces (`Polycube_result::relabeled_faces`: the relabelings at corners, for
  *    realizability, the merges of small charts), the exact PolyCube of its final labeling
  *    (`Polycube_result::labels`), with the same `repair_unrealizable_labeling`
- *    (`Polycube_candidate::solved_again`); once more from that one when it has fewer inverted
- *    elements, relabeled faces and keeps inverted elements. Started from the final labeling, the
+ *    (`Polycube_candidate::solved_again`), when it has fewer inverted elements than
+ *    `solve_again_below`; once more from that one when it has fewer inverted elements, relabeled
+ *    faces and keeps inverted elements. Started from the final labeling, the
  *    deformation, the hard planarity and the untangling no longer go through the configurations of
  *    the labels replaced.
  *
@@ -135,6 +138,12 @@ inline Polycube_candidate candidate_sharing_boundary_optimization(const Polycube
  *     \cgalParamDescription{whether the boundary optimization runs first}
  *     \cgalParamType{`bool`}
  *     \cgalParamDefault{`true`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{solve_again_below}
+ *     \cgalParamDescription{step 4 runs only when the best candidate has fewer inverted elements than this
+ *       (e.g. the fewest of the candidates of other labelings, which a caller keeping the best would keep anyway)}
+ *     \cgalParamType{`std::size_t`}
+ *     \cgalParamDefault{`std::size_t(-1)` (no bound)}
  *   \cgalParamNEnd
  *   \cgalParamNBegin{repair_unrealizable_labeling}
  *     \cgalParamDescription{passed to `compute_exact_polycube()` for the first candidate; when false, no second candidate is made}
@@ -155,6 +164,8 @@ std::size_t solve_polycube_labeling(const TriangleMesh& tm, const Polycube_label
   CGAL_precondition(labeling.labels.size() == static_cast<std::size_t>(num_faces(tm)));
   const bool optimize = choose_parameter(get_parameter(np, internal_np::optimize_boundaries), true);
   const bool repair = choose_parameter(get_parameter(np, internal_np::repair_unrealizable_labeling), true);
+  const std::size_t again_below =
+    choose_parameter(get_parameter(np, internal_np::solve_again_below), std::size_t(-1));
 
   Polycube_candidate c;
   c.source = labeling.source;
@@ -209,7 +220,8 @@ std::size_t solve_polycube_labeling(const TriangleMesh& tm, const Polycube_label
       best = i;
   for(unsigned int round = 0; round < 2; ++round)
   {
-    if(candidates[best].inverted_elements() == 0 || candidates[best].polycube.relabeled_faces == 0)
+    if(candidates[best].inverted_elements() == 0 || candidates[best].polycube.relabeled_faces == 0 ||
+       (round == 0 && candidates[best].inverted_elements() >= again_below))
       break;
     Polycube_candidate r = internal::candidate_sharing_boundary_optimization(candidates[best]);
     r.solved_again = true;

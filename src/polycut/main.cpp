@@ -103,10 +103,11 @@ int run(const polycut::Options& opt)
   parameters["realizability_iterations"] = opt.realizability_iterations;
   parameters["repair_realizability"] = opt.repair_realizability ? "on" : "off";
   parameters["untangling_work_limit"] = opt.untangling_work_limit;
-  parameters["compactness_retries"] = polycut::Json::array(opt.compactness_retries);
+  // a given labeling is not labeled again at other compactness values
+  parameters["compactness_retries"] =
+    polycut::Json::array(opt.labels_file.empty() ? opt.compactness_retries : std::vector<double>());
 
   // --- graph cut (§3.1) ----------------------------------------------------------------
-  progress.begin("graphcut");
   const std::size_t rounds = opt.stage == polycut::Stage::GRAPHCUT ? 0 : 3;
   parameters["max_corner_split_rounds"] = rounds;
   parameters["perturbation_delta"] = 0.01;
@@ -125,23 +126,9 @@ int run(const polycut::Options& opt)
   const Labeling_parameters np = parameters_at(opt.compactness);
   const PC::Labeling_energy energy(mesh, np);
   std::vector<std::size_t> labels;
-  const PC::Initial_labeling_result lr = graph_cut(energy, labels);
-  timing["graphcut"] = progress.end("graphcut", "energy " + std::to_string(lr.energy) + ", " +
-                                                  std::to_string(lr.split_corners) + " corners split");
-  if(!lr.success)
-    throw std::runtime_error("graph cut failed: " + lr.message);
-  const std::vector<std::size_t> initial_labels = labels;
-
   PC::Segmentation<Mesh> seg(mesh);
   polycut::Json& labeling = report["labeling"];
   PC::Monotonicity_analysis initial_mono;
-  labeling["initial"] = polycut::labeling_section(seg, energy, initial_labels, np, &initial_mono);
-  labeling["graphcut"] = polycut::labeling_section(seg, energy, lr.graphcut_labels, np);
-  labeling["corner_split"]["rounds"] = lr.corner_split_rounds;
-  labeling["corner_split"]["split_corners"] = lr.split_corners;
-  labeling["corner_split"]["remaining_high_valence_corners"] = lr.remaining_high_valence_corners;
-
-  // --- hill climbing (§3.2) -------------------------------------------------------------
   // when the search went on for realizability: the first valid, all-monotone labeling it met
   std::vector<std::size_t> first_valid_monotone_labels;
   const PC::Hill_climbing_mode mode = opt.hill_climbing == "none" ? PC::Hill_climbing_mode::NONE
@@ -164,7 +151,37 @@ int run(const polycut::Options& opt)
                                                     opt.absorb_slivers, PC::parameters::max_realizability_iterations(
                                                                           std::size_t(opt.realizability_iterations), p)))));
   };
-  if(opt.stage != polycut::Stage::GRAPHCUT)
+  const bool given = !opt.labels_file.empty();
+  if(given)
+  {
+    // --- a labeling given in a file, instead of the topological step (§3.1, §3.2) ----------
+    progress.begin("labels");
+    std::string error;
+    if(!PC::IO::read_labels(opt.labels_file, labels, error, num_faces(mesh)))
+      throw std::runtime_error(error);
+    parameters["labels"] = opt.labels_file;
+    labeling["source"] = "file";
+    labeling["initial"] = polycut::labeling_section(seg, energy, labels, np, &initial_mono);
+    timing["labels"] = progress.end("labels", std::to_string(labels.size()) + " labels read from " + opt.labels_file);
+  }
+  else
+  {
+    progress.begin("graphcut");
+    const PC::Initial_labeling_result lr = graph_cut(energy, labels);
+    timing["graphcut"] = progress.end("graphcut", "energy " + std::to_string(lr.energy) + ", " +
+                                                    std::to_string(lr.split_corners) + " corners split");
+    if(!lr.success)
+      throw std::runtime_error("graph cut failed: " + lr.message);
+    labeling["initial"] = polycut::labeling_section(seg, energy, labels, np, &initial_mono);
+    labeling["graphcut"] = polycut::labeling_section(seg, energy, lr.graphcut_labels, np);
+    labeling["corner_split"]["rounds"] = lr.corner_split_rounds;
+    labeling["corner_split"]["split_corners"] = lr.split_corners;
+    labeling["corner_split"]["remaining_high_valence_corners"] = lr.remaining_high_valence_corners;
+  }
+  const std::vector<std::size_t> initial_labels = labels;
+
+  // --- hill climbing (§3.2) -------------------------------------------------------------
+  if(!given && opt.stage != polycut::Stage::GRAPHCUT)
   {
     progress.begin("hill climbing");
     const PC::Hill_climbing_result hc = hill_climb(energy, np, labels, "hill climbing");
@@ -274,10 +291,14 @@ int run(const polycut::Options& opt)
       if(kept->inverted_elements() > 0 && !first_labels.empty())
         solve("first_valid_monotone", c, first_labels);
     };
-    solve_labelings(opt.compactness, labels, first_valid_monotone_labels);
-    // while inverted elements remain: the topological step again at other compactness values
+    if(given)
+      solve("given", opt.compactness, labels);
+    else
+      solve_labelings(opt.compactness, labels, first_valid_monotone_labels);
+    // while inverted elements remain: the topological step again at other compactness values (not
+    // for a given labeling)
     double retry_time = 0.;
-    for(double factor : opt.compactness_retries)
+    for(double factor : given ? std::vector<double>() : opt.compactness_retries)
     {
       if(kept->inverted_elements() == 0)
         break;
@@ -349,8 +370,9 @@ int run(const polycut::Options& opt)
     if(!ok)
       throw std::runtime_error("cannot write '" + p.string() + "'");
   };
-  write_or_throw(PC::IO::write_labels((outdir / "initial_labels.txt").string(), initial_labels),
-                 outdir / "initial_labels.txt");
+  if(!given) // the graph-cut labeling
+    write_or_throw(PC::IO::write_labels((outdir / "initial_labels.txt").string(), initial_labels),
+                   outdir / "initial_labels.txt");
   write_or_throw(PC::IO::write_labels((outdir / "labels.txt").string(), labels), outdir / "labels.txt");
   write_or_throw(PC::IO::write_segmentation_PLY((outdir / "segmentation.ply").string(), mesh, labels),
                  outdir / "segmentation.ply");
@@ -435,6 +457,7 @@ int run(const polycut::Options& opt)
     if(candidates_tried > 1)
       progress.message("kept the exact PolyCube of the " +
                        std::string(kept->source == "search" ? "labeling of the search"
+                                   : kept->source == "given"  ? "given labeling"
                                                             : "first valid, all-monotone labeling") +
                        (kept->compactness != opt.compactness ? " at compactness " + std::to_string(kept->compactness) : std::string()) +
                        (kept->repair_realizability ? "" : " without relabelings for realizability") +

@@ -26,6 +26,7 @@ struct Options
 {
   std::string input;
   std::string output_directory; // empty: polycut_out/<input stem>
+  std::string labels_file;      // non-empty: this labeling instead of the topological step (stages label, polycube)
   double compactness = 3.;
   Stage stage = Stage::LABEL;
   std::string hill_climbing = "fast";
@@ -50,7 +51,8 @@ inline const char* usage()
 "               [--hill-climbing fast|restartable|none] [--energy-weighting none|area_length|scale_free]\n"
 "               [--slivers absorb|keep] [--realizability-iterations N] [--boundary-optimization on|off]\n"
 "               [--repair-realizability on|off] [--compactness-retries F,...|none]\n"
-"               [--untangling-work-limit W] [--threads N] [--quiet] [--verbose] [--help] [--version]\n"
+"               [--untangling-work-limit W] [--labels FILE] [--threads N] [--quiet] [--verbose]\n"
+"               [--help] [--version]\n"
 "\n"
 "Computes a PolyCube labeling of the closed triangle mesh INPUT (OFF, OBJ, PLY or STL) with the\n"
 "PolyCut method (Livesu et al., SIGGRAPH Asia 2013): every triangle gets one of the six axis\n"
@@ -107,6 +109,11 @@ inline const char* usage()
 "                          stage polycube: a deterministic bound on the work of the untangling of each\n"
 "                          exact PolyCube, in element evaluations, W > 0 (default 1.2e8; larger: slower,\n"
 "                          fewer inverted elements on hard inputs)\n"
+"  --labels FILE           use the labeling in FILE (one label 0..5 per input face, in input face order,\n"
+"                          as labels.txt) instead of the topological step: no graph cut, no hill\n"
+"                          climbing, no compactness retries. Stage label: its analysis (validity,\n"
+"                          monotonicity, corners) in report.json; stage polycube: also its boundary\n"
+"                          optimization and exact PolyCube. Not with stage graphcut\n"
 "  --threads N             worker threads (default: all cores); results do not depend on it\n"
 "  -q, --quiet             no progress on stderr (errors are still printed)\n"
 "  -v, --verbose           stage polycube: a detailed log of the exact PolyCube on stderr (passes,\n"
@@ -114,9 +121,10 @@ inline const char* usage()
 "  -h, --help              print this help and exit\n"
 "  --version               print the version and exit\n"
 "\n"
-"outputs in OUTDIR (stage polycube adds polycube.off, tets.mesh and polycube_tets.mesh): initial_labels.txt (graph-cut labeling), labels.txt (final labeling, one label\n"
+"outputs in OUTDIR (stage polycube adds polycube.off, tets.mesh and polycube_tets.mesh): initial_labels.txt (graph-cut labeling;\n"
+"not with --labels), labels.txt (final labeling, one label\n"
 "per input face), segmentation.ply (mesh coloured by label: X blue, Y red, Z grey, - darker),\n"
-"turning_points.xyz (turning points of initial_labels.txt), final_turning_points.xyz, report.json\n"
+"turning_points.xyz (turning points of initial_labels.txt, or of the --labels file), final_turning_points.xyz, report.json\n"
 "(input, parameters, labeling statistics, hill climbing, boundary optimization, timings).\n"
 "exit status: 0 on success, 1 on bad input or failure, 2 on a usage error.\n";
 }
@@ -268,6 +276,12 @@ inline Parse_outcome parse_options(const std::vector<std::string>& args, Options
       if(!detail::parse_unsigned(v, opt.realizability_iterations))
       { error = "--realizability-iterations expects a non-negative integer, got '" + v + "'"; return Parse_outcome::ERROR; }
     }
+    else if(a == "--labels")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      if(v.empty()) { error = "option --labels needs a file name"; return Parse_outcome::ERROR; }
+      opt.labels_file = v;
+    }
     else if(a == "--threads")
     {
       if(!need_value(v)) return Parse_outcome::ERROR;
@@ -285,6 +299,8 @@ inline Parse_outcome parse_options(const std::vector<std::string>& args, Options
   }
   if(opt.input.empty())
   { error = "no input mesh given (see polycut --help)"; return Parse_outcome::ERROR; }
+  if(!opt.labels_file.empty() && opt.stage == Stage::GRAPHCUT)
+  { error = "--labels replaces the topological step: use it with --stage label or polycube, not graphcut"; return Parse_outcome::ERROR; }
   return Parse_outcome::RUN;
 }
 

@@ -327,7 +327,15 @@ TEST(LabelsFile, RoundTrip)
   ASSERT_TRUE(PC::IO::read_labels(file, back, error, labels.size())) << error;
   EXPECT_EQ(back, labels);
   EXPECT_FALSE(PC::IO::read_labels(file, back, error, labels.size() + 1));
-  EXPECT_NE(error.find("labels"), std::string::npos);
+  EXPECT_NE(error.find("has " + std::to_string(labels.size()) + " labels, the mesh has " +
+                       std::to_string(labels.size() + 1) + " faces"),
+            std::string::npos)
+    << error;
+  EXPECT_FALSE(PC::IO::read_labels(file, back, error, labels.size() - 1));
+  EXPECT_NE(error.find("has more than " + std::to_string(labels.size() - 1) + " labels, the mesh has " +
+                       std::to_string(labels.size() - 1) + " faces"),
+            std::string::npos)
+    << error;
   {
     std::ofstream os(file);
     os << "0 1 7\n";

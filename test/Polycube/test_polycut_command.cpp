@@ -267,6 +267,15 @@ TEST(PolycutOptions, DefaultsAndValues)
   polycut::Options uw;
   ASSERT_EQ(polycut::parse_options({"m.off", "--untangling-work-limit", "5e6"}, uw, err), polycut::Parse_outcome::RUN) << err;
   EXPECT_EQ(uw.untangling_work_limit, 5e6);
+  EXPECT_TRUE(uw.labels_file.empty()); // the default: the topological step
+  polycut::Options lf;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--labels", "l.txt", "--stage", "polycube"}, lf, err),
+            polycut::Parse_outcome::RUN)
+    << err;
+  EXPECT_EQ(lf.labels_file, "l.txt");
+  polycut::Options lf_label;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--labels=l.txt"}, lf_label, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_EQ(lf_label.labels_file, "l.txt");
 }
 
 TEST(PolycutOptions, HelpVersionAndErrors)
@@ -304,6 +313,9 @@ TEST(PolycutOptions, HelpVersionAndErrors)
     {"a.off", "--compactness-retries", "two"},     // not a number
     {"a.off", "--compactness-retries"},            // missing value
     {"a.off", "--untangling-work-limit", "0"},     // not positive
+    {"a.off", "--labels"},                         // missing value
+    {"a.off", "--labels", ""},                     // empty file name
+    {"a.off", "--labels", "l.txt", "--stage", "graphcut"}, // a labeling replaces the topological step
   };
   for(const auto& args : bad)
   {
@@ -321,7 +333,8 @@ TEST(PolycutOptions, HelpExplainsEveryOption)
   for(const char* opt : {"-o", "--compactness", "--stage", "graphcut", "label", "--hill-climbing", "--threads",
                          "--quiet", "--verbose", "--help", "--version", "--energy-weighting", "labels.txt", "report.json",
                          "--boundary-optimization", "--slivers", "--repair-realizability",
-                         "--realizability-iterations", "--compactness-retries", "--untangling-work-limit"})
+                         "--realizability-iterations", "--compactness-retries", "--untangling-work-limit",
+                         "--labels"})
     EXPECT_NE(u.find(opt), std::string::npos) << opt;
 }
 
@@ -658,6 +671,145 @@ TEST(PolycutCommand, ProgressOnStderrAndQuiet)
   std::istringstream lines(quiet.output);
   for(std::string line; std::getline(lines, line);)
     EXPECT_EQ(line.rfind("polycut: warning: ", 0), 0u) << line;
+}
+
+namespace {
+
+// writes the surface of the box [0, n[0]] x [0, n[1]] x [0, n[2]] (a grid of unit squares, each cut in
+// two triangles, outward oriented) as OFF, and returns the label of each face (its normal: 0:+X 1:-X
+// 2:+Y 3:-Y 4:+Z 5:-Z), in file order
+std::vector<int> write_box_off(const fs::path& file, std::array<int, 3> n)
+{
+  std::map<std::array<int, 3>, std::size_t> index;
+  std::vector<std::array<int, 3> > points;
+  std::vector<std::array<std::size_t, 3> > triangles;
+  std::vector<int> labels;
+  const auto vertex = [&](std::array<int, 3> p) {
+    const auto it = index.emplace(p, points.size());
+    if(it.second)
+      points.push_back(p);
+    return it.first->second;
+  };
+  for(int a = 0; a < 3; ++a)
+    for(int side = 0; side < 2; ++side)
+    {
+      const int u = (a + 1) % 3, v = (a + 2) % 3; // u x v = +a: counterclockwise seen from +a
+      for(int i = 0; i < n[std::size_t(u)]; ++i)
+        for(int j = 0; j < n[std::size_t(v)]; ++j)
+        {
+          std::array<std::size_t, 4> q;
+          const int corner[4][2] = {{i, j}, {i + 1, j}, {i + 1, j + 1}, {i, j + 1}};
+          for(int k = 0; k < 4; ++k)
+          {
+            std::array<int, 3> p;
+            p[std::size_t(a)] = side == 0 ? n[std::size_t(a)] : 0;
+            p[std::size_t(u)] = corner[k][0];
+            p[std::size_t(v)] = corner[k][1];
+            q[std::size_t(k)] = vertex(p);
+          }
+          if(side == 1)
+            std::swap(q[1], q[3]); // the -a side: clockwise seen from +a
+          triangles.push_back({{q[0], q[1], q[2]}});
+          triangles.push_back({{q[0], q[2], q[3]}});
+          labels.insert(labels.end(), 2, 2 * a + side);
+        }
+    }
+  std::ofstream os(file);
+  os << "OFF\n" << points.size() << ' ' << triangles.size() << " 0\n";
+  for(const std::array<int, 3>& p : points)
+    os << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
+  for(const std::array<std::size_t, 3>& t : triangles)
+    os << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+  return labels;
+}
+
+void write_int_lines(const fs::path& file, const std::vector<int>& v)
+{
+  std::ofstream os(file);
+  for(int x : v)
+    os << x << '\n';
+}
+
+} // namespace
+
+TEST(PolycutCommand, GivenLabelsReplaceTheTopologicalStep)
+{
+  const fs::path dir = temp_dir("given"), mesh = dir / "box.off", labels_file = dir / "normal_labels.txt";
+  const std::vector<int> normal = write_box_off(mesh, {{3, 2, 2}});
+  write_int_lines(labels_file, normal);
+
+  // stage polycube: the exact PolyCube of the given labeling, no graph cut, no hill climbing
+  const fs::path out = dir / "polycube";
+  Command_result r = run_polycut("\"" + mesh.string() + "\" -o \"" + out.string() + "\" --stage polycube --labels \"" +
+                                 labels_file.string() + "\"");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("labels: " + std::to_string(normal.size()) + " labels read"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("graphcut"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("hill climbing"), std::string::npos) << r.output;
+  for(const char* f : {"labels.txt", "segmentation.ply", "report.json", "polycube.off", "tets.mesh", "polycube_tets.mesh",
+                       "turning_points.xyz", "final_turning_points.xyz"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_FALSE(fs::exists(out / "initial_labels.txt")) << "no graph cut ran";
+  // a box is its own PolyCube: nothing to relabel, the labels are the given ones
+  EXPECT_EQ(read_int_lines(out / "labels.txt"), normal);
+  const Value rep = read_json(out / "report.json");
+  EXPECT_EQ(rep["parameters"]["labels"].string, labels_file.string());
+  EXPECT_TRUE(rep["parameters"]["compactness_retries"].array.empty());
+  const Value& lab = rep["labeling"];
+  EXPECT_EQ(lab["source"].string, "file");
+  EXPECT_FALSE(lab.has("graphcut"));
+  EXPECT_FALSE(lab.has("hill_climbing"));
+  EXPECT_FALSE(lab.has("compactness_retries"));
+  EXPECT_EQ(lab["initial"]["charts"].number, 6.);
+  EXPECT_EQ(lab["final"]["charts"].number, 6.);
+  EXPECT_EQ(lab["final"]["corners"].number, 8.);
+  EXPECT_TRUE(lab["final"]["valid"].b);
+  EXPECT_TRUE(lab["final"]["all_monotone"].b);
+  EXPECT_TRUE(rep["timing_s"].has("labels"));
+  EXPECT_FALSE(rep["timing_s"].has("graphcut"));
+  EXPECT_FALSE(rep["timing_s"].has("hill_climbing"));
+  const Value& pc = rep["polycube"];
+  EXPECT_EQ(pc["labeling"].string, "given");
+  ASSERT_EQ(pc["candidates"].array.size(), 1u);
+  EXPECT_EQ(pc["candidates"].array[0]["labeling"].string, "given");
+  EXPECT_EQ(pc["flipped_tetrahedra"].number, 0.);
+  EXPECT_EQ(pc["flipped_triangles"].number, 0.);
+  EXPECT_LT(pc["max_planarity_deviation"].number, 1e-9);
+  EXPECT_EQ(rep["metrics"]["flipped_triangles"].number, 0.);
+
+  // stage label: the given labeling analysed, as it is (here an invalid one: one face of +X made -Y)
+  std::vector<int> changed = normal;
+  const std::size_t f = std::size_t(std::find(changed.begin(), changed.end(), 0) - changed.begin());
+  changed[f] = 3;
+  write_int_lines(labels_file, changed);
+  const fs::path label = dir / "label";
+  r = run_polycut("\"" + mesh.string() + "\" -o \"" + label.string() + "\" --labels \"" + labels_file.string() + "\"");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("not valid"), std::string::npos) << "the final labeling is reported as not valid: " << r.output;
+  EXPECT_EQ(read_int_lines(label / "labels.txt"), changed);
+  const Value rl = read_json(label / "report.json");
+  EXPECT_FALSE(rl.has("polycube"));
+  EXPECT_FALSE(rl["labeling"].has("hill_climbing"));
+  EXPECT_EQ(rl["labeling"]["final"]["charts"].number, 7.);
+  EXPECT_FALSE(rl["labeling"]["final"]["valid"].b);
+  EXPECT_FALSE(fs::exists(label / "initial_labels.txt"));
+
+  // a labels file that does not fit the mesh: exit status 1, one line naming the file
+  write_int_lines(labels_file, std::vector<int>(normal.begin(), normal.end() - 1));
+  r = run_polycut("\"" + mesh.string() + "\" -o \"" + (dir / "bad").string() + "\" -q --labels \"" +
+                  labels_file.string() + "\"");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("polycut: error: labels file '" + labels_file.string() + "' has " +
+                          std::to_string(normal.size() - 1) + " labels, the mesh has " + std::to_string(normal.size()) +
+                          " faces"),
+            std::string::npos)
+    << r.output;
+  r = run_polycut("\"" + mesh.string() + "\" -o \"" + (dir / "bad").string() + "\" -q --labels \"" +
+                  (dir / "missing.txt").string() + "\"");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("cannot open labels file"), std::string::npos) << r.output;
+  r = run_polycut("\"" + mesh.string() + "\" --stage graphcut --labels \"" + labels_file.string() + "\"");
+  EXPECT_EQ(r.status, 2) << r.output;
 }
 
 TEST(PolycutCommand, SharedMeshes)

@@ -70,8 +70,10 @@ inline bool read_labels(const std::string& filename, std::vector<std::size_t>& l
   }
   if(expected_count != 0 && labels.size() != expected_count)
   {
-    error = "labels file '" + filename + "' has " + (labels.size() > expected_count ? "more than " : "") +
-            std::to_string(labels.size()) + " labels, the mesh has " + std::to_string(expected_count) + " faces";
+    error = "labels file '" + filename + "' has " +
+            (labels.size() > expected_count ? "more than " + std::to_string(expected_count)
+                                            : std::to_string(labels.size())) +
+            " labels, the mesh has " + std::to_string(expected_count) + " faces";
     return false;
   }
   return true;

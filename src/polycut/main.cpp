@@ -414,6 +414,7 @@ int run(const polycut::Options& opt)
     j["straightened_boundary_vertices"] = pc.straightened_boundary_vertices;
     j["enforced_side_orders"] = pc.enforced_side_orders;
     j["contradictory_chart_sides"] = pc.contradictory_chart_sides;
+    j["charts_with_handles"] = pc.charts_with_handles;
     j["realizability_moves"] = pc.realizability_moves;
     j["local_moves"] = pc.local_moves;
     j["locally_relabeled_faces"] = pc.locally_relabeled_faces;

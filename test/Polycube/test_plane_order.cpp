@@ -19,6 +19,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <set>
 #include <vector>
 
 namespace PC = CGAL::Polycube;
@@ -340,4 +341,170 @@ TEST(ExactPolycube, RealizabilityRepairLeavesRealizableLabelingsAlone)
   EXPECT_EQ(r.realizability_moves, 0u);
   EXPECT_EQ(r.labels, labels);
   EXPECT_EQ(r.polycube_points, own.polycube_points);
+}
+
+// ---------------------------------------------------------------------------------------------
+// charts with handles (chart_handles.h)
+
+namespace {
+
+namespace I = CGAL::Polycube::internal;
+
+// a torus around Z (radii R, r), n x m quads cut in two triangles, outward oriented
+void make_torus(std::size_t n, std::size_t m, double R, double r, std::vector<I::Vec3>& points, std::vector<I::Tri>& tris)
+{
+  const double pi = std::acos(-1.);
+  points.clear();
+  tris.clear();
+  for(std::size_t i = 0; i < n; ++i)
+    for(std::size_t j = 0; j < m; ++j)
+    {
+      const double u = 2. * pi * double(i) / double(n), v = 2. * pi * double(j) / double(m);
+      points.push_back({{(R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v)}});
+    }
+  const auto id = [&](std::size_t i, std::size_t j) { return (i % n) * m + (j % m); };
+  for(std::size_t i = 0; i < n; ++i)
+    for(std::size_t j = 0; j < m; ++j)
+    {
+      tris.push_back({{id(i, j), id(i + 1, j), id(i + 1, j + 1)}});
+      tris.push_back({{id(i, j), id(i + 1, j + 1), id(i, j + 1)}});
+    }
+}
+
+// whether the closed vertex sequence `cycle` follows edges of `tris`, and whether cutting the
+// surface along it leaves the faces connected (a non-separating cycle)
+void check_non_separating_cycle(const std::vector<I::Tri>& tris, const std::vector<std::size_t>& cycle)
+{
+  std::set<std::pair<std::size_t, std::size_t> > edges, cut;
+  for(const I::Tri& t : tris)
+    for(int k = 0; k < 3; ++k)
+      edges.insert(std::minmax(t[std::size_t(k)], t[std::size_t((k + 1) % 3)]));
+  ASSERT_GE(cycle.size(), 3u);
+  for(std::size_t i = 0; i < cycle.size(); ++i)
+  {
+    const auto e = std::minmax(cycle[i], cycle[(i + 1) % cycle.size()]);
+    ASSERT_TRUE(edges.count(e)) << "cycle edge " << i << " is not a mesh edge";
+    cut.insert(e);
+  }
+  EXPECT_EQ(std::set<std::size_t>(cycle.begin(), cycle.end()).size(), cycle.size()) << "a simple cycle";
+  const I::Triangle_adjacency adj(tris);
+  std::vector<char> seen(tris.size(), 0);
+  std::vector<std::size_t> stack{0};
+  seen[0] = 1;
+  std::size_t reached = 1;
+  while(!stack.empty())
+  {
+    const std::size_t f = stack.back();
+    stack.pop_back();
+    for(std::size_t k = 0; k < 3; ++k)
+    {
+      const std::size_t g = adj.twin[f][k];
+      if(g == std::size_t(-1) || seen[g] || cut.count(std::minmax(tris[f][k], tris[f][(k + 1) % 3])))
+        continue;
+      seen[g] = 1;
+      ++reached;
+      stack.push_back(g);
+    }
+  }
+  EXPECT_EQ(reached, tris.size()) << "the cycle separates the surface";
+}
+
+} // namespace
+
+TEST(ChartHandles, GenusAndShortestHandleCycleOfATorusChart)
+{
+  std::vector<I::Vec3> points;
+  std::vector<I::Tri> tris;
+  const double pi = std::acos(-1.), R = 2., r = 0.5;
+  const std::size_t n = 48, m = 16;
+  make_torus(n, m, R, r, points, tris);
+  const I::Triangle_adjacency adj(tris);
+
+  // one label everywhere: one closed chart of genus 1; its shortest cycle goes around the tube
+  // (a polygon of m edges of the circle of radius r), not around the hole
+  std::vector<std::size_t> labels(tris.size(), 0);
+  I::Chart_decomposition cd = I::compute_charts(tris, labels, &adj);
+  std::vector<I::Chart_handle> h = I::chart_handles(tris, cd, points, adj);
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_EQ(h[0].chart, 0u);
+  EXPECT_EQ(h[0].genus, 1u);
+  const double meridian = 2. * double(m) * r * std::sin(pi / double(m));
+  EXPECT_NEAR(h[0].length, meridian, 1e-9) << "the shortest generator is a meridian";
+  check_non_separating_cycle(tris, h[0].cycle);
+  double length = 0.;
+  for(std::size_t i = 0; i < h[0].cycle.size(); ++i)
+    length += I::norm3(I::sub3(points[h[0].cycle[i]], points[h[0].cycle[(i + 1) % h[0].cycle.size()]]));
+  EXPECT_NEAR(length, h[0].length, 1e-9);
+
+  // a disk of another label cut out of it (b = 1): still genus 1
+  for(std::size_t f = 0; f < 8; ++f)
+    labels[f] = 2;
+  cd = I::compute_charts(tris, labels, &adj);
+  h = I::chart_handles(tris, cd, points, adj);
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_EQ(cd.chart_label[h[0].chart], 0u);
+  EXPECT_EQ(h[0].genus, 1u);
+  check_non_separating_cycle(tris, h[0].cycle);
+
+  // a band of another label around the tube (the handle cut): two charts of genus 0, an annulus
+  // and a cylinder
+  labels.assign(tris.size(), 0);
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    if(f / (2 * m) < 4) // the quads of the first 4 rings around the tube
+      labels[f] = 2;
+  cd = I::compute_charts(tris, labels, &adj);
+  EXPECT_EQ(cd.chart_label.size(), 2u);
+  EXPECT_TRUE(I::chart_handles(tris, cd, points, adj).empty());
+
+  // the normal labeling (axis Z): annuli and cylinders, no handle
+  for(std::size_t f = 0; f < tris.size(); ++f)
+  {
+    const I::Vec3 nrm = I::cross3(I::sub3(points[tris[f][1]], points[tris[f][0]]), I::sub3(points[tris[f][2]], points[tris[f][0]]));
+    std::size_t a = 0;
+    for(std::size_t k = 1; k < 3; ++k)
+      if(std::abs(nrm[k]) > std::abs(nrm[a]))
+        a = k;
+    labels[f] = 2 * a + (nrm[a] > 0. ? 0 : 1);
+  }
+  cd = I::compute_charts(tris, labels, &adj);
+  EXPECT_GT(cd.chart_label.size(), 6u);
+  EXPECT_TRUE(I::chart_handles(tris, cd, points, adj).empty());
+  // the realizability measure counts the handles (one label everywhere: one handle)
+  EXPECT_EQ(I::unrealizable_labeling(tris, points, labels, &adj).handles.size(), 0u);
+  const std::vector<std::size_t> one(tris.size(), 0);
+  const I::Unrealizable_labeling u = I::unrealizable_labeling(tris, points, one, &adj);
+  EXPECT_EQ(u.handles.size(), 1u);
+  EXPECT_GE(u.score(), 4u);
+}
+
+TEST(ChartHandles, AChartTouchingItselfAtVerticesHasNoHandle)
+{
+  // a grid of unit squares (two triangles each) with the squares of `other` labeled 2, the others 0
+  const auto grid_charts = [](std::size_t nx, std::size_t ny, const std::set<std::pair<std::size_t, std::size_t> >& other,
+                              std::size_t expected_charts) {
+    std::vector<I::Vec3> points;
+    for(std::size_t j = 0; j <= ny; ++j)
+      for(std::size_t i = 0; i <= nx; ++i)
+        points.push_back({{double(i), double(j), 0.}});
+    std::vector<I::Tri> tris;
+    std::vector<std::size_t> labels;
+    for(std::size_t j = 0; j < ny; ++j)
+      for(std::size_t i = 0; i < nx; ++i)
+      {
+        const std::size_t a = j * (nx + 1) + i;
+        tris.push_back({{a, a + 1, a + nx + 2}});
+        tris.push_back({{a, a + nx + 2, a + nx + 1}});
+        labels.insert(labels.end(), 2, other.count({i, j}) ? 2 : 0);
+      }
+    const I::Triangle_adjacency adj(tris);
+    const I::Chart_decomposition cd = I::compute_charts(tris, labels, &adj);
+    EXPECT_EQ(cd.chart_label.size(), expected_charts);
+    return I::chart_handles(tris, cd, points, adj).size();
+  };
+  // the ring around the centre of a 3 x 3 grid: an annulus
+  EXPECT_EQ(grid_charts(3, 3, {{1, 1}}, 2), 0u);
+  // a 5 x 3 grid without the squares (1,1), (0,2), (3,1), (4,2): one chart, a disk that touches
+  // itself at the vertices (1,2) and (4,2) (two fans of its faces around each). Counting such a
+  // vertex once would give chi = -1 with one boundary loop: a handle that is not there.
+  EXPECT_EQ(grid_charts(5, 3, {{1, 1}, {0, 2}, {3, 1}, {4, 2}}, 5), 0u);
 }

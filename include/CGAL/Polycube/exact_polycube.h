@@ -81,6 +81,7 @@ struct Polycube_result
   std::size_t reembedded_charts = 0;                  ///< charts with inverted triangles after the untangling embedded again in their PolyCube face (mean value weights on the input, boundary kept or placed by arc length), the volume untangled with the surface fixed; kept when that leaves fewer inverted elements
   std::size_t locally_relabeled_faces = 0;           ///< faces alone in their chart at a corner, inverted after the untangling, relabeled with their vertices snapped to the planes of their new charts (they count in `relabeled_faces`)
   std::size_t contradictory_chart_sides = 0;         ///< chart sides whose required plane order contradicts others (a cycle of orders) after the first hard solve: the labeling cannot realize them
+  std::size_t charts_with_handles = 0;               ///< charts of `labels` of genus > 0 (possible on inputs of genus > 0): no plane embeds them, so their triangles cannot all be untangled
   bool untangling_time_limit_reached = false;         ///< the untangling stopped at `untangling_time_limit` (wall clock)
   bool untangling_work_limit_reached = false;         ///< the untangling stopped at `untangling_work_limit`
   std::vector<std::size_t> labels;                    ///< the labeling of the PolyCube: the input labels, with the faces relabeled at corners
@@ -731,6 +732,10 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
          " charts have a PolyCube face that is not a simple counterclockwise polygon (their planes cannot realize them)");
   if(res.flipped_triangles > 0)
     warn(std::to_string(res.flipped_triangles) + " surface triangles left inverted (normal against their label)");
+  res.charts_with_handles = internal::chart_handles(tris, cd_final, points, internal::Triangle_adjacency(tris)).size();
+  if(res.charts_with_handles > 0)
+    warn(std::to_string(res.charts_with_handles) +
+         " charts have a handle (genus > 0): no plane embeds them (the labeling cannot realize them)");
   res.max_planarity_deviation = diag > 0. ? internal::max_chart_spread(cd_final, h) / diag : 0.;
   if(res.max_planarity_deviation > 1e-9)
     warn("a chart is not planar (deviation " + std::to_string(res.max_planarity_deviation) + " of the bbox diagonal)");

@@ -36,10 +36,14 @@ struct Hill_climbing_defect
 {
   // UNREALIZABLE_CORNER: a corner at the end of a chart side that no choice of chart planes can
   // realize (polycube_plane_order.h), only looked for in valid, all-monotone labelings
-  enum Kind { TURNING_POINT, HIGH_VALENCE_CORNER, CORNER_FREE_LOOP, SMALL_CHART, MISSING_LABEL, UNREALIZABLE_CORNER };
+  // CHART_HANDLE: a point of a handle cycle of a chart of genus > 0 (chart_handles.h), likewise only
+  // looked for in valid, all-monotone labelings
+  enum Kind { TURNING_POINT, HIGH_VALENCE_CORNER, CORNER_FREE_LOOP, SMALL_CHART, MISSING_LABEL, UNREALIZABLE_CORNER,
+              CHART_HANDLE };
   Kind kind;
   std::array<double, 3> position; // unused for SMALL_CHART and MISSING_LABEL
-  std::size_t chart;              // SMALL_CHART: the chart whose label is penalized; MISSING_LABEL: the label
+  std::size_t chart;              // SMALL_CHART: the chart whose label is penalized; MISSING_LABEL: the label;
+                                  // CHART_HANDLE: the label of the chart
 };
 
 template <typename Seg>
@@ -384,6 +388,24 @@ struct Hill_climbing_branch
               add_side(sd);
         std::sort(corners.begin(), corners.end());
         corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+        // a chart with a handle: points along its handle cycle, about one perturbation radius apart
+        for(const Chart_handle& h : u.handles)
+        {
+          const std::size_t c = seg_chart[h.chart];
+          unrealizable_charts.push_back(c);
+          double run = std::numeric_limits<double>::infinity();
+          for(std::size_t i = 0; i < h.cycle.size(); ++i)
+          {
+            if(i > 0)
+              run += norm3(sub3(shared.points[h.cycle[i]], shared.points[h.cycle[i - 1]]));
+            if(run >= shared.radius)
+            {
+              defects.push_back(
+                Hill_climbing_defect{Hill_climbing_defect::CHART_HANDLE, shared.points[h.cycle[i]], seg.chart_label(c)});
+              run = 0.;
+            }
+          }
+        }
         // the charts at those corners too: the plane groups whose order is contradictory
         for(std::size_t v : corners)
         {
@@ -466,6 +488,10 @@ struct Hill_climbing_branch
         dirty[f] = 1;
       }
     }
+    bool handles = false;
+    for(const Hill_climbing_defect& d : defects)
+      handles = handles || d.kind == Hill_climbing_defect::CHART_HANDLE;
+    handle_steps = handles ? handle_steps + 1 : 0;
     for(std::size_t f = 0; f < nf; ++f)
       if(dirty[f])
         refresh_unary(shared, f);
@@ -578,6 +604,7 @@ struct Hill_climbing_branch
     labels = src.labels;
     bias = src.bias;
     missing_steps = src.missing_steps;
+    handle_steps = src.handle_steps;
     step = shared.delta;
     stalled = false;
     needs_analysis = true;
@@ -668,6 +695,7 @@ struct Hill_climbing_branch
   std::size_t realizability_penalty = 0;
   std::size_t paper_score() const { return score - realizability_penalty; }
   std::array<std::size_t, NUMBER_OF_LABELS> missing_steps{}; // iterations each label has been missing
+  std::size_t handle_steps = 0; // iterations in a row with charts with handles
 };
 
 } // namespace internal

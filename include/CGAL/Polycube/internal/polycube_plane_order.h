@@ -11,12 +11,14 @@
 // lie beyond the plane through its first corner. These difference constraints are feasible iff
 // their graph has no cycle; when they are, the plane offsets closest to given ones that satisfy
 // them are computed (Hildreth's dual coordinate ascent). When they are not, the charts on the
-// cycles cannot be realized with these labels.
+// cycles cannot be realized with these labels. Nor can a chart of genus > 0 (chart_handles.h):
+// unrealizable_labeling() counts those too.
 
 #ifndef CGAL_POLYCUBE_INTERNAL_POLYCUBE_PLANE_ORDER_H
 #define CGAL_POLYCUBE_INTERNAL_POLYCUBE_PLANE_ORDER_H
 
 #include <CGAL/Polycube/label.h>
+#include <CGAL/Polycube/internal/chart_handles.h>
 #include <CGAL/Polycube/internal/deformation_tet_mesh.h>
 #include <CGAL/Polycube/internal/polycube_chart_polygons.h>
 #include <CGAL/Polycube/internal/union_find.h>
@@ -441,11 +443,12 @@ struct Unrealizable_labeling
   std::vector<Chart_side> sides;          // all sides, directions corrected
   std::vector<std::size_t> cyclic_sides;  // indices in `sides`
   std::vector<std::size_t> bad_charts;    // charts whose loops miscount
+  std::vector<Chart_handle> handles;      // charts of genus > 0 (chart_handles.h)
   std::vector<std::size_t> chart_faces;   // per chart, its number of faces
   std::vector<std::size_t> face_chart;    // per face, its chart (the charts of `sides`)
-  std::size_t size() const { return cyclic_sides.size() + bad_charts.size(); }
-  // how far from realizable: a chart that does not turn as a polygon weighs four sides
-  std::size_t score() const { return cyclic_sides.size() + 4 * bad_charts.size(); }
+  std::size_t size() const { return cyclic_sides.size() + bad_charts.size() + handles.size(); }
+  // how far from realizable: a chart that does not turn as a polygon, or has a handle, weighs four sides
+  std::size_t score() const { return cyclic_sides.size() + 4 * (bad_charts.size() + handles.size()); }
 };
 
 inline Unrealizable_labeling unrealizable_labeling(const std::vector<Tri>& tris, const std::vector<Vec3>& points,
@@ -479,6 +482,10 @@ inline Unrealizable_labeling unrealizable_labeling(const std::vector<Tri>& tris,
     if(total != 4 - 4 * int(cl.loops[c].size()) + 4)
       u.bad_charts.push_back(c);
   }
+  if(adjacency)
+    u.handles = chart_handles(tris, cd, points, *adjacency);
+  else
+    u.handles = chart_handles(tris, cd, points, Triangle_adjacency(tris));
   u.chart_faces.assign(cd.chart_label.size(), 0);
   for(std::size_t c : cd.face_chart)
     ++u.chart_faces[c];

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -383,7 +384,7 @@ void check_run(const std::string& mesh, const fs::path& out, const std::string& 
     ASSERT_TRUE(lab.has("final"));
     for(const char* k : {"charts", "corners", "turning_points", "invalid_charts", "opposite_adjacencies",
                          "corner_valence_histogram", "valid", "all_monotone", "energy", "contradictory_chart_sides",
-                         "charts_not_turning_as_polygons"})
+                         "charts_not_turning_as_polygons", "charts_with_handles"})
       EXPECT_TRUE(lab["final"].has(k)) << k;
     EXPECT_EQ(lab["final"]["opposite_adjacencies"].number, 0.);
     if(extra.find("graphcut") == std::string::npos)
@@ -454,7 +455,8 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   for(const char* k : {"tetrahedra", "flipped_tetrahedra", "flipped_triangles", "max_planarity_deviation", "iterations",
                        "relabeled_faces", "merged_charts", "invalid_chart_polygons", "straightened_boundary_vertices",
                        "enforced_side_orders", "contradictory_chart_sides", "realizability_moves", "local_moves",
-                       "unfolded_sides", "locally_relabeled_faces", "refined_edges", "collapsed_edges", "reembedded_charts", "labeling", "repair_realizability", "solved_again", "candidates"})
+                       "unfolded_sides", "locally_relabeled_faces", "refined_edges", "collapsed_edges", "reembedded_charts", "labeling", "repair_realizability", "solved_again", "candidates",
+                       "charts_with_handles"})
     EXPECT_TRUE(rep["polycube"].has(k)) << k;
   // the labeling of the search first; the first valid, all-monotone one only when that leaves inverted elements
   const std::string kept = rep["polycube"]["labeling"].string;
@@ -723,6 +725,29 @@ std::vector<int> write_box_off(const fs::path& file, std::array<int, 3> n)
   return labels;
 }
 
+// writes a torus around Z (radii 2 and 0.5, n x m quads cut in two triangles, outward oriented) as
+// OFF; returns its number of faces
+std::size_t write_torus_off(const fs::path& file, std::size_t n, std::size_t m)
+{
+  const double pi = std::acos(-1.);
+  std::ofstream os(file);
+  os.precision(17);
+  os << "OFF\n" << n * m << ' ' << 2 * n * m << " 0\n";
+  for(std::size_t i = 0; i < n; ++i)
+    for(std::size_t j = 0; j < m; ++j)
+    {
+      const double u = 2. * pi * double(i) / double(n), v = 2. * pi * double(j) / double(m);
+      os << (2. + 0.5 * std::cos(v)) * std::cos(u) << ' ' << (2. + 0.5 * std::cos(v)) * std::sin(u) << ' '
+         << 0.5 * std::sin(v) << '\n';
+    }
+  const auto id = [&](std::size_t i, std::size_t j) { return (i % n) * m + (j % m); };
+  for(std::size_t i = 0; i < n; ++i)
+    for(std::size_t j = 0; j < m; ++j)
+      os << "3 " << id(i, j) << ' ' << id(i + 1, j) << ' ' << id(i + 1, j + 1) << "\n3 " << id(i, j) << ' '
+         << id(i + 1, j + 1) << ' ' << id(i, j + 1) << '\n';
+  return 2 * n * m;
+}
+
 void write_int_lines(const fs::path& file, const std::vector<int>& v)
 {
   std::ofstream os(file);
@@ -775,6 +800,7 @@ TEST(PolycutCommand, GivenLabelsReplaceTheTopologicalStep)
   EXPECT_EQ(pc["flipped_tetrahedra"].number, 0.);
   EXPECT_EQ(pc["flipped_triangles"].number, 0.);
   EXPECT_LT(pc["max_planarity_deviation"].number, 1e-9);
+  EXPECT_EQ(pc["charts_with_handles"].number, 0.);
   EXPECT_EQ(rep["metrics"]["flipped_triangles"].number, 0.);
 
   // stage label: the given labeling analysed, as it is (here an invalid one: one face of +X made -Y)
@@ -793,6 +819,19 @@ TEST(PolycutCommand, GivenLabelsReplaceTheTopologicalStep)
   EXPECT_EQ(rl["labeling"]["final"]["charts"].number, 7.);
   EXPECT_FALSE(rl["labeling"]["final"]["valid"].b);
   EXPECT_FALSE(fs::exists(label / "initial_labels.txt"));
+
+  EXPECT_EQ(rl["labeling"]["final"]["charts_with_handles"].number, 0.);
+
+  // a torus labeled alike all over: one chart, of genus 1, that no plane embeds
+  const fs::path torus = dir / "torus.off", torus_labels = dir / "torus_labels.txt";
+  write_int_lines(torus_labels, std::vector<int>(write_torus_off(torus, 24, 8), 0));
+  r = run_polycut("\"" + torus.string() + "\" -o \"" + (dir / "torus").string() + "\" -q --labels \"" +
+                  torus_labels.string() + "\"");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Value rt = read_json(dir / "torus" / "report.json");
+  EXPECT_EQ(rt["input"]["genus"].number, 1.);
+  EXPECT_EQ(rt["labeling"]["final"]["charts"].number, 1.);
+  EXPECT_EQ(rt["labeling"]["final"]["charts_with_handles"].number, 1.);
 
   // a labels file that does not fit the mesh: exit status 1, one line naming the file
   write_int_lines(labels_file, std::vector<int>(normal.begin(), normal.end() - 1));

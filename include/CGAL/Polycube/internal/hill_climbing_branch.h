@@ -488,10 +488,6 @@ struct Hill_climbing_branch
         dirty[f] = 1;
       }
     }
-    bool handles = false;
-    for(const Hill_climbing_defect& d : defects)
-      handles = handles || d.kind == Hill_climbing_defect::CHART_HANDLE;
-    handle_steps = handles ? handle_steps + 1 : 0;
     for(std::size_t f = 0; f < nf; ++f)
       if(dirty[f])
         refresh_unary(shared, f);
@@ -604,7 +600,6 @@ struct Hill_climbing_branch
     labels = src.labels;
     bias = src.bias;
     missing_steps = src.missing_steps;
-    handle_steps = src.handle_steps;
     step = shared.delta;
     stalled = false;
     needs_analysis = true;
@@ -695,7 +690,6 @@ struct Hill_climbing_branch
   std::size_t realizability_penalty = 0;
   std::size_t paper_score() const { return score - realizability_penalty; }
   std::array<std::size_t, NUMBER_OF_LABELS> missing_steps{}; // iterations each label has been missing
-  std::size_t handle_steps = 0; // iterations in a row with charts with handles
 };
 
 } // namespace internal

@@ -469,6 +469,25 @@ TEST(ChartHandles, GenusAndShortestHandleCycleOfATorusChart)
   cd = I::compute_charts(tris, labels, &adj);
   EXPECT_GT(cd.chart_label.size(), 6u);
   EXPECT_TRUE(I::chart_handles(tris, cd, points, adj).empty());
+  // with a second component of genus 0 (an octahedron far away) labeled alike: the surface has
+  // V - E + F = 2, as a sphere, but the torus chart still has its handle
+  {
+    std::vector<I::Vec3> p2 = points;
+    std::vector<I::Tri> t2 = tris;
+    const std::size_t o = p2.size();
+    for(const I::Vec3& q : std::vector<I::Vec3>{{{10, 0, 0}}, {{8, 0, 0}}, {{9, 1, 0}}, {{9, -1, 0}}, {{9, 0, 1}}, {{9, 0, -1}}})
+      p2.push_back(q);
+    // +x, -x, +y, -y, +z, -z around the centre (9, 0, 0), outward
+    for(const I::Tri& t : std::vector<I::Tri>{{{0, 2, 4}}, {{2, 1, 4}}, {{1, 3, 4}}, {{3, 0, 4}},
+                                               {{2, 0, 5}}, {{1, 2, 5}}, {{3, 1, 5}}, {{0, 3, 5}}})
+      t2.push_back({{o + t[0], o + t[1], o + t[2]}});
+    const I::Triangle_adjacency adj2(t2);
+    const I::Chart_decomposition cd2 = I::compute_charts(t2, std::vector<std::size_t>(t2.size(), 0), &adj2);
+    ASSERT_EQ(cd2.chart_label.size(), 2u);
+    const std::vector<I::Chart_handle> h2 = I::chart_handles(t2, cd2, p2, adj2);
+    ASSERT_EQ(h2.size(), 1u);
+    EXPECT_EQ(h2[0].chart, cd2.face_chart[0]);
+  }
   // the realizability measure counts the handles (one label everywhere: one handle)
   EXPECT_EQ(I::unrealizable_labeling(tris, points, labels, &adj).handles.size(), 0u);
   const std::vector<std::size_t> one(tris.size(), 0);

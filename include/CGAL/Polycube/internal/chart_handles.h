@@ -147,6 +147,31 @@ inline std::vector<Chart_handle> chart_handles(const std::vector<Tri>& tris, con
 {
   using namespace chart_handles_detail;
   std::vector<Chart_handle> handles;
+  {
+    // a subsurface of a sphere has genus 0: nothing to look for when every component of the
+    // surface has genus 0 (V - E + F = 2 per component, E = 3F / 2 on a closed surface)
+    Union_find components(points.size());
+    std::vector<char> used(points.size(), 0);
+    for(const Tri& t : tris)
+      for(std::size_t k = 0; k < 3; ++k)
+      {
+        used[t[k]] = 1;
+        components.unite(t[k], t[(k + 1) % 3]);
+      }
+    long V = 0, C = 0;
+    for(std::size_t v = 0; v < points.size(); ++v)
+      if(used[v])
+      {
+        ++V;
+        C += components.find(v) == v ? 1 : 0;
+      }
+    bool closed = true;
+    for(const auto& tw : adjacency.twin)
+      for(std::size_t g : tw)
+        closed = closed && g != std::size_t(-1);
+    if(closed && 2 * V - long(tris.size()) == 4 * C)
+      return handles;
+  }
   const std::size_t nc = cd.chart_label.size();
   std::vector<std::vector<std::size_t> > chart_faces(nc);
   for(std::size_t f = 0; f < tris.size(); ++f)

@@ -166,6 +166,7 @@ int run(const polycut::Options& opt)
   }
   else
   {
+    labeling["source"] = "topological_step";
     progress.begin("graphcut");
     const PC::Initial_labeling_result lr = graph_cut(energy, labels);
     timing["graphcut"] = progress.end("graphcut", "energy " + std::to_string(lr.energy) + ", " +
@@ -246,7 +247,11 @@ int run(const polycut::Options& opt)
                  std::to_string(c.polycube.flipped_tetrahedra) + " inverted, " +
                  std::to_string(c.polycube.flipped_triangles) + " flipped triangles" +
                  (c.repair_realizability ? "" : " (without relabelings for realizability)") +
-                 (c.solved_again ? " (its final labeling solved again)" : "") + "; ";
+                 (c.solved_again ? " (its final labeling solved again)" : "") +
+                 (c.polycube.charts_with_handles > 0
+                    ? " (" + std::to_string(c.polycube.charts_with_handles) + " charts with a handle: cannot be clean)"
+                    : std::string()) +
+                 "; ";
     }
     progress.end(step, summary.substr(0, summary.size() - 2));
   };

@@ -376,6 +376,8 @@ void check_run(const std::string& mesh, const fs::path& out, const std::string& 
       {"compactness", "fidelity_sigma", "compactness_sigma", "energy_weighting", "hill_climbing", "slivers"})
     EXPECT_TRUE(rep["parameters"].has(k)) << k;
   const Value& lab = rep["labeling"];
+  ASSERT_TRUE(lab.has("source"));
+  EXPECT_EQ(lab["source"].string, extra.find("--labels") == std::string::npos ? "topological_step" : "file");
   ASSERT_TRUE(lab.has("initial"));
   for(const char* k : {"charts", "corners", "turning_points", "invalid_charts", "energy"})
     EXPECT_TRUE(lab["initial"].has(k)) << k;
@@ -832,6 +834,15 @@ TEST(PolycutCommand, GivenLabelsReplaceTheTopologicalStep)
   EXPECT_EQ(rt["input"]["genus"].number, 1.);
   EXPECT_EQ(rt["labeling"]["final"]["charts"].number, 1.);
   EXPECT_EQ(rt["labeling"]["final"]["charts_with_handles"].number, 1.);
+  // its exact PolyCube keeps inverted elements, and polycut says why (3 s)
+  r = run_polycut("\"" + torus.string() + "\" -o \"" + (dir / "torus_polycube").string() + "\" --stage polycube --labels \"" +
+                  torus_labels.string() + "\"");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("(1 charts with a handle: cannot be clean)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("charts have a handle (genus > 0)"), std::string::npos) << r.output;
+  const Value rtp = read_json(dir / "torus_polycube" / "report.json");
+  EXPECT_EQ(rtp["polycube"]["charts_with_handles"].number, 1.);
+  EXPECT_GT(rtp["polycube"]["flipped_tetrahedra"].number + rtp["polycube"]["flipped_triangles"].number, 0.);
 
   // a labels file that does not fit the mesh: exit status 1, one line naming the file
   write_int_lines(labels_file, std::vector<int>(normal.begin(), normal.end() - 1));

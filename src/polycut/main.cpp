@@ -15,6 +15,7 @@
 #include <CGAL/Polycube/hill_climbing.h>
 #include <CGAL/Polycube/label_faces.h>
 #include <CGAL/Polycube/polycube_candidates.h>
+#include <CGAL/Polycube/polycube_chart_defects.h>
 #include <CGAL/Polycube/polycube_deformation.h>
 #include <CGAL/Polycube/turning_points.h>
 #include <CGAL/Polycube/read_input_mesh.h>
@@ -431,6 +432,22 @@ int run(const polycut::Options& opt)
     j["untangling_time_limit_reached"] = pc.untangling_time_limit_reached;
     j["untangling_work_limit_reached"] = pc.untangling_work_limit_reached;
     j["warnings"] = polycut::Json::array(pc.warnings);
+    // why the PolyCube is not clean, chart by chart (empty when every chart is)
+    polycut::Json defects = polycut::Json::array();
+    for(const PC::Polycube_chart_defect& d : PC::polycube_chart_defects(mesh, pc))
+    {
+      polycut::Json e;
+      e["face"] = d.face;
+      e["label"] = std::string(PC::label_name(d.label));
+      e["faces"] = d.faces;
+      e["loops"] = d.loops;
+      e["corners"] = d.corners;
+      e["genus"] = d.genus;
+      e["polygon"] = d.polygon;
+      e["inverted_triangles"] = d.inverted_triangles;
+      defects.push_back(e);
+    }
+    j["chart_defects"] = defects;
     if(pc.relabeled_faces > 0)
     {
       // faces relabeled at chart corners so that they can be untangled: the PolyCube's labeling is

@@ -9,6 +9,7 @@
 #include "test_shapes.h"
 
 #include <CGAL/Polycube/exact_polycube.h>
+#include <CGAL/Polycube/polycube_chart_defects.h>
 #include <CGAL/Polycube/polycube_candidates.h>
 #include <CGAL/Polycube/polycube_deformation.h>
 #include <CGAL/Polycube/surface_metrics.h>
@@ -1339,6 +1340,14 @@ TEST(ChartPolygons, OrientationAndSimplicity)
   // a zero-length side
   const std::vector<V3> degenerate = plane_points({{0, 0}, {1, 0}, {1, 0}, {1, 1}, {0, 1}});
   EXPECT_FALSE(corner_polygons_are_simple({corner_loop(5)}, plus_z, degenerate, 1e-12));
+  // and why, as polycube_chart_defects() reports it
+  using PC::internal::Chart_polygon_status;
+  using PC::internal::corner_polygons_status;
+  EXPECT_EQ(corner_polygons_status({corner_loop(4)}, plus_z, square, 1e-12), Chart_polygon_status::VALID);
+  EXPECT_EQ(corner_polygons_status({corner_loop(8)}, plus_z, crossing, 1e-12), Chart_polygon_status::SIDES_CROSS);
+  EXPECT_EQ(corner_polygons_status({corner_loop(8)}, plus_z, touching, 1e-12), Chart_polygon_status::SIDES_CROSS);
+  EXPECT_EQ(corner_polygons_status({corner_loop(5)}, plus_z, degenerate, 1e-12), Chart_polygon_status::ZERO_LENGTH_SIDE);
+  EXPECT_STREQ(PC::internal::chart_polygon_status_name(Chart_polygon_status::SIDES_CROSS), "sides_cross");
 }
 
 TEST(ChartPolygons, LoopsOfAnExactPolycubeAndArcLengthPlacement)
@@ -1369,6 +1378,50 @@ TEST(ChartPolygons, LoopsOfAnExactPolycubeAndArcLengthPlacement)
   EXPECT_EQ(corners_per_chart[6], 2u);
   EXPECT_EQ(corners_per_chart[4], 6u);
   EXPECT_EQ(PC::internal::invalid_chart_polygons(cd, tris, r.polycube_points, pts.size(), 1e-9 * r.bbox_diagonal).size(), 0u);
+
+  // the public report of what is wrong, chart by chart: nothing here
+  ASSERT_EQ(r.labels, labels);
+  EXPECT_TRUE(PC::polycube_chart_defects(m, r).empty());
+  // the PolyCube mirrored along x: every face of a chart of axis y or z is clockwise and all its
+  // triangles inverted; the faces of axis x are only moved
+  PC::Polycube_result mirrored = r;
+  for(auto& q : mirrored.polycube_points)
+    q[0] = -q[0];
+  const std::vector<PC::Polycube_chart_defect> defects = PC::polycube_chart_defects(m, mirrored);
+  std::size_t mirrored_charts = 0, mirrored_faces = 0;
+  for(std::size_t c = 0; c < cd.chart_label.size(); ++c)
+    mirrored_charts += PC::label_axis(cd.chart_label[c]) != 0 ? 1 : 0;
+  for(std::size_t f = 0; f < labels.size(); ++f)
+    mirrored_faces += PC::label_axis(labels[f]) != 0 ? 1 : 0;
+  ASSERT_EQ(defects.size(), mirrored_charts);
+  ASSERT_GT(mirrored_charts, 0u);
+  std::size_t faces = 0;
+  for(std::size_t i = 0; i < defects.size(); ++i)
+  {
+    const PC::Polycube_chart_defect& d = defects[i];
+    if(i > 0)
+      EXPECT_LT(defects[i - 1].face, d.face);
+    // an independent look at the chart of d.face
+    const std::size_t c = cd.face_chart[d.face];
+    std::size_t chart_faces = 0, first = labels.size();
+    for(std::size_t f = 0; f < labels.size(); ++f)
+      if(cd.face_chart[f] == c)
+      {
+        ++chart_faces;
+        first = std::min(first, f);
+      }
+    EXPECT_EQ(first, d.face);
+    EXPECT_EQ(d.label, labels[d.face]);
+    EXPECT_EQ(d.faces, chart_faces);
+    EXPECT_EQ(d.inverted_triangles, chart_faces);
+    EXPECT_EQ(d.loops, 1u);
+    EXPECT_EQ(d.corners, cl.loops[c][0].corners.size());
+    EXPECT_EQ(d.genus, 0u);
+    EXPECT_EQ(d.polygon, "wrong_orientation");
+    EXPECT_NE(PC::label_axis(d.label), 0u);
+    faces += d.faces;
+  }
+  EXPECT_EQ(faces, mirrored_faces);
 
   // arc-length placement: corners stay, every other loop vertex lands on its side, in order, at
   // its arc-length parameter; checked here with distances along the side

@@ -458,7 +458,7 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
                        "relabeled_faces", "merged_charts", "invalid_chart_polygons", "straightened_boundary_vertices",
                        "enforced_side_orders", "contradictory_chart_sides", "realizability_moves", "local_moves",
                        "unfolded_sides", "locally_relabeled_faces", "refined_edges", "collapsed_edges", "reembedded_charts", "labeling", "repair_realizability", "solved_again", "candidates",
-                       "charts_with_handles"})
+                       "charts_with_handles", "chart_defects"})
     EXPECT_TRUE(rep["polycube"].has(k)) << k;
   // the labeling of the search first; the first valid, all-monotone one only when that leaves inverted elements
   const std::string kept = rep["polycube"]["labeling"].string;
@@ -803,6 +803,8 @@ TEST(PolycutCommand, GivenLabelsReplaceTheTopologicalStep)
   EXPECT_EQ(pc["flipped_triangles"].number, 0.);
   EXPECT_LT(pc["max_planarity_deviation"].number, 1e-9);
   EXPECT_EQ(pc["charts_with_handles"].number, 0.);
+  ASSERT_EQ(pc["chart_defects"].kind, Value::ARRAY);
+  EXPECT_TRUE(pc["chart_defects"].array.empty());
   EXPECT_EQ(rep["metrics"]["flipped_triangles"].number, 0.);
 
   // stage label: the given labeling analysed, as it is (here an invalid one: one face of +X made -Y)
@@ -842,6 +844,16 @@ TEST(PolycutCommand, GivenLabelsReplaceTheTopologicalStep)
   EXPECT_NE(r.output.find("charts have a handle (genus > 0)"), std::string::npos) << r.output;
   const Value rtp = read_json(dir / "torus_polycube" / "report.json");
   EXPECT_EQ(rtp["polycube"]["charts_with_handles"].number, 1.);
+  // and which chart: the only one, of genus 1, without boundary
+  ASSERT_EQ(rtp["polycube"]["chart_defects"].array.size(), 1u);
+  const Value& defect = rtp["polycube"]["chart_defects"].array[0];
+  EXPECT_EQ(defect["face"].number, 0.);
+  EXPECT_EQ(defect["label"].string, "+X");
+  EXPECT_EQ(defect["faces"].number, double(read_int_lines(dir / "torus_polycube" / "labels.txt").size()));
+  EXPECT_EQ(defect["genus"].number, 1.);
+  EXPECT_EQ(defect["loops"].number, 0.);
+  EXPECT_EQ(defect["corners"].number, 0.);
+  EXPECT_EQ(defect["polygon"].string, "no_boundary");
   EXPECT_GT(rtp["polycube"]["flipped_tetrahedra"].number + rtp["polycube"]["flipped_triangles"].number, 0.);
 
   // a labels file that does not fit the mesh: exit status 1, one line naming the file

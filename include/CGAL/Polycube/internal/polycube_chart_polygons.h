@@ -130,11 +130,44 @@ inline double corner_polygon_area2(const Chart_loop& loop, std::size_t l, const 
   return a;
 }
 
+// What makes the PolyCube face of a chart (the polygons of its loops through their corners) not a
+// valid polygon; the first that applies, in this order.
+enum class Chart_polygon_status
+{
+  VALID,
+  NO_LOOP,           // the chart has no boundary (it is a whole closed component)
+  TOO_FEW_CORNERS,   // a loop with fewer than four corners
+  WRONG_ORIENTATION, // the outer loop (largest area) not counterclockwise, or a hole not clockwise
+  ZERO_LENGTH_SIDE,  // two consecutive corners at the same point
+  SIDES_CROSS        // two sides cross or overlap (also: consecutive sides folding back)
+};
+
+// a short name of the status (report.json of polycut)
+inline const char* chart_polygon_status_name(Chart_polygon_status s)
+{
+  switch(s)
+  {
+  case Chart_polygon_status::VALID:
+    return "valid";
+  case Chart_polygon_status::NO_LOOP:
+    return "no_boundary";
+  case Chart_polygon_status::TOO_FEW_CORNERS:
+    return "too_few_corners";
+  case Chart_polygon_status::WRONG_ORIENTATION:
+    return "wrong_orientation";
+  case Chart_polygon_status::ZERO_LENGTH_SIDE:
+    return "zero_length_side";
+  case Chart_polygon_status::SIDES_CROSS:
+    return "sides_cross";
+  }
+  return "";
+}
+
 // whether the polygons of the loops of one chart (through their corners) are simple, do not
-// cross each other and have no zero-length side; `tol` is the length below which a side counts
-// as zero
-inline bool corner_polygons_are_simple(const std::vector<Chart_loop>& loops, std::size_t l, const std::vector<Vec3>& p,
-                                       double tol)
+// cross each other and have no zero-length side (VALID, ZERO_LENGTH_SIDE or SIDES_CROSS); `tol`
+// is the length below which a side counts as zero
+inline Chart_polygon_status corner_polygons_status(const std::vector<Chart_loop>& loops, std::size_t l, const std::vector<Vec3>& p,
+                                                   double tol)
 {
   typedef std::array<double, 2> P2;
   const std::pair<int, int> ij = in_plane_axes(l);
@@ -150,7 +183,7 @@ inline bool corner_polygons_are_simple(const std::vector<Chart_loop>& loops, std
       const Vec3& y = p[loop.vertices[loop.corners[(s + 1) % k]]];
       const P2 a{{x[ij.first], x[ij.second]}}, b{{y[ij.first], y[ij.second]}};
       if(std::hypot(b[0] - a[0], b[1] - a[1]) <= tol)
-        return false;
+        return Chart_polygon_status::ZERO_LENGTH_SIDE;
       sides.emplace_back(a, b);
       id.emplace_back(li, s);
     }
@@ -183,33 +216,39 @@ inline bool corner_polygons_are_simple(const std::vector<Chart_loop>& loops, std
           const double dx1 = shared[0] - shared_other_s[0], dy1 = shared[1] - shared_other_s[1];
           const double dx2 = shared_other_t[0] - shared[0], dy2 = shared_other_t[1] - shared[1];
           if(dx1 * dx2 + dy1 * dy2 < 0.)
-            return false;
+            return Chart_polygon_status::SIDES_CROSS;
         }
         if(k == 2)
-          return false; // a two-sided polygon has no area
+          return Chart_polygon_status::SIDES_CROSS; // a two-sided polygon has no area
         continue;
       }
       if(((o1 > 0. && o2 < 0.) || (o1 < 0. && o2 > 0.)) && ((o3 > 0. && o4 < 0.) || (o3 < 0. && o4 > 0.)) && !zero(o1) &&
          !zero(o2) && !zero(o3) && !zero(o4))
-        return false;
+        return Chart_polygon_status::SIDES_CROSS;
       if((zero(o1) && on_segment(a, b, c)) || (zero(o2) && on_segment(a, b, d)) || (zero(o3) && on_segment(c, d, a)) ||
          (zero(o4) && on_segment(c, d, b)))
-        return false;
+        return Chart_polygon_status::SIDES_CROSS;
     }
-  return true;
+  return Chart_polygon_status::VALID;
 }
 
-// whether the PolyCube face of chart c is a valid polygon: simple loops through the corners, the
-// outer one (largest area) counterclockwise and the others (holes) clockwise
-inline bool chart_polygon_is_valid(const Chart_loops& cl, const Chart_decomposition& cd, std::size_t c,
-                                   const std::vector<Vec3>& p, double tol)
+inline bool corner_polygons_are_simple(const std::vector<Chart_loop>& loops, std::size_t l, const std::vector<Vec3>& p,
+                                       double tol)
+{
+  return corner_polygons_status(loops, l, p, tol) == Chart_polygon_status::VALID;
+}
+
+// the status of the PolyCube face of chart c: valid when its loops through the corners are simple,
+// the outer one (largest area) counterclockwise and the others (holes) clockwise
+inline Chart_polygon_status chart_polygon_status(const Chart_loops& cl, const Chart_decomposition& cd, std::size_t c,
+                                                 const std::vector<Vec3>& p, double tol)
 {
   const std::vector<Chart_loop>& loops = cl.loops[c];
   if(loops.empty())
-    return false;
+    return Chart_polygon_status::NO_LOOP;
   for(const Chart_loop& loop : loops)
     if(loop.corners.size() < 4)
-      return false; // a PolyCube face has at least four corners on each loop
+      return Chart_polygon_status::TOO_FEW_CORNERS; // a PolyCube face has at least four corners on each loop
   std::size_t outer = 0;
   std::vector<double> area(loops.size());
   for(std::size_t i = 0; i < loops.size(); ++i)
@@ -220,8 +259,15 @@ inline bool chart_polygon_is_valid(const Chart_loops& cl, const Chart_decomposit
   }
   for(std::size_t i = 0; i < loops.size(); ++i)
     if(i == outer ? !(area[i] > 0.) : !(area[i] < 0.))
-      return false;
-  return corner_polygons_are_simple(loops, cd.chart_label[c], p, tol);
+      return Chart_polygon_status::WRONG_ORIENTATION;
+  return corner_polygons_status(loops, cd.chart_label[c], p, tol);
+}
+
+// whether the PolyCube face of chart c is a valid polygon (chart_polygon_status())
+inline bool chart_polygon_is_valid(const Chart_loops& cl, const Chart_decomposition& cd, std::size_t c,
+                                   const std::vector<Vec3>& p, double tol)
+{
+  return chart_polygon_status(cl, cd, c, p, tol) == Chart_polygon_status::VALID;
 }
 
 // the charts whose PolyCube face, through the corners at their positions in p, is not a valid

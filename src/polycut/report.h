@@ -97,6 +97,7 @@ Json labeling_section(CGAL::Polycube::Segmentation<Mesh>& seg, const CGAL::Polyc
   const PC::internal::Unrealizable_labeling u = PC::internal::unrealizable_labeling(tris, points, labels);
   j["contradictory_chart_sides"] = u.cyclic_sides.size();
   j["charts_not_turning_as_polygons"] = u.bad_charts.size();
+  j["charts_with_holes_on_outer_planes"] = u.touching_holes.size();
   j["charts_with_handles"] = u.handles.size(); // genus > 0: no plane embeds them
   if(mono_out)
     *mono_out = mono;

@@ -199,6 +199,83 @@ TEST(PlaneOrder, UnrealizableLabelings)
   EXPECT_FALSE(u.bad_charts.empty());
 }
 
+// A hole that touches a plane on which its outer loop reaches its extreme: the slab with a hole, its
+// bottom strip between the hole's +x wall (normal -X, at x = 2) and the outer +x wall (+X, x = 3)
+// labeled -X. The strip joins the hole's wall chart and touches the outer wall, so that the two
+// walls are one plane group of x; the top annulus's hole then reaches the plane of its outer loop's
+// highest x. (The strip and the cut bottom do not turn as polygons either.)
+TEST(PlaneOrder, HoleOnThePlaneOfItsOuterLoop)
+{
+  Surface s = polycube_surface(make_box_with_hole(2));
+  EXPECT_TRUE(PC::internal::holes_on_outer_planes(s.cl, s.cd, s.av, s.pts).empty());
+  std::size_t strip = 0;
+  for(std::size_t f = 0; f < s.tris.size(); ++f)
+  {
+    V3 c{{0., 0., 0.}};
+    for(std::size_t v : s.tris[f])
+      for(int d = 0; d < 3; ++d)
+        c[d] += s.pts[v][d] / 3.;
+    if(s.labels[f] == 5 && c[0] > 2. && c[0] < 3. && c[1] > 1. && c[1] < 2.)
+    {
+      s.labels[f] = 1; // -X
+      ++strip;
+    }
+  }
+  ASSERT_EQ(strip, 8u); // 2 x 2 quads of the subdivided unit square
+  const PC::internal::Unrealizable_labeling u = PC::internal::unrealizable_labeling(s.tris, s.pts, s.labels);
+  ASSERT_EQ(u.touching_holes.size(), 1u);
+  const PC::internal::Chart_decomposition cd = PC::internal::compute_charts(s.tris, s.labels);
+  const PC::internal::Chart_loops cl = PC::internal::chart_loops(cd, s.tris, s.pts.size());
+  const std::size_t c = u.touching_holes[0].chart;
+  EXPECT_EQ(u.touching_holes[0].axis, 0);
+  EXPECT_EQ(cd.chart_label[c], 4u); // the top annulus, +Z
+  EXPECT_EQ(cl.loops[c].size(), 2u);
+  EXPECT_EQ(u.score(), u.cyclic_sides.size() + 4 * (u.bad_charts.size() + u.handles.size() + 1));
+  const std::vector<std::size_t> rework = u.charts_to_rework();
+  EXPECT_TRUE(std::find(rework.begin(), rework.end(), c) != rework.end());
+  EXPECT_TRUE(std::find(u.bad_charts.begin(), u.bad_charts.end(), c) == u.bad_charts.end()); // it turns as a polygon
+  // its sides along the shared plane: one on the outer loop (x = 3), one on the hole (x = 2)
+  std::set<double> side_x;
+  for(std::size_t k : u.touching_hole_sides)
+  {
+    EXPECT_EQ(u.sides[k].chart, c);
+    side_x.insert(s.pts[u.sides[k].first][0]);
+    EXPECT_EQ(s.pts[u.sides[k].first][0], s.pts[u.sides[k].last][0]);
+  }
+  EXPECT_EQ(side_x, (std::set<double>{2., 3.}));
+  // the two walls share a plane group of x: its vertices lie on x = 2 and on x = 3
+  const std::array<PC::internal::Axis_variables, 3> av = PC::internal::all_axis_variables(cd, s.tris, s.pts.size());
+  std::set<double> xs;
+  for(std::size_t v : cl.loops[c][0].vertices)
+    for(std::size_t w : cl.loops[c][1].vertices)
+      if(av[0].var[v] == av[0].var[w] && av[0].var[v] < av[0].number_of_groups)
+      {
+        xs.insert(s.pts[v][0]);
+        xs.insert(s.pts[w][0]);
+      }
+  EXPECT_EQ(xs, (std::set<double>{2., 3.}));
+  // the shared group is the plane of the outer +x wall
+  std::size_t on_outer_wall = 0;
+  for(const auto& loop : cl.loops[c])
+    for(std::size_t v : loop.vertices)
+      if(s.pts[v][0] == 3.)
+      {
+        EXPECT_EQ(av[0].var[v], u.touching_holes[0].group);
+        ++on_outer_wall;
+      }
+  EXPECT_GT(on_outer_wall, 0u);
+  // where the strip meets the outer wall, the other chart of the group: the bottom vertices on
+  // x = 3 with 1 <= y <= 2 (three at two subdivisions), where the search perturbs the labeling
+  ASSERT_EQ(u.touching_hole_junctions.size(), 3u);
+  for(std::size_t v : u.touching_hole_junctions)
+  {
+    EXPECT_EQ(s.pts[v][2], 0.);
+    EXPECT_EQ(s.pts[v][0], 3.);
+    EXPECT_GE(s.pts[v][1], 1.);
+    EXPECT_LE(s.pts[v][1], 2.);
+  }
+}
+
 TEST(PlaneOrder, Cycles)
 {
   typedef PC::internal::Plane_order O;

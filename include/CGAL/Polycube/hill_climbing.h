@@ -101,8 +101,9 @@ struct Hill_climbing_result
   /// (see `max_realizability_iterations`)
   std::size_t realizability_iterations = 0;
   /// the realizability score of the searched labeling when it is valid and all-monotone: its chart sides whose
-  /// plane orders contradict each other plus four per chart that does not turn as a polygon or has a handle
-  /// (genus > 0), measured on the input (0: realizable); 0 also when not checked
+  /// plane orders contradict each other plus four per chart that does not turn as a polygon, has a handle
+  /// (genus > 0) or a hole on a plane of its outer loop's extremes, measured on the input (0: realizable); 0 also
+  /// when not checked
   std::size_t unrealizable_score = 0;
   /// when the search went on for realizability and returns another labeling: the first valid, all-monotone
   /// labeling it met, where the paper's search stops (as `max_realizability_iterations` = 0 returns it, collapsing
@@ -571,11 +572,16 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
  * realize by chart planes: the sides of its charts can require plane orders that contradict each
  * other (a chart of axis \f$a\f$ both above and below another one, when a slanted chart meets
  * charts at several heights), or a chart's sides can fail to turn as a polygon's, or (on an input of
- * genus > 0) a chart can have a handle, which no plane embeds. This is measured
+ * genus > 0) a chart can have a handle, which no plane embeds, or a hole of a chart can meet the
+ * lowest or highest plane of the chart's outer loop along an in-plane axis (a wall of the hole and a
+ * side of the outer loop are charts of one axis that touch, so they share a plane, while a hole lies
+ * strictly inside its outer loop). This is measured
  * on the input, as in `compute_exact_polycube()` (`Polycube_result::contradictory_chart_sides`,
  * `Polycube_result::charts_with_handles`), and scored as the contradictory sides plus four per
- * chart that does not turn as a polygon or has a handle. The points of a shortest handle cycle of
- * such a chart (one about every perturbation radius) become defects perturbed like turning points. When
+ * chart that does not turn as a polygon, has a handle or such a hole. The points of a shortest handle cycle of
+ * such a chart (one about every perturbation radius) become defects perturbed like turning points;
+ * for a hole on a plane of its outer loop, the end corners of the chart's sides along that plane and
+ * the vertices where the charts of that plane meet. When
  * the first valid, all-monotone labeling met has a positive score, the search does not stop: the
  * charts on those sides and at their end corners are unfrozen (and never frozen again), the corners
  * become defects, perturbed like turning points, and those of the charts that are small (under 2 %

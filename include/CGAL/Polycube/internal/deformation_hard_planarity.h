@@ -257,45 +257,17 @@ inline std::array<std::vector<Order_pair>, 3> hole_order_pairs(const Chart_decom
     const std::vector<Chart_loop>& loops = cl.loops[c];
     if(loops.size() < 2)
       continue;
-    std::size_t outer = 0;
-    for(std::size_t i = 1; i < loops.size(); ++i)
-      if(std::abs(corner_polygon_area2(loops[i], cd.chart_label[c], points)) >
-         std::abs(corner_polygon_area2(loops[outer], cd.chart_label[c], points)))
-        outer = i;
+    const std::size_t outer = outer_loop(loops, cd.chart_label[c], points);
     for(int a = 0; a < 3; ++a)
     {
       if(a == int(label_axis(cd.chart_label[c])))
         continue;
       // per loop: its lowest and highest plane groups of axis a, by the mean input coordinate of
       // the loop's vertices on each group
-      std::vector<std::pair<std::pair<double, std::size_t>, std::pair<double, std::size_t> > > extremes;
+      std::vector<std::pair<std::pair<double, std::size_t>, std::pair<double, std::size_t> > > extremes(loops.size());
       bool complete = true;
-      for(const Chart_loop& loop : loops)
-      {
-        std::map<std::size_t, std::pair<double, std::size_t> > mean;
-        for(std::size_t v : loop.vertices)
-          if(av[a].var[v] < av[a].number_of_groups)
-          {
-            std::pair<double, std::size_t>& m = mean[av[a].var[v]];
-            m.first += points[v][a];
-            ++m.second;
-          }
-        if(mean.empty())
-        {
-          complete = false;
-          break;
-        }
-        std::pair<double, std::size_t> lo(std::numeric_limits<double>::max(), 0), hi(-std::numeric_limits<double>::max(), 0);
-        for(const auto& g : mean)
-        {
-          const double z = g.second.first / double(g.second.second);
-          if(z < lo.first)
-            lo = std::make_pair(z, g.first);
-          if(z > hi.first)
-            hi = std::make_pair(z, g.first);
-        }
-        extremes.emplace_back(lo, hi);
-      }
+      for(std::size_t i = 0; i < loops.size() && complete; ++i)
+        complete = loop_extreme_groups(loops[i], av[std::size_t(a)], a, points, extremes[i].first, extremes[i].second);
       if(!complete)
         continue;
       for(std::size_t h = 0; h < loops.size(); ++h)

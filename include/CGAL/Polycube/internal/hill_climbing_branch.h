@@ -386,6 +386,12 @@ struct Hill_climbing_branch
           for(const Chart_side& sd : u.sides)
             if(sd.chart == c)
               add_side(sd);
+        // a hole on a plane of its outer loop's extremes: where the charts that make that plane
+        // one meet (the corner defects below, and their charts not frozen), and its chart
+        // and its sides along that plane, on the hole and on the outer loop
+        corners.insert(corners.end(), u.touching_hole_junctions.begin(), u.touching_hole_junctions.end());
+        for(std::size_t s : u.touching_hole_sides)
+          add_side(u.sides[s]);
         std::sort(corners.begin(), corners.end());
         corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
         // a chart with a handle: points along its handle cycle, about one perturbation radius apart

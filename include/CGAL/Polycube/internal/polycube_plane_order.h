@@ -435,20 +435,135 @@ inline double project_plane_offsets(std::vector<double>& z, const std::vector<do
   return worst;
 }
 
+// the loop of largest corner-polygon area on `points` among the loops of a chart of label l: its
+// outer loop (the others are holes)
+inline std::size_t outer_loop(const std::vector<Chart_loop>& loops, std::size_t l, const std::vector<Vec3>& points)
+{
+  std::size_t outer = 0;
+  for(std::size_t i = 1; i < loops.size(); ++i)
+    if(std::abs(corner_polygon_area2(loops[i], l, points)) > std::abs(corner_polygon_area2(loops[outer], l, points)))
+      outer = i;
+  return outer;
+}
+
+// the lowest and highest plane groups of axis a met by the vertices of `loop`, ordered by the mean
+// coordinate on `points` of the loop's vertices on each group, as (mean, group); false when the
+// loop meets no group of axis a
+inline bool loop_extreme_groups(const Chart_loop& loop, const Axis_variables& av, int a, const std::vector<Vec3>& points,
+                                std::pair<double, std::size_t>& lo, std::pair<double, std::size_t>& hi)
+{
+  std::map<std::size_t, std::pair<double, std::size_t> > mean;
+  for(std::size_t v : loop.vertices)
+    if(av.var[v] < av.number_of_groups)
+    {
+      std::pair<double, std::size_t>& m = mean[av.var[v]];
+      m.first += points[v][std::size_t(a)];
+      ++m.second;
+    }
+  if(mean.empty())
+    return false;
+  lo = std::make_pair(std::numeric_limits<double>::max(), std::size_t(0));
+  hi = std::make_pair(-std::numeric_limits<double>::max(), std::size_t(0));
+  for(const auto& g : mean)
+  {
+    const double z = g.second.first / double(g.second.second);
+    if(z < lo.first)
+      lo = std::make_pair(z, g.first);
+    if(z > hi.first)
+      hi = std::make_pair(z, g.first);
+  }
+  return true;
+}
+
+// a chart with a hole that meets the lowest or the highest plane of its outer loop along an
+// in-plane axis (the planes ordered as on the input): a hole lies strictly inside its outer loop in
+// a PolyCube face, so no chart planes realize such a chart. It happens when a wall of the hole and
+// a side of the outer loop are charts of one axis that touch, directly or through other charts of
+// that axis, and so share a plane.
+struct Touching_hole
+{
+  std::size_t chart = 0;
+  int axis = 0;           // the in-plane axis
+  std::size_t group = 0;  // the plane group of that axis shared by the hole and the outer loop's extreme
+};
+
+// the charts with a touching hole (one entry per chart, the first axis and group found), measured
+// on `points`
+inline std::vector<Touching_hole> holes_on_outer_planes(const Chart_loops& cl, const Chart_decomposition& cd,
+                                                        const std::array<Axis_variables, 3>& avs,
+                                                        const std::vector<Vec3>& points)
+{
+  std::vector<Touching_hole> found;
+  for(std::size_t c = 0; c < cl.loops.size(); ++c)
+  {
+    const std::vector<Chart_loop>& loops = cl.loops[c];
+    if(loops.size() < 2)
+      continue;
+    const std::size_t outer = outer_loop(loops, cd.chart_label[c], points);
+    bool touching = false;
+    for(int a = 0; a < 3 && !touching; ++a)
+    {
+      const Axis_variables& av = avs[std::size_t(a)];
+      std::pair<double, std::size_t> lo, hi;
+      if(a == int(label_axis(cd.chart_label[c])) || !loop_extreme_groups(loops[outer], av, a, points, lo, hi))
+        continue;
+      for(std::size_t h = 0; h < loops.size() && !touching; ++h)
+        if(h != outer)
+          for(std::size_t v : loops[h].vertices)
+            if(av.var[v] == lo.second || av.var[v] == hi.second)
+            {
+              found.push_back(Touching_hole{c, a, av.var[v]});
+              touching = true;
+              break;
+            }
+    }
+  }
+  return found;
+}
+
+// the vertices where two or more charts of plane group g of axis a meet: where the group could be
+// separated into planes of its own
+inline std::vector<std::size_t> plane_group_junctions(const Chart_decomposition& cd, const Axis_variables& av, std::size_t g,
+                                                      std::size_t number_of_points)
+{
+  std::vector<std::size_t> charts_at(number_of_points, 0), junctions;
+  for(std::size_t c = 0; c < cd.chart_label.size(); ++c)
+    if(av.chart_group[c] == g)
+      for(std::size_t v : cd.chart_vertices[c])
+        if(++charts_at[v] == 2)
+          junctions.push_back(v);
+  std::sort(junctions.begin(), junctions.end());
+  return junctions;
+}
+
 // What makes a labeling unrealizable as a PolyCube, measured on the geometry `points` (the input):
-// the sides whose plane order lies on a cycle of orders, and the charts whose loops do not turn
-// as a polygon's (one loop +4 quarter turns, each other one -4, after correct_side_directions()).
+// the sides whose plane order lies on a cycle of orders, the charts whose loops do not turn
+// as a polygon's (one loop +4 quarter turns, each other one -4, after correct_side_directions()),
+// the charts with a handle, and the charts with a hole on a plane of their outer loop's extremes.
 struct Unrealizable_labeling
 {
   std::vector<Chart_side> sides;          // all sides, directions corrected
   std::vector<std::size_t> cyclic_sides;  // indices in `sides`
   std::vector<std::size_t> bad_charts;    // charts whose loops miscount
   std::vector<Chart_handle> handles;      // charts of genus > 0 (chart_handles.h)
+  std::vector<Touching_hole> touching_holes; // charts with a hole on an extreme plane of their outer loop
+  std::vector<std::size_t> touching_hole_sides;     // their sides (indices in `sides`) along the shared plane group, on the hole and on the outer loop
+  std::vector<std::size_t> touching_hole_junctions; // where the charts of their shared plane groups meet (plane_group_junctions())
   std::vector<std::size_t> chart_faces;   // per chart, its number of faces
   std::vector<std::size_t> face_chart;    // per face, its chart (the charts of `sides`)
-  std::size_t size() const { return cyclic_sides.size() + bad_charts.size() + handles.size(); }
-  // how far from realizable: a chart that does not turn as a polygon, or has a handle, weighs four sides
-  std::size_t score() const { return cyclic_sides.size() + 4 * (bad_charts.size() + handles.size()); }
+  std::size_t size() const { return cyclic_sides.size() + bad_charts.size() + handles.size() + touching_holes.size(); }
+  // how far from realizable: a chart that does not turn as a polygon, has a handle or a touching hole weighs four sides
+  std::size_t score() const { return cyclic_sides.size() + 4 * (bad_charts.size() + handles.size() + touching_holes.size()); }
+  // the charts whose sides are all suspect (they miscount or have a touching hole)
+  std::vector<std::size_t> charts_to_rework() const
+  {
+    std::vector<std::size_t> c = bad_charts;
+    for(const Touching_hole& t : touching_holes)
+      c.push_back(t.chart);
+    std::sort(c.begin(), c.end());
+    c.erase(std::unique(c.begin(), c.end()), c.end());
+    return c;
+  }
 };
 
 inline Unrealizable_labeling unrealizable_labeling(const std::vector<Tri>& tris, const std::vector<Vec3>& points,
@@ -482,6 +597,18 @@ inline Unrealizable_labeling unrealizable_labeling(const std::vector<Tri>& tris,
     if(total != 4 - 4 * int(cl.loops[c].size()) + 4)
       u.bad_charts.push_back(c);
   }
+  u.touching_holes = holes_on_outer_planes(cl, cd, avs, points);
+  for(const Touching_hole& t : u.touching_holes)
+  {
+    for(std::size_t s = 0; s < u.sides.size(); ++s)
+      if(u.sides[s].chart == t.chart && avs[std::size_t(t.axis)].chart_group[u.sides[s].neighbor] == t.group)
+        u.touching_hole_sides.push_back(s);
+    const std::vector<std::size_t> j = plane_group_junctions(cd, avs[std::size_t(t.axis)], t.group, points.size());
+    u.touching_hole_junctions.insert(u.touching_hole_junctions.end(), j.begin(), j.end());
+  }
+  std::sort(u.touching_hole_junctions.begin(), u.touching_hole_junctions.end());
+  u.touching_hole_junctions.erase(std::unique(u.touching_hole_junctions.begin(), u.touching_hole_junctions.end()),
+                                  u.touching_hole_junctions.end());
   if(adjacency)
     u.handles = chart_handles(tris, cd, points, *adjacency);
   else

@@ -48,7 +48,7 @@ inline std::size_t realizability_path(const std::vector<Tri>& tris, const std::v
     // the sides to work on: those on a cycle of orders and those of the charts that miscount,
     // around the smallest charts first
     std::vector<std::size_t> bad = u.cyclic_sides;
-    for(std::size_t c : u.bad_charts)
+    for(std::size_t c : u.charts_to_rework())
       for(std::size_t s = 0; s < u.sides.size(); ++s)
         if(u.sides[s].chart == c)
           bad.push_back(s);

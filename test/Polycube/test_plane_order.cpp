@@ -50,6 +50,16 @@ Surface polycube_surface(const Mesh& m)
   return s;
 }
 
+// the centroid of face f
+V3 centroid(const Surface& s, std::size_t f)
+{
+  V3 c{{0., 0., 0.}};
+  for(std::size_t v : s.tris[f])
+    for(int d = 0; d < 3; ++d)
+      c[std::size_t(d)] += s.pts[v][std::size_t(d)] / 3.;
+  return c;
+}
+
 } // namespace
 
 // On exact polycubes, the direction each side gets from its convexity is the direction it has,
@@ -181,10 +191,7 @@ TEST(PlaneOrder, UnrealizableLabelings)
   std::size_t walls = 0;
   for(std::size_t f = 0; f < s.tris.size(); ++f)
   {
-    V3 c{{0., 0., 0.}};
-    for(std::size_t v : s.tris[f])
-      for(int d = 0; d < 3; ++d)
-        c[d] += s.pts[v][d] / 3.;
+    const V3 c = centroid(s, f);
     bool inside = PC::label_axis(s.labels[f]) != 2;
     for(int d = 0; d < 3; ++d)
       inside = inside && c[d] > lo[d] + 1e-9 && c[d] < hi[d] - 1e-9;
@@ -211,10 +218,7 @@ TEST(PlaneOrder, HoleOnThePlaneOfItsOuterLoop)
   std::size_t strip = 0;
   for(std::size_t f = 0; f < s.tris.size(); ++f)
   {
-    V3 c{{0., 0., 0.}};
-    for(std::size_t v : s.tris[f])
-      for(int d = 0; d < 3; ++d)
-        c[d] += s.pts[v][d] / 3.;
+    const V3 c = centroid(s, f);
     if(s.labels[f] == 5 && c[0] > 2. && c[0] < 3. && c[1] > 1. && c[1] < 2.)
     {
       s.labels[f] = 1; // -X

@@ -1347,6 +1347,11 @@ TEST(ChartPolygons, OrientationAndSimplicity)
   EXPECT_EQ(corner_polygons_status({corner_loop(8)}, plus_z, crossing, 1e-12), Chart_polygon_status::SIDES_CROSS);
   EXPECT_EQ(corner_polygons_status({corner_loop(8)}, plus_z, touching, 1e-12), Chart_polygon_status::SIDES_CROSS);
   EXPECT_EQ(corner_polygons_status({corner_loop(5)}, plus_z, degenerate, 1e-12), Chart_polygon_status::ZERO_LENGTH_SIDE);
+  EXPECT_STREQ(PC::internal::chart_polygon_status_name(Chart_polygon_status::VALID), "valid");
+  EXPECT_STREQ(PC::internal::chart_polygon_status_name(Chart_polygon_status::NO_LOOP), "no_boundary");
+  EXPECT_STREQ(PC::internal::chart_polygon_status_name(Chart_polygon_status::TOO_FEW_CORNERS), "too_few_corners");
+  EXPECT_STREQ(PC::internal::chart_polygon_status_name(Chart_polygon_status::WRONG_ORIENTATION), "wrong_orientation");
+  EXPECT_STREQ(PC::internal::chart_polygon_status_name(Chart_polygon_status::ZERO_LENGTH_SIDE), "zero_length_side");
   EXPECT_STREQ(PC::internal::chart_polygon_status_name(Chart_polygon_status::SIDES_CROSS), "sides_cross");
 }
 

@@ -145,22 +145,8 @@ enum class Chart_polygon_status
 // a short name of the status (report.json of polycut)
 inline const char* chart_polygon_status_name(Chart_polygon_status s)
 {
-  switch(s)
-  {
-  case Chart_polygon_status::VALID:
-    return "valid";
-  case Chart_polygon_status::NO_LOOP:
-    return "no_boundary";
-  case Chart_polygon_status::TOO_FEW_CORNERS:
-    return "too_few_corners";
-  case Chart_polygon_status::WRONG_ORIENTATION:
-    return "wrong_orientation";
-  case Chart_polygon_status::ZERO_LENGTH_SIDE:
-    return "zero_length_side";
-  case Chart_polygon_status::SIDES_CROSS:
-    return "sides_cross";
-  }
-  return "";
+  static const char* names[] = {"valid", "no_boundary", "too_few_corners", "wrong_orientation", "zero_length_side", "sides_cross"};
+  return names[static_cast<int>(s)];
 }
 
 // whether the polygons of the loops of one chart (through their corners) are simple, do not

@@ -7,6 +7,7 @@
 #include <CGAL/Polycube/hill_climbing.h>
 #include <CGAL/Polycube/label_faces.h>
 #include <CGAL/Polycube/polycube_candidates.h>
+#include <CGAL/Polycube/polycube_chart_defects.h>
 #include <CGAL/Polycube/read_input_mesh.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -73,6 +74,10 @@ int main(int argc, char** argv)
   const PC::Polycube_candidate& kept = candidates[PC::fewest_inverted_candidate(candidates)];
   for(const std::string& w : kept.polycube.warnings)
     std::cout << "  warning: " << w << "\n";
+  // why it is not clean, chart by chart (nothing when every chart is)
+  for(const PC::Polycube_chart_defect& d : PC::polycube_chart_defects(mesh, kept.polycube))
+    std::cout << "  chart of face " << d.face << " (" << PC::label_name(d.label) << ", " << d.faces << " faces, " << d.loops
+              << " loops, genus " << d.genus << "): face " << d.polygon << ", " << d.inverted_triangles << " triangles inverted\n";
   if(!PC::write_polycube_off("polycube.off", mesh, kept.polycube))
   {
     std::cerr << "cannot write polycube.off" << std::endl;

@@ -131,7 +131,7 @@ int run(const polycut::Options& opt)
   polycut::Json& labeling = report["labeling"];
   PC::Monotonicity_analysis initial_mono;
   // when the search went on for realizability: the first valid, all-monotone labeling it met
-  std::vector<std::size_t> first_valid_monotone_labels;
+  std::vector<std::size_t> first_valid_monotone_labels, unsplit_labels;
   const PC::Hill_climbing_mode mode = opt.hill_climbing == "none" ? PC::Hill_climbing_mode::NONE
                                       : opt.hill_climbing == "restartable" ? PC::Hill_climbing_mode::RESTARTABLE
                                                                           : PC::Hill_climbing_mode::FAST;
@@ -201,7 +201,9 @@ int run(const polycut::Options& opt)
     h["cap_reached"] = hc.cap_reached;
     h["realizability_iterations"] = hc.realizability_iterations;
     h["unrealizable_score"] = hc.unrealizable_score;
+    h["split_charts"] = hc.split_charts;
     first_valid_monotone_labels = hc.first_valid_monotone_labels;
+    unsplit_labels = hc.unsplit_labels;
     h["stop_reason"] = hc.stop_reason;
     timing["hill_climbing"] = progress.end("hill climbing", std::to_string(hc.iterations) + " iterations, " +
                                                               hc.stop_reason + "; collapsing triangles " +
@@ -289,18 +291,20 @@ int run(const polycut::Options& opt)
           kept.reset(new PC::Polycube_candidate(std::move(m)));
       }
     };
-    // the labeling of the search at compactness c, then, while inverted elements remain, the first
-    // valid, all-monotone one of that search
+    // the labeling of the search at compactness c, then, while inverted elements remain, the one
+    // before its chart splits and the first valid, all-monotone one of that search
     const auto solve_labelings = [&](double c, const std::vector<std::size_t>& search_labels,
-                                     const std::vector<std::size_t>& first_labels) {
+                                     const std::vector<std::size_t>& unsplit, const std::vector<std::size_t>& first_labels) {
       solve("search", c, search_labels);
-      if(kept->inverted_elements() > 0 && !first_labels.empty())
+      if(kept->inverted_elements() > 0 && !unsplit.empty())
+        solve("unsplit", c, unsplit);
+      if(kept->inverted_elements() > 0 && !first_labels.empty() && first_labels != unsplit)
         solve("first_valid_monotone", c, first_labels);
     };
     if(given)
       solve("given", opt.compactness, labels);
     else
-      solve_labelings(opt.compactness, labels, first_valid_monotone_labels);
+      solve_labelings(opt.compactness, labels, unsplit_labels, first_valid_monotone_labels);
     // while inverted elements remain: the topological step again at other compactness values (not
     // for a given labeling)
     double retry_time = 0.;
@@ -335,7 +339,7 @@ int run(const polycut::Options& opt)
       retry["time_s"] = t;
       retry_time += t;
       compactness_retries.push_back(retry);
-      solve_labelings(c, l, hr.first_valid_monotone_labels);
+      solve_labelings(c, l, hr.unsplit_labels, hr.first_valid_monotone_labels);
     }
     if(!opt.compactness_retries.empty())
       timing["compactness_retries"] = retry_time;

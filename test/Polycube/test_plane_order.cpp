@@ -11,6 +11,9 @@
 #include "test_shapes.h"
 
 #include <CGAL/Polycube/exact_polycube.h>
+#include <CGAL/Polycube/read_input_mesh.h>
+#include <CGAL/Polycube/Segmentation.h>
+#include <CGAL/Polycube/internal/chart_split.h>
 #include <CGAL/Polycube/internal/polycube_plane_order.h>
 
 #include <gtest/gtest.h>
@@ -19,7 +22,9 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <filesystem>
 #include <set>
+#include <string>
 #include <vector>
 
 namespace PC = CGAL::Polycube;
@@ -278,6 +283,127 @@ TEST(PlaneOrder, HoleOnThePlaneOfItsOuterLoop)
     EXPECT_GE(s.pts[v][1], 1.);
     EXPECT_LE(s.pts[v][1], 2.);
   }
+}
+
+// A step wall whose top and bottom border one chart: on cuboid_torus_with_step, the top is one +Y
+// chart that climbs from its lower level (y = 0.9) to its upper one (y = 1.2) along gentle ramps
+// around the hole, and meets the +X wall at x = 1 (z in [2, 3]) on both sides of it. The wall's
+// side on the outer face z = 3 then runs from the upper level to the lower one: its two end
+// corners lie on the same y plane group, an order no planes satisfy. The split cuts the top along
+// its tilted faces, so that the two corners lie on two +Y charts.
+TEST(ChartSplit, AStepWallWhoseTopAndBottomBorderOneChart)
+{
+  const std::string path = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/cuboid_torus_with_step_remeshed.off";
+  if(!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " is absent (the shared data folder is not next to the project)";
+  Mesh m;
+  PC::Input_report rep;
+  PC::read_input_mesh(path, m, rep);
+  Surface s = polycube_surface(m);
+  // the normal labeling has a side whose end corners lie on one plane group of y
+  std::vector<PC::internal::Chart_side> sides = PC::internal::chart_sides(s.cl, s.cd, s.tris, s.pts);
+  std::size_t self_orders = 0;
+  for(const PC::internal::Chart_side& sd : sides)
+    if(sd.axis == 1 && s.av[1].var[sd.first] < s.av[1].number_of_groups && s.av[1].var[sd.first] == s.av[1].var[sd.last])
+      ++self_orders;
+  ASSERT_GT(self_orders, 0u);
+  const std::size_t score_before = PC::internal::unrealizable_labeling(s.tris, s.pts, s.labels).score();
+  ASSERT_GT(score_before, 0u);
+
+  const std::vector<PC::internal::Chart_split> splits = PC::internal::self_order_splits(s.tris, s.pts, s.labels);
+  ASSERT_FALSE(splits.empty());
+  const PC::internal::Chart_split& sp = splits.front();
+  EXPECT_EQ(PC::label_axis(s.cd.chart_label[sp.chart]), 1u);
+  EXPECT_NE(PC::label_axis(sp.label), 1u);
+  ASSERT_FALSE(sp.faces.empty());
+  for(std::size_t f : sp.faces)
+    EXPECT_EQ(s.cd.face_chart[f], sp.chart);
+  // with the strip relabeled, the side's two corners are on two charts of y, each one the only chart
+  // of y at its corner (found from the faces around it, independently of the plane groups)
+  std::vector<std::size_t> split_labels = s.labels;
+  for(std::size_t f : sp.faces)
+    split_labels[f] = sp.label;
+  const PC::internal::Chart_decomposition cd = PC::internal::compute_charts(s.tris, split_labels);
+  auto y_chart_at = [&](std::size_t v) {
+    std::set<std::size_t> charts;
+    for(std::size_t f = 0; f < s.tris.size(); ++f)
+      if(std::find(s.tris[f].begin(), s.tris[f].end(), v) != s.tris[f].end() && PC::label_axis(split_labels[f]) == 1)
+        charts.insert(cd.face_chart[f]);
+    EXPECT_EQ(charts.size(), 1u);
+    return charts.empty() ? std::size_t(-1) : *charts.begin();
+  };
+  const PC::internal::Chart_side& sd = sides[sp.side];
+  EXPECT_NE(y_chart_at(sd.first), y_chart_at(sd.last));
+
+  // the driver keeps it: valid, all-monotone and realizable, only faces of the split chart changed
+  PC::Segmentation<Mesh> seg(m);
+  std::vector<std::size_t> labels = s.labels;
+  std::size_t score = 0;
+  EXPECT_GE(PC::internal::split_unrealizable_charts(seg, labels, CGAL::parameters::default_values(), score), 1u);
+  EXPECT_EQ(score, 0u);
+  EXPECT_EQ(PC::internal::unrealizable_labeling(s.tris, s.pts, labels).score(), 0u);
+  EXPECT_TRUE(seg.is_valid());
+  PC::Monotonicity_analysis mono;
+  PC::compute_turning_points(seg, mono);
+  EXPECT_TRUE(mono.all_monotone());
+  for(std::size_t f = 0; f < labels.size(); ++f)
+    if(labels[f] != s.labels[f])
+      EXPECT_EQ(s.cd.face_chart[f], sp.chart);
+
+  // and its exact PolyCube has no inverted element
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, labels);
+  EXPECT_EQ(r.flipped_tetrahedra, 0u);
+  EXPECT_EQ(r.flipped_triangles, 0u);
+  EXPECT_EQ(r.invalid_chart_polygons, 0u);
+}
+
+// The corners that the plane orders need on two planes: the two ends of a side whose corners share a
+// group, then, around a cycle of two orders, the corner of each order on the group between them.
+TEST(ChartSplit, GroupSeparationsOfSelfOrdersAndCycles)
+{
+  // points 0..5 on the x axis; groups of x: points 0, 3, 4, 5 on group 0, points 1, 2 on group 1
+  std::vector<V3> pts;
+  for(int i = 0; i < 6; ++i)
+    pts.push_back(V3{{double(i), 0., 0.}});
+  std::array<PC::internal::Axis_variables, 3> av;
+  av[0].number_of_groups = 2;
+  av[0].number_of_variables = 2;
+  av[0].var = {0, 1, 1, 0, 0, 0};
+  for(int a = 1; a < 3; ++a)
+  {
+    av[std::size_t(a)].var.assign(6, 0);
+    av[std::size_t(a)].number_of_groups = 1;
+    av[std::size_t(a)].number_of_variables = 1;
+  }
+  auto side = [](std::size_t first, std::size_t last) {
+    PC::internal::Chart_side sd;
+    sd.first = first;
+    sd.last = last;
+    sd.axis = 0;
+    sd.direction = 1;
+    return sd;
+  };
+  // side 0: group 1 above group 0; side 1: group 0 above group 1 (a cycle); side 2: group 0 above itself
+  const std::vector<PC::internal::Chart_side> sides{side(0, 1), side(2, 3), side(4, 5)};
+  const std::vector<PC::internal::Group_separation> seps = PC::internal::group_separations(sides, av, pts, 16);
+  ASSERT_EQ(seps.size(), 3u);
+  EXPECT_EQ(seps[0].group, 0u); // the self order first
+  EXPECT_EQ(seps[0].first, 4u);
+  EXPECT_EQ(seps[0].last, 5u);
+  EXPECT_EQ(seps[0].side, 2u);
+  EXPECT_DOUBLE_EQ(seps[0].reach, 1.);
+  std::set<std::array<std::size_t, 3> > cycle; // (group, corner, corner)
+  for(std::size_t k = 1; k < seps.size(); ++k)
+  {
+    EXPECT_EQ(seps[k].axis, 0);
+    EXPECT_DOUBLE_EQ(seps[k].reach, 1.); // the sides' length (the corners are 1 or 3 apart)
+    cycle.insert({{seps[k].group, std::min(seps[k].first, seps[k].last), std::max(seps[k].first, seps[k].last)}});
+  }
+  // on group 1, the top of side 0 (point 1) and the bottom of side 1 (point 2); on group 0, the top
+  // of side 1 (point 3) and the bottom of side 0 (point 0)
+  const std::set<std::array<std::size_t, 3> > expected{{{1, 1, 2}}, {{0, 0, 3}}};
+  EXPECT_EQ(cycle, expected);
+  EXPECT_EQ(PC::internal::group_separations(sides, av, pts, 1).size(), 2u); // at most one from the cycle
 }
 
 TEST(PlaneOrder, Cycles)

@@ -392,7 +392,7 @@ void check_run(const std::string& mesh, const fs::path& out, const std::string& 
     if(extra.find("graphcut") == std::string::npos)
     {
       ASSERT_TRUE(lab.has("hill_climbing"));
-      for(const char* k : {"iterations", "stop_reason", "realizability_iterations", "unrealizable_score"})
+      for(const char* k : {"iterations", "stop_reason", "realizability_iterations", "unrealizable_score", "split_charts"})
         EXPECT_TRUE(lab["hill_climbing"].has(k)) << k;
       EXPECT_TRUE(rep["parameters"].has("realizability_iterations"));
     }
@@ -460,9 +460,10 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
                        "unfolded_sides", "locally_relabeled_faces", "refined_edges", "collapsed_edges", "reembedded_charts", "labeling", "repair_realizability", "solved_again", "candidates",
                        "charts_with_handles", "chart_defects"})
     EXPECT_TRUE(rep["polycube"].has(k)) << k;
-  // the labeling of the search first; the first valid, all-monotone one only when that leaves inverted elements
+  // the labeling of the search first; the one before its chart splits and the first valid, all-monotone one only
+  // when that leaves inverted elements
   const std::string kept = rep["polycube"]["labeling"].string;
-  EXPECT_TRUE(kept == "search" || kept == "first_valid_monotone") << kept;
+  EXPECT_TRUE(kept == "search" || kept == "unsplit" || kept == "first_valid_monotone") << kept;
   const Value& cands = rep["polycube"]["candidates"];
   ASSERT_EQ(cands.kind, Value::ARRAY);
   ASSERT_GE(cands.array.size(), 1u);

@@ -11,6 +11,7 @@
 #include <CGAL/Polycube/Multilabel_energy.h>
 #include <CGAL/Polycube/Segmentation.h>
 #include <CGAL/Polycube/internal/collapsed_triangles.h>
+#include <CGAL/Polycube/internal/chart_split.h>
 #include <CGAL/Polycube/internal/hill_climbing_branch.h>
 #include <CGAL/Polycube/internal/labeling_feasibility.h>
 #include <CGAL/Polycube/label.h>
@@ -110,6 +111,15 @@ struct Hill_climbing_result
   /// triangles removed likewise); empty otherwise. Which of the two gives the better exact PolyCube varies
   /// from mesh to mesh: `polycut --stage polycube` tries this one when the other leaves inverted elements.
   std::vector<std::size_t> first_valid_monotone_labels;
+  /// charts split by a strip of another label because their plane group had to lie above itself (a
+  /// side whose two end corners lie on that chart, such as a step wall whose top and bottom border
+  /// the same chart) or lay on a cycle of plane orders, each kept when the labeling stayed valid and
+  /// all-monotone and its realizability score dropped (see `hill_climb()`)
+  std::size_t split_charts = 0;
+  /// when charts were split (`split_charts` > 0): the labeling before the splits, collapsing triangles
+  /// removed likewise (which of the two gives the better exact PolyCube varies: `polycut --stage
+  /// polycube` tries this one too when the other leaves inverted elements); empty otherwise
+  std::vector<std::size_t> unsplit_labels;
 };
 
 /// \cond SKIP_IN_MANUAL
@@ -594,6 +604,23 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
  * and it is also returned in `Hill_climbing_result::first_valid_monotone_labels` when the search
  * returns another one.
  *
+ * <b>Chart splits.</b> A chart side whose two end corners lie on one plane group of the axis it
+ * runs along asks that plane to lie above itself, typically a step wall whose top and bottom border
+ * the same chart, which climbs from one level to the other along a slope elsewhere. Likewise, two
+ * orders of a cycle meet on a plane group, one order's corner going to it and the other's leaving
+ * it. Perturbations at the corners cannot answer these: when both corners lie on one chart of the
+ * group, that chart has to be split between them. When the returned labeling is valid, all-monotone
+ * and not realizable (and `max_realizability_iterations` is not 0), strips of another label are
+ * proposed across such a chart (self orders first, then at most 16 corner pairs of cycles): for each
+ * label of another axis, the cheapest path of faces from one arc of the chart's boundary between the
+ * two corners to the other, away from the corners, where faces whose normals lean toward that label
+ * cost exponentially less and steps back along the strip's direction cost more, widened by one or
+ * two rings of faces. The cheapest first, the first strip that keeps the labeling valid and
+ * all-monotone and lowers its realizability score is kept, and the search for strips starts again
+ * (8 rounds and 48 strips tried at most)
+ * (`Hill_climbing_result::split_charts`; the labeling before the splits is returned in
+ * `Hill_climbing_result::unsplit_labels`). This is not in the paper.
+ *
  * <b>Collapsing triangles.</b> In the exact PolyCube (`compute_exact_polycube()`), the charts of an
  * axis \f$b\f$ that share a vertex form one <em>plane group</em>, whose vertices all get the same
  * coordinate \f$b\f$. A face of label axis \f$a\f$ whose three vertices all lie on (faces of) one
@@ -700,6 +727,24 @@ Hill_climbing_result hill_climb(const TriangleMesh& tm, const Labeling_energy& e
       labels.swap(again);
     }
   }
+  // a valid, all-monotone labeling whose chart must lie above itself (a self order) or on a cycle of
+  // plane orders: a strip of another label across that chart, along its most tilted faces
+  if(result.valid && result.all_monotone && result.unrealizable_score > 0 &&
+     choose_parameter(get_parameter(np, internal_np::max_realizability_iterations), std::size_t(30)) > 0)
+  {
+    Segmentation<TriangleMesh> seg(tm);
+    const std::vector<std::size_t> before = labels;
+    std::size_t score = result.unrealizable_score;
+    result.split_charts = internal::split_unrealizable_charts(seg, labels, np, score);
+    if(result.split_charts > 0)
+    {
+      result.unsplit_labels = before;
+      result.unrealizable_score = score;
+      result.energy = energy.evaluate(labels);
+      result.stop_reason += "; " + std::to_string(result.split_charts) + " charts split by a strip" +
+                            (score == 0 ? ", realizable" : "");
+    }
+  }
   if(choose_parameter(get_parameter(np, internal_np::remove_collapsing_triangles), true))
   {
     Segmentation<TriangleMesh> seg(tm);
@@ -709,6 +754,8 @@ Hill_climbing_result hill_climb(const TriangleMesh& tm, const Labeling_energy& e
       if(result.first_valid_monotone_labels == labels)
         result.first_valid_monotone_labels.clear();
     }
+    if(!result.unsplit_labels.empty())
+      internal::remove_collapsing_triangles(seg, result.unsplit_labels, np);
     const internal::Collapse_cleanup_result c = internal::remove_collapsing_triangles(seg, labels, np);
     result.collapsing_triangles_before_cleanup = c.before;
     result.collapsing_triangles = c.after;

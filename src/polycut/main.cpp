@@ -430,6 +430,7 @@ int run(const polycut::Options& opt)
     j["locally_relabeled_faces"] = pc.locally_relabeled_faces;
     j["refined_edges"] = pc.refined_edges;
     j["collapsed_edges"] = pc.collapsed_edges;
+    j["refilled_cavities"] = pc.refilled_cavities;
     j["reembedded_charts"] = pc.reembedded_charts;
     j["unfolded_sides"] = pc.unfolded_sides;
     j["surface_self_intersects"] = pc.surface_self_intersects;

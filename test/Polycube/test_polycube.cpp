@@ -719,6 +719,40 @@ TEST(ExactPolycube, BoundaryOrderPairsHoldOnPolycubeInputs)
   }
 }
 
+// a tetrahedron edge (or two, through an interior vertex) from a face of label +a down to one of
+// label -a keeps the +a plane above the -a plane: on a box, exactly one such pair per axis
+TEST(ExactPolycube, ThicknessOrderPairsOfABox)
+{
+  const Mesh m = make_subdivided_cube(3);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, labels);
+  std::vector<V3> pts;
+  std::vector<PC::internal::Tri> tris;
+  surface_arrays(m, pts, tris);
+  const PC::internal::Chart_decomposition cd = PC::internal::compute_charts(tris, labels);
+  const auto edges = PC::internal::tetrahedral_mesh_edges(r.tets);
+  for(int a = 0; a < 3; ++a)
+  {
+    const PC::internal::Axis_variables av = PC::internal::make_axis_variables(a, cd, tris, r.tets.points.size());
+    ASSERT_EQ(av.number_of_groups, 2u);
+    std::size_t top = 0;
+    for(std::size_t f = 0; f < tris.size(); ++f)
+      if(PC::label_axis(labels[f]) == std::size_t(a) && PC::label_sign(labels[f]) > 0)
+        top = av.var[tris[f][0]];
+    const auto pairs = PC::internal::thickness_order_pairs(a, av, tris, labels, edges, r.tets.points, 1e-9);
+    ASSERT_EQ(pairs.size(), 1u) << "axis " << a;
+    EXPECT_EQ(pairs[0].hi, top);
+    EXPECT_EQ(pairs[0].lo, 1 - top);
+    EXPECT_GT(pairs[0].gap, 0.5); // the cube has side 1: some path crosses most of it
+    EXPECT_LE(pairs[0].gap, 1. + 1e-12);
+    // turned upside down (the soft solution mirrored along a), no path goes down from +a to -a
+    std::vector<V3> mirrored = r.tets.points;
+    for(V3& p : mirrored)
+      p[std::size_t(a)] = -p[std::size_t(a)];
+    EXPECT_TRUE(PC::internal::thickness_order_pairs(a, av, tris, labels, edges, mirrored, 1e-9).empty());
+  }
+}
+
 namespace {
 
 // the faces around vertex v, their labels, and those of them alone in their label around v
@@ -1127,6 +1161,24 @@ struct ExactPolycubeDisplacedVertex : ::testing::Test
     expect_tetrahedral_mesh_of_the_surface(tets, tris);
   }
 
+  // `repair` (a change of `tets` and `h` that returns a count) counts more than 0 and leaves no
+  // inverted tetrahedron, the surface and a positive input of the same volume; called again, it
+  // counts 0 and changes nothing. Returns its first count.
+  template <class Repair>
+  std::size_t expect_full_repair(Repair repair)
+  {
+    const double input_volume = total_and_negative_volume(tets, tets.points).first;
+    const std::size_t count = repair(tets, h);
+    EXPECT_GT(count, 0u);
+    EXPECT_EQ(tets.points.size(), h.size());
+    EXPECT_EQ(PC::internal::count_inverted_tetrahedra(tets, h), 0u);
+    expect_same_surface_and_positive_input(input_volume);
+    const PC::Tetrahedral_mesh unchanged = tets;
+    EXPECT_EQ(repair(tets, h), 0u);
+    EXPECT_EQ(tets.tetrahedra, unchanged.tetrahedra);
+    return count;
+  }
+
   PC::Polycube_result r;
   std::vector<PC::internal::Tri> tris;
   std::size_t ns = 0;
@@ -1151,18 +1203,82 @@ TEST_F(ExactPolycubeDisplacedVertex, EdgeSplitsAroundInvertedTetrahedra)
 // the tetrahedra it inverts
 TEST_F(ExactPolycubeDisplacedVertex, EdgeCollapsesRemoveInvertedTetrahedra)
 {
-  const double input_volume = total_and_negative_volume(tets, tets.points).first;
-  const std::size_t collapses = PC::internal::collapse_edges_of_inverted_tetrahedra(tets, h);
-  EXPECT_GT(collapses, 0u);
-  EXPECT_EQ(tets.points.size(), h.size());
+  const std::size_t collapses = expect_full_repair(
+    [](PC::Tetrahedral_mesh& t, std::vector<V3>& p) { return PC::internal::collapse_edges_of_inverted_tetrahedra(t, p); });
   EXPECT_EQ(tets.points.size() + collapses, r.tets.points.size()); // one interior point fewer each
   EXPECT_LT(tets.tetrahedra.size(), r.tets.tetrahedra.size());
-  EXPECT_EQ(PC::internal::count_inverted_tetrahedra(tets, h), 0u);
-  expect_same_surface_and_positive_input(input_volume);
-  // nothing inverted: nothing to collapse
-  const PC::Tetrahedral_mesh unchanged = tets;
-  EXPECT_EQ(PC::internal::collapse_edges_of_inverted_tetrahedra(tets, h), 0u);
-  EXPECT_EQ(tets.tetrahedra, unchanged.tetrahedra);
+}
+
+// an interior vertex pushed out through a side: the cavity of its star (or of its star with a
+// neighbour's) is filled again by a cone from a new vertex inside it, in the input and the PolyCube
+TEST_F(ExactPolycubeDisplacedVertex, CavitiesRefilledAroundInvertedTetrahedra)
+{
+  expect_full_repair([](PC::Tetrahedral_mesh& t, std::vector<V3>& p) {
+    return PC::internal::refill_cavities_of_inverted_tetrahedra(t, p);
+  });
+  EXPECT_LE(tets.points.size(), r.tets.points.size()); // each cavity's new vertex replaces one of its own
+}
+
+// the cavity of one or two neighbouring interior vertices is a ball whose kernel holds their
+// positions; that of two interior vertices with disjoint stars is two balls, refused
+TEST_F(ExactPolycubeDisplacedVertex, CavityOfNeighbouringInteriorVertices)
+{
+  std::vector<std::vector<std::size_t> > vertex_tets(tets.points.size());
+  for(std::size_t t = 0; t < tets.tetrahedra.size(); ++t)
+    for(std::size_t v : tets.tetrahedra[t])
+      vertex_tets[v].push_back(t);
+  const std::size_t u = ns;
+  std::set<std::size_t> star_vertices;
+  for(std::size_t t : vertex_tets[u])
+    star_vertices.insert(tets.tetrahedra[t].begin(), tets.tetrahedra[t].end());
+  std::size_t w = std::size_t(-1), far = std::size_t(-1);
+  for(std::size_t v : star_vertices)
+    if(v > u && w == std::size_t(-1))
+      w = v;
+  for(std::size_t v = ns + 1; v < tets.points.size() && far == std::size_t(-1); ++v)
+  {
+    bool disjoint = star_vertices.count(v) == 0;
+    for(std::size_t t : vertex_tets[v])
+      for(std::size_t x : tets.tetrahedra[t])
+        disjoint = disjoint && star_vertices.count(x) == 0;
+    if(disjoint)
+      far = v;
+  }
+  ASSERT_NE(w, std::size_t(-1)) << "an interior neighbour of the first interior vertex";
+  PC::internal::Cavity one, two, apart;
+  ASSERT_TRUE(PC::internal::make_cavity({u}, tets.tetrahedra, vertex_tets, one));
+  EXPECT_EQ(one.tetrahedra.size(), vertex_tets[u].size());
+  EXPECT_EQ(one.cone.size(), vertex_tets[u].size()); // each tetrahedron of a star has one face on its link
+  ASSERT_TRUE(PC::internal::make_cavity({u, w}, tets.tetrahedra, vertex_tets, two));
+  std::size_t around_edge = 0;
+  for(std::size_t t : vertex_tets[u])
+    around_edge += std::count(tets.tetrahedra[t].begin(), tets.tetrahedra[t].end(), w);
+  EXPECT_EQ(two.tetrahedra.size(), vertex_tets[u].size() + vertex_tets[w].size() - around_edge);
+  EXPECT_EQ(two.cone.size(), two.tetrahedra.size() - around_edge);
+  // in the input, the kernel of the pair's cavity is not empty, and its centre sees every face
+  V3 centre;
+  ASSERT_TRUE(PC::internal::cone_chebyshev_centre(two.cone, tets.points, centre));
+  for(PC::internal::Tet C : two.cone)
+  {
+    std::vector<V3> p(4);
+    for(int k = 0; k < 4; ++k)
+      p[std::size_t(k)] = C[std::size_t(k)] == PC::internal::Cavity::apex ? centre : tets.points[C[std::size_t(k)]];
+    EXPECT_FALSE(PC::internal::is_inverted_tetrahedron({{0, 1, 2, 3}}, p));
+  }
+  // the PolyCube star of the vertex pushed out to x = 1.6: its kernel lies inside the cube, where
+  // the cone from its centre is positive
+  V3 image;
+  ASSERT_TRUE(PC::internal::cone_chebyshev_centre(one.cone, h, image));
+  EXPECT_LT(image[0], 1.);
+  for(PC::internal::Tet C : one.cone)
+  {
+    std::vector<V3> p(4);
+    for(int k = 0; k < 4; ++k)
+      p[std::size_t(k)] = C[std::size_t(k)] == PC::internal::Cavity::apex ? image : h[C[std::size_t(k)]];
+    EXPECT_FALSE(PC::internal::is_inverted_tetrahedron({{0, 1, 2, 3}}, p));
+  }
+  ASSERT_NE(far, std::size_t(-1)) << "an interior vertex whose star does not touch that of the first";
+  EXPECT_FALSE(PC::internal::make_cavity({u, far}, tets.tetrahedra, vertex_tets, apart));
 }
 
 // a chart-interior vertex pushed out of its PolyCube face, past a side: the chart is embedded

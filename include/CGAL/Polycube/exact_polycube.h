@@ -17,6 +17,7 @@
 #include <CGAL/Polycube/internal/deformation_chart_embedding.h>
 #include <CGAL/Polycube/internal/deformation_corner_repair.h>
 #include <CGAL/Polycube/internal/deformation_hard_planarity.h>
+#include <CGAL/Polycube/internal/deformation_cavity_refill.h>
 #include <CGAL/Polycube/internal/deformation_edge_collapse.h>
 #include <CGAL/Polycube/internal/deformation_edge_split.h>
 #include <CGAL/Polycube/internal/deformation_local_moves.h>
@@ -78,6 +79,7 @@ struct Polycube_result
   std::size_t unfolded_sides = 0;                    ///< chart sides whose vertices were out of order along their PolyCube edge after the untangling, placed again by arc length
   std::size_t refined_edges = 0;                     ///< interior edges of tetrahedra inverted after the untangling split at a new vertex (midpoint in the input), each kept when fewer tetrahedra around it are inverted; counted in `tets`
   std::size_t collapsed_edges = 0;                   ///< edges of tetrahedra inverted after the edge splits collapsed into one of their ends, removing an interior vertex, each when the input stays positive and fewer tetrahedra of its star are inverted; counted in `tets`
+  std::size_t refilled_cavities = 0;                 ///< cavities around tetrahedra inverted after the edge splits and collapses (the stars of one to three interior vertices) filled again by a cone from one new vertex, placed at the centre of its kernel in the input and in the PolyCube; counted in `tets`
   std::size_t reembedded_charts = 0;                  ///< charts with inverted triangles after the untangling embedded again in their PolyCube face (mean value weights on the input, boundary kept or placed by arc length), the volume untangled with the surface fixed; kept when that leaves fewer inverted elements
   std::size_t locally_relabeled_faces = 0;           ///< faces alone in their chart at a corner, inverted after the untangling, relabeled with their vertices snapped to the planes of their new charts (they count in `relabeled_faces`)
   std::size_t contradictory_chart_sides = 0;         ///< chart sides whose required plane order contradicts others (a cycle of orders) after the first hard solve: the labeling cannot realize them
@@ -105,7 +107,11 @@ struct Polycube_result
  * between two charts runs along the third axis in the direction it has on the input, and the planes
  * through its end corners are ordered accordingly; a hole of a chart stays inside its outer loop
  * (along each in-plane axis, the hole's lowest and highest planes lie between the outer loop's, as
- * on the input); plus the orders of the soft solution that do not contradict these.
+ * on the input); two charts of opposite labels of one axis joined through the volume (a
+ * tetrahedron edge, or two through an interior vertex, going down along that axis in the soft
+ * solution from the chart of positive label to the other) keep their order, so that the volume
+ * between them keeps a positive thickness; plus the orders of the soft solution that do not
+ * contradict these.
  *
  * Inverted tetrahedra and triangles are counted with exact orientation predicates and, when there
  * are any, untangled: the regularized barrier energy of Garanzha et al. ("Foldover-free maps in 50
@@ -173,7 +179,13 @@ struct Polycube_result
  * end in its place, in the input and in the PolyCube; a collapse is made when the input tetrahedra
  * stay positive (the star is then the same ball, cut anew) and fewer tetrahedra of the star are
  * inverted in the PolyCube, and the greedy pass runs again (`Polycube_result::collapsed_edges`;
- * `tets` no longer has the removed points).
+ * `tets` no longer has the removed points). Tetrahedra inverted after that have one to three
+ * neighbouring interior vertices removed together, and the union of their stars (a cavity whose
+ * boundary must be one sphere) filled again by the cone from one new vertex, placed in the input
+ * and in the PolyCube at the centre of the kernel of the cavity's boundary (the point farthest
+ * inside the planes of its faces, an exact linear program); this is made when the input cone is
+ * positive and the PolyCube cone has fewer inverted tetrahedra than the cavity, and the greedy pass
+ * runs again (`Polycube_result::refilled_cavities`).
  *
  * \tparam TriangleMesh a model of `FaceListGraph`
  * \tparam NamedParameters a sequence of \ref Polycube_namedparameters "Named Parameters"
@@ -689,6 +701,20 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     if(verbose && res.collapsed_edges > 0)
       std::cerr << "polycube: " << res.collapsed_edges << " edges of inverted tetrahedra collapsed: "
                 << internal::count_inverted_tetrahedra(res.tets, h) << " tetrahedra inverted" << std::endl;
+    // tetrahedra still inverted: a few interior vertices around them removed together, and their
+    // cavity filled again by a cone from one new vertex (when it sees the cavity's boundary from
+    // inside in the input), then the greedy moves again
+    if(internal::count_inverted_tetrahedra(res.tets, h) > 0)
+    {
+      res.refilled_cavities = internal::refill_cavities_of_inverted_tetrahedra(res.tets, h);
+      if(res.refilled_cavities > 0)
+      {
+        res.local_moves += internal::greedy_local_untangling(res.tets, tris, work_labels, points.size(), h);
+        if(verbose)
+          std::cerr << "polycube: " << res.refilled_cavities << " cavities of inverted tetrahedra filled again: "
+                    << internal::count_inverted_tetrahedra(res.tets, h) << " tetrahedra inverted" << std::endl;
+      }
+    }
   }
   for(std::size_t f = 0; f < tris.size(); ++f)
     res.relabeled_faces += work_labels[f] != labels[f] ? 1 : 0;

@@ -141,40 +141,7 @@ inline std::size_t collapse_edges_of_inverted_tetrahedra(Tetrahedral_mesh& tets,
   }
   if(collapses == 0)
     return 0;
-  // renumber: the live tetrahedra, the points they use (the surface points all stay)
-  std::vector<std::size_t> new_index(h.size(), std::size_t(-1));
-  for(std::size_t v = 0; v < ns; ++v)
-    new_index[v] = v;
-  std::vector<Tet> kept;
-  for(std::size_t t = 0; t < tets.tetrahedra.size(); ++t)
-    if(alive[t])
-    {
-      kept.push_back(tets.tetrahedra[t]);
-      for(std::size_t v : tets.tetrahedra[t])
-        if(v >= ns)
-          new_index[v] = 0; // used
-    }
-  std::size_t n = ns;
-  std::vector<Vec3> points, image;
-  points.reserve(h.size());
-  image.reserve(h.size());
-  for(std::size_t v = 0; v < h.size(); ++v)
-  {
-    if(v >= ns)
-    {
-      if(new_index[v] == std::size_t(-1))
-        continue;
-      new_index[v] = n++;
-    }
-    points.push_back(tets.points[v]);
-    image.push_back(h[v]);
-  }
-  for(Tet& T : kept)
-    for(std::size_t& v : T)
-      v = new_index[v];
-  tets.tetrahedra.swap(kept);
-  tets.points.swap(points);
-  h.swap(image);
+  remove_dead_tetrahedra_and_unused_points(tets, h, alive);
   return collapses;
 }
 

@@ -285,6 +285,69 @@ inline std::array<std::vector<Order_pair>, 3> hole_order_pairs(const Chart_decom
   return pairs;
 }
 
+// the orders that keep the volume between two charts of opposite labels of axis a positive: a
+// tetrahedron edge (or a path of two edges through an interior vertex, monotone along a) joins a
+// point of a chart of label +a to a point of a chart of label -a lying below it along a in the
+// soft solution u; the segment is inside the volume, so the plane of the +a chart must stay above
+// that of the -a chart, or the column of volume between them turns over. Returns the pairs of
+// plane groups of axis a, each with the largest difference seen as gap.
+inline std::vector<Order_pair> thickness_order_pairs(int a, const Axis_variables& av, const std::vector<Tri>& tris,
+                                                     const std::vector<std::size_t>& labels,
+                                                     const std::vector<std::pair<std::size_t, std::size_t> >& edges,
+                                                     const std::vector<Vec3>& u, double eps)
+{
+  // per point: +1 on charts of label +a only, -1 on charts of label -a only, else 0
+  std::vector<int> side(u.size(), 0);
+  std::vector<char> mixed(u.size(), 0);
+  for(std::size_t f = 0; f < tris.size(); ++f)
+  {
+    if(int(label_axis(labels[f])) != a)
+      continue;
+    const int sg = label_sign(labels[f]);
+    for(std::size_t v : tris[f])
+    {
+      if(side[v] != 0 && side[v] != sg)
+        mixed[v] = 1;
+      side[v] = sg;
+    }
+  }
+  for(std::size_t v = 0; v < u.size(); ++v)
+    if(mixed[v] || (side[v] != 0 && av.var[v] >= av.number_of_groups))
+      side[v] = 0;
+  std::map<std::pair<std::size_t, std::size_t>, double> gaps;
+  auto add = [&](std::size_t top, std::size_t bottom) {
+    const double d = u[top][a] - u[bottom][a];
+    const std::size_t A = av.var[top], B = av.var[bottom];
+    if(A == B || !(d > eps))
+      return;
+    double& g = gaps[std::make_pair(A, B)];
+    g = std::max(g, d);
+  };
+  std::vector<std::vector<std::size_t> > interior_neighbours(u.size());
+  for(const auto& e : edges)
+  {
+    const std::size_t v = e.first, w = e.second;
+    if(side[v] > 0 && side[w] < 0)
+      add(v, w);
+    else if(side[w] > 0 && side[v] < 0)
+      add(w, v);
+    if(side[v] != 0 && side[w] == 0 && av.var[w] >= av.number_of_groups)
+      interior_neighbours[w].push_back(v);
+    if(side[w] != 0 && side[v] == 0 && av.var[v] >= av.number_of_groups)
+      interior_neighbours[v].push_back(w);
+  }
+  for(std::size_t i = 0; i < u.size(); ++i)
+    for(std::size_t v : interior_neighbours[i])
+      if(side[v] > 0 && u[v][a] > u[i][a])
+        for(std::size_t w : interior_neighbours[i])
+          if(side[w] < 0 && u[i][a] > u[w][a])
+            add(v, w);
+  std::vector<Order_pair> pairs;
+  for(const auto& g : gaps)
+    pairs.push_back(Order_pair{g.first.first, g.first.second, g.second});
+  return pairs;
+}
+
 // the unknowns of the untangling: per axis, the plane groups first, then the free coordinates
 inline Reduced_coordinates reduced_coordinates(const std::array<Axis_variables, 3>& avs)
 {
@@ -459,6 +522,9 @@ Planar_untangled hard_planar_solve(const Tetrahedral_mesh& tets, Deformation& de
     std::set<std::pair<std::size_t, std::size_t> > known;
     for(const Order_pair& p : pairs)
       known.insert(std::make_pair(p.hi, p.lo));
+    for(const Order_pair& p : thickness_order_pairs(a, av, tris, labels, def.edges(), u, 1e-9 * diag))
+      if(!known.count(std::make_pair(p.lo, p.hi)) && known.insert(std::make_pair(p.hi, p.lo)).second)
+        pairs.push_back(p);
     for(const Order_pair& p : order_pairs(a, cd, av, u, 1e-9 * diag))
       if(!known.count(std::make_pair(p.lo, p.hi)) && known.insert(std::make_pair(p.hi, p.lo)).second)
         pairs.push_back(p);

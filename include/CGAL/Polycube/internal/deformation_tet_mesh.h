@@ -60,6 +60,48 @@ inline Tri sorted_triple(std::size_t a, std::size_t b, std::size_t c)
 constexpr int tet_edges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
 constexpr int tet_facets[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
 
+// keeps the tetrahedra of `tm` marked `alive` and the points they use (the surface points, the
+// first `tm.number_of_surface_points`, all stay), in order, with `h` (PolyCube points of the same
+// indexing) along; the tetrahedra are renumbered
+inline void remove_dead_tetrahedra_and_unused_points(Tetrahedral_mesh& tm, std::vector<Vec3>& h,
+                                                     const std::vector<char>& alive)
+{
+  const std::size_t ns = tm.number_of_surface_points;
+  std::vector<std::size_t> new_index(h.size(), std::size_t(-1));
+  for(std::size_t v = 0; v < ns; ++v)
+    new_index[v] = v;
+  std::vector<Tet> kept;
+  for(std::size_t t = 0; t < tm.tetrahedra.size(); ++t)
+    if(alive[t])
+    {
+      kept.push_back(tm.tetrahedra[t]);
+      for(std::size_t v : tm.tetrahedra[t])
+        if(v >= ns)
+          new_index[v] = 0; // used
+    }
+  std::size_t n = ns;
+  std::vector<Vec3> points, image;
+  points.reserve(h.size());
+  image.reserve(h.size());
+  for(std::size_t v = 0; v < h.size(); ++v)
+  {
+    if(v >= ns)
+    {
+      if(new_index[v] == std::size_t(-1))
+        continue;
+      new_index[v] = n++;
+    }
+    points.push_back(tm.points[v]);
+    image.push_back(h[v]);
+  }
+  for(Tet& T : kept)
+    for(std::size_t& v : T)
+      v = new_index[v];
+  tm.tetrahedra.swap(kept);
+  tm.points.swap(points);
+  h.swap(image);
+}
+
 /// Statistics of `prepare_tetrahedral_mesh()`.
 struct Tet_preparation_statistics
 {

@@ -1,0 +1,339 @@
+// Copyright (c) 2026 CGAL Polycube contributors.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// Author(s) : CGAL Polycube team
+//
+// The last inverted tetrahedra of an exact PolyCube often have one interior vertex whose star has
+// no point that sees its whole link from inside (an empty kernel): no move of that vertex helps,
+// nor the split or the collapse of one of its edges. A few interior vertices S next to each other
+// are then removed together, and the union of their stars (the cavity) is filled again by the cone
+// from one new vertex over the cavity's boundary.
+//
+// The boundary of the cavity is made of the faces opposite the vertex of S of the tetrahedra with
+// exactly one vertex in S (the other faces of the cavity's tetrahedra all hold a vertex of S). It
+// must be one closed surface of genus 0 (every edge in two faces, Euler characteristic 2). The new
+// vertex goes, in the input and in the PolyCube separately, to the point farthest inside the
+// planes of the boundary faces (the Chebyshev centre of the kernel: a small linear program, solved
+// exactly). When that point sees every face from inside in the input, the cone is a triangulation
+// of the same ball: the input stays a valid tetrahedral mesh with the same surface triangles, and
+// the input and the PolyCube keep a common connectivity (the volume map). A cavity is re-filled
+// when the input cone is positive and the PolyCube cone has fewer inverted tetrahedra than the
+// cavity.
+
+#ifndef CGAL_POLYCUBE_INTERNAL_DEFORMATION_CAVITY_REFILL_H
+#define CGAL_POLYCUBE_INTERNAL_DEFORMATION_CAVITY_REFILL_H
+
+#include <CGAL/Polycube/internal/deformation_hard_planarity.h>
+#include <CGAL/Polycube/internal/deformation_tet_mesh.h>
+
+#include <CGAL/Gmpzf.h>
+#include <CGAL/QP_functions.h>
+#include <CGAL/QP_models.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <map>
+#include <set>
+#include <utility>
+#include <vector>
+
+namespace CGAL {
+namespace Polycube {
+namespace internal {
+
+// the cavity of a set S of interior vertices: its tetrahedra and its boundary faces (each with the
+// orientation of its tetrahedron, completed by the new vertex at `slot`)
+struct Cavity
+{
+  std::vector<std::size_t> tetrahedra;
+  std::vector<Tet> cone;              // the tetrahedra of the cone, the new vertex written as `apex`
+  static constexpr std::size_t apex = std::size_t(-1);
+};
+
+// the point of the kernel of the cone's faces (positions `p`, the apex free) farthest from their
+// planes; returns false when the kernel is empty (or degenerate)
+inline bool cone_chebyshev_centre(const std::vector<Tet>& cone, const std::vector<Vec3>& p, Vec3& centre)
+{
+  // the centre of the boundary vertices, and their radius, set the scale of the program
+  Vec3 m{{0., 0., 0.}};
+  std::size_t n = 0;
+  for(const Tet& T : cone)
+    for(std::size_t v : T)
+      if(v != Cavity::apex)
+      {
+        for(int a = 0; a < 3; ++a)
+          m[std::size_t(a)] += p[v][std::size_t(a)];
+        ++n;
+      }
+  if(n == 0)
+    return false;
+  for(double& x : m)
+    x /= double(n);
+  double radius = 0.;
+  for(const Tet& T : cone)
+    for(std::size_t v : T)
+      if(v != Cavity::apex)
+        radius = std::max(radius, norm3(sub3(p[v], m)));
+  if(!(radius > 0.))
+    return false;
+  // the six-fold volume of a cone tetrahedron is affine in the apex m + radius * d: g . d + c, both
+  // divided by the area term |g| so that the heights are distances (in units of the radius)
+  typedef CGAL::Quadratic_program<double> Program;
+  Program lp(CGAL::LARGER, false, 0., false, 0.);
+  for(int q = 0; q < 3; ++q)
+  {
+    lp.set_l(q, true, -1.);
+    lp.set_u(q, true, 1.);
+  }
+  lp.set_u(3, true, 1.);
+  lp.set_c(3, -1.); // maximize the smallest height t
+  int row = 0;
+  for(const Tet& T : cone)
+  {
+    std::array<Vec3, 4> x;
+    std::size_t slot = 0;
+    for(std::size_t k = 0; k < 4; ++k)
+    {
+      if(T[k] == Cavity::apex)
+      {
+        slot = k;
+        x[k] = m;
+      }
+      else
+        x[k] = p[T[k]];
+    }
+    const double c = signed_volume6(x[0], x[1], x[2], x[3]);
+    Vec3 g;
+    for(int a = 0; a < 3; ++a)
+    {
+      std::array<Vec3, 4> y = x;
+      y[slot][std::size_t(a)] += radius;
+      g[std::size_t(a)] = signed_volume6(y[0], y[1], y[2], y[3]) - c;
+    }
+    const double gn = norm3(g);
+    if(!(gn > 0.))
+      return false; // a degenerate boundary face: no apex makes it positive
+    for(int q = 0; q < 3; ++q)
+      lp.set_a(q, row, g[std::size_t(q)] / gn);
+    lp.set_a(3, row, -1.);
+    lp.set_b(row, -c / gn);
+    ++row;
+  }
+  const CGAL::Quadratic_program_solution<CGAL::Gmpzf> sol = CGAL::solve_linear_program(lp, CGAL::Gmpzf());
+  if(!sol.is_optimal())
+    return false;
+  std::vector<double> u;
+  for(auto it = sol.variable_values_begin(); it != sol.variable_values_end(); ++it)
+    u.push_back(CGAL::to_double(*it));
+  if(u.size() < 4 || !(u[3] > 0.))
+    return false;
+  for(int a = 0; a < 3; ++a)
+    centre[std::size_t(a)] = m[std::size_t(a)] + radius * u[std::size_t(a)];
+  return true;
+}
+
+// The cavity of the set S of interior vertices (`vertex_tets` lists the live tetrahedra around each
+// vertex); returns false when its boundary is not one closed surface of genus 0.
+inline bool make_cavity(const std::vector<std::size_t>& S, const std::vector<Tet>& tetrahedra,
+                        const std::vector<std::vector<std::size_t> >& vertex_tets, Cavity& cavity)
+{
+  cavity.tetrahedra.clear();
+  cavity.cone.clear();
+  auto in_s = [&](std::size_t v) { return std::find(S.begin(), S.end(), v) != S.end(); };
+  std::set<std::size_t> tets;
+  for(std::size_t s : S)
+    tets.insert(vertex_tets[s].begin(), vertex_tets[s].end());
+  cavity.tetrahedra.assign(tets.begin(), tets.end());
+  std::map<std::pair<std::size_t, std::size_t>, int> directed_edges;
+  std::set<Tri> faces;
+  std::set<std::size_t> vertices;
+  for(std::size_t t : cavity.tetrahedra)
+  {
+    const Tet& T = tetrahedra[t];
+    std::size_t count = 0, slot = 0;
+    for(std::size_t k = 0; k < 4; ++k)
+      if(in_s(T[k]))
+      {
+        ++count;
+        slot = k;
+      }
+    if(count != 1)
+      continue;
+    Tet C = T;
+    C[slot] = Cavity::apex;
+    cavity.cone.push_back(C);
+    // the face opposite the slot, oriented seen from the slot: an even permutation puts the slot
+    // first, (slot, b, c, d), and the face is (b, c, d)
+    static const std::size_t order[4][3] = {{1, 2, 3}, {2, 0, 3}, {0, 1, 3}, {2, 1, 0}};
+    const std::size_t b = T[order[slot][0]], c = T[order[slot][1]], d = T[order[slot][2]];
+    if(!faces.insert(sorted_triple(b, c, d)).second)
+      return false; // the same face twice: the cavity touches itself
+    for(const auto& e : {std::make_pair(b, c), std::make_pair(c, d), std::make_pair(d, b)})
+      if(++directed_edges[e] > 1)
+        return false;
+    vertices.insert(b);
+    vertices.insert(c);
+    vertices.insert(d);
+  }
+  for(const auto& e : directed_edges)
+    if(directed_edges.count(std::make_pair(e.first.second, e.first.first)) == 0)
+      return false;
+  const long euler = long(vertices.size()) - long(directed_edges.size() / 2) + long(faces.size());
+  return euler == 2 && !faces.empty();
+}
+
+// Re-fills, as described above, cavities around the inverted tetrahedra of `tets` (PolyCube points
+// `h`, same indexing as `tets.points`), in at most `max_passes` passes. For each inverted
+// tetrahedron the sets S tried are each of its interior vertices u, alone and with each interior
+// neighbour of u (and, when no pair qualifies, with two such neighbours that are neighbours of
+// each other), at most `max_programs` linear programs per tetrahedron; the set whose cone has the
+// fewest inverted tetrahedra is taken, the smaller set on ties. The vertices of S but one are
+// removed from `tets.points` and `h` (the tetrahedra renumbered), the remaining one becomes the
+// new vertex. Returns the number of cavities re-filled.
+inline std::size_t refill_cavities_of_inverted_tetrahedra(Tetrahedral_mesh& tets, std::vector<Vec3>& h,
+                                                          unsigned int max_passes = 4, std::size_t max_programs = 400)
+{
+  const std::size_t ns = tets.number_of_surface_points;
+  std::vector<char> alive(tets.tetrahedra.size(), 1);
+  std::vector<std::vector<std::size_t> > vertex_tets(h.size());
+  for(std::size_t t = 0; t < tets.tetrahedra.size(); ++t)
+    for(std::size_t v : tets.tetrahedra[t])
+      vertex_tets[v].push_back(t);
+  auto neighbours = [&](std::size_t u) {
+    std::set<std::size_t> out;
+    for(std::size_t t : vertex_tets[u])
+      for(std::size_t w : tets.tetrahedra[t])
+        if(w != u && w >= ns)
+          out.insert(w);
+    return std::vector<std::size_t>(out.begin(), out.end());
+  };
+  std::size_t refilled = 0;
+  for(unsigned int pass = 0; pass < max_passes; ++pass)
+  {
+    std::vector<std::size_t> inverted;
+    for(std::size_t t = 0; t < tets.tetrahedra.size(); ++t)
+      if(alive[t] && is_inverted_tetrahedron(tets.tetrahedra[t], h))
+        inverted.push_back(t);
+    std::size_t refilled_in_pass = 0;
+    for(std::size_t t : inverted)
+    {
+      if(!alive[t] || !is_inverted_tetrahedron(tets.tetrahedra[t], h))
+        continue; // removed or repaired by an earlier cavity
+      // the candidate sets, smallest first
+      std::vector<std::vector<std::size_t> > sets;
+      for(std::size_t u : tets.tetrahedra[t])
+        if(u >= ns)
+          sets.push_back({u});
+      const std::size_t singles = sets.size();
+      for(std::size_t i = 0; i < singles; ++i)
+        for(std::size_t w : neighbours(sets[i][0]))
+          sets.push_back({sets[i][0], w});
+      std::size_t best_after = std::size_t(-1);
+      std::vector<std::size_t> best_set;
+      Cavity best_cavity;
+      Vec3 best_input{{0., 0., 0.}}, best_image{{0., 0., 0.}};
+      std::size_t programs = 0;
+      std::set<std::vector<std::size_t> > seen;
+      auto try_set = [&](std::vector<std::size_t> S) {
+        std::sort(S.begin(), S.end());
+        if(!seen.insert(S).second || programs >= max_programs)
+          return;
+        Cavity cavity;
+        if(!make_cavity(S, tets.tetrahedra, vertex_tets, cavity))
+          return;
+        std::size_t before = 0;
+        for(std::size_t c : cavity.tetrahedra)
+          before += is_inverted_tetrahedron(tets.tetrahedra[c], h) ? 1 : 0;
+        programs += 2;
+        Vec3 image, input;
+        if(!cone_chebyshev_centre(cavity.cone, h, image) || !cone_chebyshev_centre(cavity.cone, tets.points, input))
+          return;
+        // exact checks of the cones at the rounded centres: the input must stay positive
+        std::vector<Vec3> r_ext = {input}, h_ext = {image};
+        std::size_t after = 0;
+        for(const Tet& C : cavity.cone)
+        {
+          std::array<Vec3, 4> x, y;
+          for(std::size_t k = 0; k < 4; ++k)
+          {
+            x[k] = C[k] == Cavity::apex ? input : tets.points[C[k]];
+            y[k] = C[k] == Cavity::apex ? image : h[C[k]];
+          }
+          const std::vector<Vec3> xv(x.begin(), x.end()), yv(y.begin(), y.end());
+          const Tet local{{0, 1, 2, 3}};
+          if(is_inverted_tetrahedron(local, xv))
+            return;
+          after += is_inverted_tetrahedron(local, yv) ? 1 : 0;
+        }
+        if(after >= before)
+          return;
+        if(after < best_after || (after == best_after && S.size() < best_set.size()))
+        {
+          best_after = after;
+          best_set = S;
+          best_cavity = cavity;
+          best_input = input;
+          best_image = image;
+        }
+      };
+      for(const auto& S : sets)
+        try_set(S);
+      if(best_after != 0)
+      {
+        // triples: u with two interior neighbours of u that are neighbours of each other
+        for(std::size_t i = 0; i < singles && best_after != 0; ++i)
+        {
+          const std::size_t u = sets[i][0];
+          const std::vector<std::size_t> nu = neighbours(u);
+          for(std::size_t w : nu)
+          {
+            const std::vector<std::size_t> nw = neighbours(w);
+            for(std::size_t x : nw)
+              if(x != u && x > w && std::binary_search(nu.begin(), nu.end(), x))
+                try_set({u, w, x});
+          }
+        }
+      }
+      if(best_after == std::size_t(-1))
+        continue;
+      // apply: the cavity's tetrahedra die, the cone's are added with the first vertex of S as the
+      // new vertex; the others of S are no longer used and are removed at the end
+      const std::size_t apex = best_set.front();
+      for(std::size_t c : best_cavity.tetrahedra)
+      {
+        alive[c] = 0;
+        for(std::size_t v : tets.tetrahedra[c])
+        {
+          std::vector<std::size_t>& vt = vertex_tets[v];
+          vt.erase(std::remove(vt.begin(), vt.end(), c), vt.end());
+        }
+      }
+      tets.points[apex] = best_input;
+      h[apex] = best_image;
+      for(Tet C : best_cavity.cone)
+      {
+        std::replace(C.begin(), C.end(), Cavity::apex, apex);
+        const std::size_t id = tets.tetrahedra.size();
+        tets.tetrahedra.push_back(C);
+        alive.push_back(1);
+        for(std::size_t v : C)
+          vertex_tets[v].push_back(id);
+      }
+      ++refilled;
+      ++refilled_in_pass;
+    }
+    if(refilled_in_pass == 0)
+      break;
+  }
+  if(refilled > 0)
+    remove_dead_tetrahedra_and_unused_points(tets, h, alive);
+  return refilled;
+}
+
+} // namespace internal
+} // namespace Polycube
+} // namespace CGAL
+
+#endif // CGAL_POLYCUBE_INTERNAL_DEFORMATION_CAVITY_REFILL_H

@@ -745,6 +745,12 @@ TEST(ExactPolycube, ThicknessOrderPairsOfABox)
     EXPECT_EQ(pairs[0].lo, 1 - top);
     EXPECT_GT(pairs[0].gap, 0.5); // the cube has side 1: some path crosses most of it
     EXPECT_LE(pairs[0].gap, 1. + 1e-12);
+    // longer paths through the volume find the same order, with a gap at least as large
+    const auto deeper = PC::internal::thickness_order_pairs(a, av, tris, labels, edges, r.tets.points, 1e-9, 3);
+    ASSERT_EQ(deeper.size(), 1u);
+    EXPECT_EQ(deeper[0].hi, top);
+    EXPECT_GE(deeper[0].gap, pairs[0].gap);
+    EXPECT_LE(deeper[0].gap, 1. + 1e-12);
     // turned upside down (the soft solution mirrored along a), no path goes down from +a to -a
     std::vector<V3> mirrored = r.tets.points;
     for(V3& p : mirrored)

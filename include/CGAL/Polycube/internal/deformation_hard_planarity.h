@@ -286,15 +286,16 @@ inline std::array<std::vector<Order_pair>, 3> hole_order_pairs(const Chart_decom
 }
 
 // the orders that keep the volume between two charts of opposite labels of axis a positive: a
-// tetrahedron edge (or a path of two edges through an interior vertex, monotone along a) joins a
-// point of a chart of label +a to a point of a chart of label -a lying below it along a in the
-// soft solution u; the segment is inside the volume, so the plane of the +a chart must stay above
-// that of the -a chart, or the column of volume between them turns over. Returns the pairs of
-// plane groups of axis a, each with the largest difference seen as gap.
+// tetrahedron edge, or a path of edges through at most `max_interior_points` points off the charts
+// of axis a, going down along a in the soft solution u, joins a point of a chart of label +a to a
+// point of a chart of label -a; the path is inside the volume, so the plane of the +a chart must
+// stay above that of the -a chart, or the column of volume between them turns over. Returns the
+// pairs of plane groups of axis a, each with the largest difference seen as gap.
 inline std::vector<Order_pair> thickness_order_pairs(int a, const Axis_variables& av, const std::vector<Tri>& tris,
                                                      const std::vector<std::size_t>& labels,
                                                      const std::vector<std::pair<std::size_t, std::size_t> >& edges,
-                                                     const std::vector<Vec3>& u, double eps)
+                                                     const std::vector<Vec3>& u, double eps,
+                                                     unsigned int max_interior_points = 1)
 {
   // per point: +1 on charts of label +a only, -1 on charts of label -a only, else 0
   std::vector<int> side(u.size(), 0);
@@ -323,25 +324,38 @@ inline std::vector<Order_pair> thickness_order_pairs(int a, const Axis_variables
     double& g = gaps[std::make_pair(A, B)];
     g = std::max(g, d);
   };
-  std::vector<std::vector<std::size_t> > interior_neighbours(u.size());
+  std::vector<std::vector<std::size_t> > adjacent(u.size());
   for(const auto& e : edges)
   {
-    const std::size_t v = e.first, w = e.second;
-    if(side[v] > 0 && side[w] < 0)
-      add(v, w);
-    else if(side[w] > 0 && side[v] < 0)
-      add(w, v);
-    if(side[v] != 0 && side[w] == 0 && av.var[w] >= av.number_of_groups)
-      interior_neighbours[w].push_back(v);
-    if(side[w] != 0 && side[v] == 0 && av.var[v] >= av.number_of_groups)
-      interior_neighbours[v].push_back(w);
+    adjacent[e.first].push_back(e.second);
+    adjacent[e.second].push_back(e.first);
   }
-  for(std::size_t i = 0; i < u.size(); ++i)
-    for(std::size_t v : interior_neighbours[i])
-      if(side[v] > 0 && u[v][a] > u[i][a])
-        for(std::size_t w : interior_neighbours[i])
-          if(side[w] < 0 && u[i][a] > u[w][a])
-            add(v, w);
+  // from each point of a +a chart, the paths going down along a through at most
+  // `max_interior_points` points off the charts of axis a, to a point of a -a chart
+  std::vector<std::size_t> stamp(u.size(), std::size_t(-1));
+  for(std::size_t v = 0; v < u.size(); ++v)
+  {
+    if(side[v] <= 0)
+      continue;
+    std::vector<std::size_t> front(1, v);
+    stamp[v] = v;
+    for(unsigned int depth = 0; depth <= max_interior_points && !front.empty(); ++depth)
+    {
+      std::vector<std::size_t> next;
+      for(std::size_t x : front)
+        for(std::size_t y : adjacent[x])
+        {
+          if(!(u[y][a] < u[x][a]) || stamp[y] == v)
+            continue;
+          stamp[y] = v;
+          if(side[y] < 0)
+            add(v, y);
+          else if(side[y] == 0 && av.var[y] >= av.number_of_groups && depth < max_interior_points)
+            next.push_back(y);
+        }
+      front.swap(next);
+    }
+  }
   std::vector<Order_pair> pairs;
   for(const auto& g : gaps)
     pairs.push_back(Order_pair{g.first.first, g.first.second, g.second});

@@ -210,12 +210,27 @@ inline std::size_t refill_cavities_of_inverted_tetrahedra(Tetrahedral_mesh& tets
     return std::vector<std::size_t>(out.begin(), out.end());
   };
   std::size_t refilled = 0;
+  // the points of the cavities filled in the last pass: after the first pass, only the inverted
+  // tetrahedra near them are tried again (the sets tried elsewhere have not changed)
+  std::vector<char> touched(h.size(), 1);
   for(unsigned int pass = 0; pass < max_passes; ++pass)
   {
     std::vector<std::size_t> inverted;
     for(std::size_t t = 0; t < tets.tetrahedra.size(); ++t)
       if(alive[t] && is_inverted_tetrahedron(tets.tetrahedra[t], h))
-        inverted.push_back(t);
+      {
+        bool near = false;
+        for(std::size_t v : tets.tetrahedra[t])
+        {
+          near = near || touched[v];
+          if(v >= ns)
+            for(std::size_t w : neighbours(v))
+              near = near || touched[w];
+        }
+        if(near)
+          inverted.push_back(t);
+      }
+    std::fill(touched.begin(), touched.end(), 0);
     std::size_t refilled_in_pass = 0;
     for(std::size_t t : inverted)
     {
@@ -315,6 +330,8 @@ inline std::size_t refill_cavities_of_inverted_tetrahedra(Tetrahedral_mesh& tets
       for(Tet C : best_cavity.cone)
       {
         std::replace(C.begin(), C.end(), Cavity::apex, apex);
+        for(std::size_t v : C)
+          touched[v] = 1;
         const std::size_t id = tets.tetrahedra.size();
         tets.tetrahedra.push_back(C);
         alive.push_back(1);

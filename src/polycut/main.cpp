@@ -415,6 +415,7 @@ int run(const polycut::Options& opt)
     j["iterations"] = pc.iterations;
     j["split_edges"] = pc.split_edges;
     j["split_tetrahedra"] = pc.split_tetrahedra;
+    j["split_facets"] = pc.split_facets;
     j["order_violations"] = pc.order_violations;
     j["untangling_iterations"] = pc.untangling_moves;
     j["fixed_flat_elements"] = pc.fixed_flat_elements;

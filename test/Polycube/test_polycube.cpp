@@ -156,12 +156,62 @@ TEST(PolycubeDeformation, TetMeshPreparation)
     for(const auto& f : PC::internal::tet_facets)
       nf += facets.count(PC::internal::sorted_triple(t[f[0]], t[f[1]], t[f[2]])) ? 1 : 0;
     facets_found += std::size_t(nf);
-    if(nf > 1)
+    std::size_t surface_vertices = 0;
+    for(std::size_t v : t)
+      surface_vertices += v < tm.number_of_surface_points ? 1 : 0;
+    if(nf > 1 || surface_vertices == 4)
       ++bad_tets;
   }
   EXPECT_EQ(bad_edges, 0u);
   EXPECT_EQ(bad_tets, 0u);
   EXPECT_EQ(facets_found, tris.size()); // the boundary is still exactly the input surface
+}
+
+// a triangular bipyramid made of two tetrahedra: each has three surface facets, and the facet
+// between them has three surface points (flat on the chart plane when its points lie on one
+// chart). It is split at its centroid into six tetrahedra, each with one surface facet.
+TEST(PolycubeDeformation, TetMeshPreparationSplitsFacetsOfSurfacePoints)
+{
+  const double s3 = std::sqrt(3.) / 2.;
+  PC::Tetrahedral_mesh tm;
+  tm.points = {V3{{1., 0., 0.}}, V3{{-0.5, s3, 0.}}, V3{{-0.5, -s3, 0.}}, V3{{0., 0., 1.}}, V3{{0., 0., -1.}}};
+  tm.number_of_surface_points = 5;
+  tm.tetrahedra = {{{0, 1, 2, 3}}, {{0, 2, 1, 4}}};
+  const std::vector<PC::internal::Tri> tris{{{0, 1, 3}}, {{1, 2, 3}}, {{2, 0, 3}}, {{1, 0, 4}}, {{2, 1, 4}}, {{0, 2, 4}}};
+  auto volume6 = [&]() {
+    double v = 0.;
+    for(const auto& t : tm.tetrahedra)
+      v += PC::internal::signed_volume6(tm.points[t[0]], tm.points[t[1]], tm.points[t[2]], tm.points[t[3]]);
+    return v;
+  };
+  const double vol0 = volume6();
+  ASSERT_EQ(PC::internal::count_inverted_tetrahedra(tm, tm.points), 0u);
+  const PC::internal::Tet_preparation_statistics st = PC::internal::prepare_tetrahedral_mesh(tm, tris);
+  EXPECT_EQ(st.split_edges, 0u);
+  EXPECT_EQ(st.split_tetrahedra, 2u);
+  EXPECT_EQ(st.split_facets, 1u);
+  ASSERT_EQ(tm.points.size(), 6u);
+  EXPECT_NEAR(tm.points[5][0], 0., 1e-12); // the centroid of the facet (0, 1, 2)
+  EXPECT_NEAR(tm.points[5][2], 0., 1e-12);
+  ASSERT_EQ(tm.tetrahedra.size(), 6u);
+  EXPECT_EQ(PC::internal::count_inverted_tetrahedra(tm, tm.points), 0u);
+  EXPECT_NEAR(volume6(), vol0, 1e-12);
+  std::set<PC::internal::Tri> facets;
+  for(const auto& t : tris)
+    facets.insert(PC::internal::sorted_triple(t[0], t[1], t[2]));
+  std::size_t found = 0;
+  for(const auto& t : tm.tetrahedra)
+  {
+    std::size_t surface_vertices = 0, surface_facets = 0;
+    for(std::size_t v : t)
+      surface_vertices += v < tm.number_of_surface_points ? 1 : 0;
+    for(const auto& f : PC::internal::tet_facets)
+      surface_facets += facets.count(PC::internal::sorted_triple(t[f[0]], t[f[1]], t[f[2]]));
+    EXPECT_EQ(surface_vertices, 3u);
+    EXPECT_EQ(surface_facets, 1u);
+    found += surface_facets;
+  }
+  EXPECT_EQ(found, tris.size()); // the boundary is still exactly the surface
 }
 
 TEST(PolycubeDeformation, Eq4WithIdentityRotationsReturnsTheInput)

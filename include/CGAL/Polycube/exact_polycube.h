@@ -64,7 +64,8 @@ struct Polycube_result
   std::size_t iterations = 0;                         ///< soft planarity passes done (plus 1 for the hard solve)
   std::size_t charts = 0;                             ///< charts of the labeling
   std::size_t split_edges = 0;                        ///< interior edges with both ends on the surface split
-  std::size_t split_tetrahedra = 0;                   ///< tetrahedra with 2 or more surface facets split
+  std::size_t split_tetrahedra = 0;                   ///< tetrahedra with 2 or more surface facets, split through their interior facets
+  std::size_t split_facets = 0;                       ///< interior facets with three surface points split at their centroid (the tetrahedra with 2 or more surface facets among them), so that none lies flat on a chart plane
   std::size_t order_violations = 0;                   ///< chart pairs whose order along their axis could not be kept
   std::size_t untangling_moves = 0;                   ///< outer iterations (decreases of the barrier parameter) of the untangling
   std::size_t fixed_flat_elements = 0;                ///< tetrahedra and triangles that the chart planes force flat (cannot be untangled)
@@ -99,7 +100,8 @@ struct Polycube_result
  * \ingroup PkgPolycubeRef
  * computes an exact PolyCube of `tm` for the labeling `labels` (§4 of the paper): the interior is
  * tetrahedralized (TetGen, surface kept, then interior edges with both ends on the surface and
- * tetrahedra with two or more surface facets are split), deformed by the iterations of §3.2.2 with
+ * interior facets with three surface points are split, the latter splitting the tetrahedra with
+ * two or more surface facets), deformed by the iterations of §3.2.2 with
  * soft planarity terms, then solved once more with hard planarity by variable elimination (the
  * points of each chart share one unknown for the coordinate of its axis, so every chart is exactly
  * planar; this solve keeps the edge vectors of the soft solution as close as possible, i.e. Eq. 4
@@ -339,6 +341,7 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     res.tets = approximate->tets;
     res.split_edges = approximate->split_edges;
     res.split_tetrahedra = approximate->split_tetrahedra;
+    res.split_facets = approximate->split_facets;
   }
   else
   {
@@ -346,11 +349,13 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     const internal::Tet_preparation_statistics st = internal::prepare_tetrahedral_mesh(res.tets, tris);
     res.split_edges = st.split_edges;
     res.split_tetrahedra = st.split_tetrahedra;
+    res.split_facets = st.split_facets;
   }
   const auto t1 = Clock::now();
   if(verbose)
     std::cerr << "polycube: " << res.tets.tetrahedra.size() << " tetrahedra, " << res.tets.points.size() << " points ("
-              << res.split_edges << " edges and " << res.split_tetrahedra << " tetrahedra split"
+              << res.split_edges << " edges, " << res.split_facets << " facets and " << res.split_tetrahedra
+              << " tetrahedra split"
               << (approximate ? ", from the approximate PolyCube" : "") << ")" << std::endl;
 
   const internal::Chart_decomposition cd = internal::compute_charts(tris, labels);

@@ -505,7 +505,8 @@ struct Polycube_deformation_result
   double initial_misalignment = 0;                   ///< area-weighted mean of `1 - n.d` on the input
   double misalignment = 0;                           ///< the same on the deformed surface
   std::size_t split_edges = 0;                       ///< interior edges with both ends on the surface split
-  std::size_t split_tetrahedra = 0;                  ///< tetrahedra with 2 or more surface facets split
+  std::size_t split_tetrahedra = 0;                  ///< tetrahedra with 2 or more surface facets, split through their interior facets
+  std::size_t split_facets = 0;                      ///< interior facets with three surface points split at their centroid (the tetrahedra with 2 or more surface facets among them)
   double time_tet_mesh = 0;   ///< seconds spent in TetGen and the tet-mesh preparation
   double time_deformation = 0; ///< seconds spent in the deformation
 };
@@ -515,7 +516,9 @@ struct Polycube_deformation_result
  * tetrahedralizes the interior of `tm` (TetGen, surface kept) and deforms it towards the
  * PolyCube of the labeling `labels` with the iterations of §3.2.2 (rotations, then Eq. 4),
  * giving the approximate PolyCube used for boundary optimization. Before the deformation, interior
- * edges whose two ends are on the surface and tetrahedra with two or more surface facets are split.
+ * edges whose two ends are on the surface are split at their midpoint, and interior facets whose three
+ * points are on the surface at their centroid (which splits the tetrahedra with two or more surface
+ * facets): no tetrahedron is then forced flat by a chart plane.
  *
  * \tparam TriangleMesh a model of `FaceListGraph`
  * \tparam NamedParameters a sequence of \ref Polycube_namedparameters "Named Parameters"
@@ -573,6 +576,7 @@ Polycube_deformation_result compute_polycube_deformation(const TriangleMesh& tm,
   const internal::Tet_preparation_statistics st = internal::prepare_tetrahedral_mesh(res.tets, triangles);
   res.split_edges = st.split_edges;
   res.split_tetrahedra = st.split_tetrahedra;
+  res.split_facets = st.split_facets;
   const auto t1 = Clock::now();
   Polycube_deformation def(res.tets, triangles, labels);
   res.points = res.tets.points;

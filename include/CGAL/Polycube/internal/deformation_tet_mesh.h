@@ -13,6 +13,7 @@
 #include <CGAL/Polycube/tetrahedralize.h>
 
 #include <algorithm>
+#include <map>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -106,13 +107,15 @@ inline void remove_dead_tetrahedra_and_unused_points(Tetrahedral_mesh& tm, std::
 struct Tet_preparation_statistics
 {
   std::size_t split_edges = 0;
-  std::size_t split_tetrahedra = 0;
+  std::size_t split_tetrahedra = 0; // tetrahedra with two or more surface facets (split through their interior facets)
+  std::size_t split_facets = 0;     // interior facets with three surface points split at their centroid
 };
 
 // splits every edge whose two endpoints are surface points but which is not a surface edge
-// (its midpoint is inside the volume), then every tetrahedron with two or more surface facets
-// (at its centroid). Orientation is kept (each new tetrahedron is an old one with one vertex
-// replaced by a point inside it or on one of its edges). The surface triangles are unchanged.
+// (its midpoint is inside the volume), then every interior facet whose three points are surface
+// points (at its centroid), which splits the tetrahedra with two or more surface facets too.
+// Orientation is kept (each new tetrahedron is an old one with one vertex replaced by a point on
+// one of its edges or facets). The surface triangles are unchanged.
 inline Tet_preparation_statistics prepare_tetrahedral_mesh(Tetrahedral_mesh& tm, const std::vector<Tri>& triangles)
 {
   Tet_preparation_statistics stats;
@@ -179,33 +182,71 @@ inline Tet_preparation_statistics prepare_tetrahedral_mesh(Tetrahedral_mesh& tm,
   surface_facets.reserve(2 * triangles.size());
   for(const Tri& t : triangles)
     surface_facets.insert(sorted_triple(t[0], t[1], t[2]));
-  const std::size_t nt = tm.tetrahedra.size();
-  for(std::size_t t = 0; t < nt; ++t)
+  auto is_surface_facet = [&](const Tet& T, const int* f) {
+    return T[f[0]] < ns && T[f[1]] < ns && T[f[2]] < ns &&
+           surface_facets.count(sorted_triple(T[f[0]], T[f[1]], T[f[2]])) > 0;
+  };
+  for(const Tet& T : tm.tetrahedra)
   {
-    const Tet T = tm.tetrahedra[t];
     int count = 0;
     for(const auto& f : tet_facets)
-      if(T[f[0]] < ns && T[f[1]] < ns && T[f[2]] < ns &&
-         surface_facets.count(sorted_triple(T[f[0]], T[f[1]], T[f[2]])) > 0)
-        ++count;
-    if(count < 2)
-      continue;
-    const std::size_t c = tm.points.size();
-    Vec3 g{{0., 0., 0.}};
-    for(int i = 0; i < 4; ++i)
-      for(int k = 0; k < 3; ++k)
-        g[k] += 0.25 * tm.points[T[i]][k];
-    tm.points.push_back(g);
-    for(int i = 0; i < 4; ++i)
+      count += is_surface_facet(T, f) ? 1 : 0;
+    if(count >= 2)
+      ++stats.split_tetrahedra;
+  }
+  // A tetrahedron with two or more surface facets has its four vertices on the surface, and so
+  // interior facets with three surface points (e.g. the facet opposite a surface vertex of valence
+  // 3). When those three points lie on one chart, such a facet is flat on the chart's plane in the
+  // PolyCube, and one of its two tetrahedra must lie outside the chart: split at its centroid
+  // instead (each of its tetrahedra into three, one vertex of the facet replaced by the centroid),
+  // the new point can go inside. Then no tetrahedron has four surface vertices.
+  for(int pass = 0; pass < 64; ++pass)
+  {
+    std::map<Tri, std::vector<std::size_t> > flat;
+    for(std::size_t t = 0; t < tm.tetrahedra.size(); ++t)
     {
-      Tet s = T;
-      s[i] = c;
-      if(i == 0)
-        tm.tetrahedra[t] = s;
-      else
-        tm.tetrahedra.push_back(s);
+      const Tet& T = tm.tetrahedra[t];
+      for(const auto& f : tet_facets)
+        if(T[f[0]] < ns && T[f[1]] < ns && T[f[2]] < ns && !is_surface_facet(T, f))
+          flat[sorted_triple(T[f[0]], T[f[1]], T[f[2]])].push_back(t);
     }
-    ++stats.split_tetrahedra;
+    if(flat.empty())
+      break;
+    std::vector<char> used(tm.tetrahedra.size(), 0);
+    for(const auto& kv : flat)
+    {
+      bool free = true;
+      for(std::size_t t : kv.second)
+        free = free && !used[t];
+      if(!free)
+        continue;
+      const Tri& F = kv.first;
+      const std::size_t m = tm.points.size();
+      Vec3 g{{0., 0., 0.}};
+      for(std::size_t v : F)
+        for(int k = 0; k < 3; ++k)
+          g[k] += tm.points[v][k] / 3.;
+      tm.points.push_back(g);
+      for(std::size_t t : kv.second)
+      {
+        used[t] = 1;
+        const Tet T = tm.tetrahedra[t];
+        bool first = true;
+        for(int i = 0; i < 4; ++i)
+        {
+          if(std::find(F.begin(), F.end(), T[i]) == F.end())
+            continue;
+          Tet s = T;
+          s[i] = m;
+          if(first)
+            tm.tetrahedra[t] = s;
+          else
+            tm.tetrahedra.push_back(s);
+          first = false;
+        }
+      }
+      ++stats.split_facets;
+    }
   }
   return stats;
 }

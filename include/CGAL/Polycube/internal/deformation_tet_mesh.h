@@ -13,11 +13,11 @@
 #include <CGAL/Polycube/tetrahedralize.h>
 
 #include <algorithm>
-#include <map>
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <numeric>
 #include <unordered_map>
 #include <unordered_set>

@@ -104,6 +104,7 @@ int run(const polycut::Options& opt)
   parameters["realizability_iterations"] = opt.realizability_iterations;
   parameters["repair_realizability"] = opt.repair_realizability ? "on" : "off";
   parameters["untangling_work_limit"] = opt.untangling_work_limit;
+  parameters["stronger_untangling"] = opt.stronger_untangling ? "on" : "off";
   // a given labeling is not labeled again at other compactness values
   parameters["compactness_retries"] =
     polycut::Json::array(opt.labels_file.empty() ? opt.compactness_retries : std::vector<double>());
@@ -263,6 +264,7 @@ int run(const polycut::Options& opt)
   polycut::Json compactness_retries = polycut::Json::array();
   std::size_t retries_run = 0;
   std::size_t candidates_tried = 0;
+  bool kept_stronger_untangling = false;
   if(opt.stage == polycut::Stage::POLYCUBE)
   {
     const auto describe = [](const PC::Polycube_candidate& c) {
@@ -271,6 +273,8 @@ int run(const polycut::Options& opt)
       e["compactness"] = c.compactness;
       e["repair_realizability"] = c.repair_realizability;
       e["solved_again"] = c.solved_again;
+      e["untangling_inner_iterations"] = c.untangling_inner_iterations;
+      e["untangling_stall_iterations"] = c.untangling_stall_iterations;
       e["relabeled_faces"] = c.polycube.relabeled_faces;
       e["realizability_moves"] = c.polycube.realizability_moves;
       e["flipped_tetrahedra"] = c.polycube.flipped_tetrahedra;
@@ -343,6 +347,30 @@ int run(const polycut::Options& opt)
     }
     if(!opt.compactness_retries.empty())
       timing["compactness_retries"] = retry_time;
+    // when every candidate keeps inverted elements: the kept one's labeling once more with a stronger
+    // untangling (the untangling is chaotic: kept only when it leaves fewer inverted elements)
+    if(opt.stronger_untangling && kept->inverted_elements() > 0)
+    {
+      const std::string step = "polycube (" + kept->source + ", stronger untangling)";
+      progress.begin(step);
+      PC::Polycube_candidate s = PC::solve_polycube_candidate_again(
+        mesh, *kept,
+        PC::parameters::number_of_untangling_inner_iterations(
+          2u * kept->untangling_inner_iterations,
+          PC::parameters::untangling_stall_iterations(
+            2u * kept->untangling_stall_iterations,
+            PC::parameters::untangling_work_limit(opt.untangling_work_limit).verbose(opt.verbose))));
+      const double t = progress.end(step, std::to_string(s.polycube.flipped_tetrahedra) + " inverted, " +
+                                            std::to_string(s.polycube.flipped_triangles) + " flipped triangles");
+      timing["stronger_untangling"] = t;
+      candidates.push_back(describe(s));
+      ++candidates_tried;
+      if(s.inverted_elements() < kept->inverted_elements())
+      {
+        kept.reset(new PC::Polycube_candidate(std::move(s)));
+        kept_stronger_untangling = true;
+      }
+    }
     labels = kept->labels;
     if(opt.boundary_optimization)
     {
@@ -404,6 +432,8 @@ int run(const polycut::Options& opt)
     j["compactness"] = kept->compactness;
     j["repair_realizability"] = kept->repair_realizability && opt.repair_realizability;
     j["solved_again"] = kept->solved_again;
+    j["untangling_inner_iterations"] = kept->untangling_inner_iterations;
+    j["untangling_stall_iterations"] = kept->untangling_stall_iterations;
     j["candidates"] = candidates;
     j["tetrahedra"] = pc.tets.tetrahedra.size();
     j["points"] = pc.tets.points.size();
@@ -491,6 +521,7 @@ int run(const polycut::Options& opt)
                        (kept->compactness != opt.compactness ? " at compactness " + std::to_string(kept->compactness) : std::string()) +
                        (kept->repair_realizability ? "" : " without relabelings for realizability") +
                        (kept->solved_again ? " (its final labeling solved again)" : "") +
+                       (kept_stronger_untangling ? " with the stronger untangling" : "") +
                        " (fewer inverted elements)");
     for(const std::string& w : pc.warnings)
       progress.warning(w);

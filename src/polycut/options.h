@@ -37,6 +37,7 @@ struct Options
   bool repair_realizability = true; // exact PolyCube (stage polycube)
   double untangling_work_limit = 1.2e8; // stage polycube: element evaluations of the untangling (compute_exact_polycube's default)
   std::vector<double> compactness_retries{2.}; // stage polycube: factors of `compactness` labeled again when inverted elements remain
+  bool stronger_untangling = true; // stage polycube: the kept labeling solved again with a stronger untangling when inverted elements remain
   unsigned threads = 0; // 0: all cores
   bool quiet = false;
   bool verbose = false; // detailed log of the exact PolyCube stage
@@ -51,7 +52,8 @@ inline const char* usage()
 "               [--hill-climbing fast|restartable|none] [--energy-weighting none|area_length|scale_free]\n"
 "               [--slivers absorb|keep] [--realizability-iterations N] [--boundary-optimization on|off]\n"
 "               [--repair-realizability on|off] [--compactness-retries F,...|none]\n"
-"               [--untangling-work-limit W] [--labels FILE] [--threads N] [--quiet] [--verbose]\n"
+"               [--stronger-untangling on|off] [--untangling-work-limit W]\n"
+"               [--labels FILE] [--threads N] [--quiet] [--verbose]\n"
 "               [--help] [--version]\n"
 "\n"
 "Computes a PolyCube labeling of the closed triangle mesh INPUT (OFF, OBJ, PLY or STL) with the\n"
@@ -107,6 +109,11 @@ inline const char* usage()
 "                          each factor F in turn, and solve those labelings too, until one is clean;\n"
 "                          the PolyCube with the fewest inverted elements is kept (default 2; none:\n"
 "                          only compactness C)\n"
+"  --stronger-untangling on|off\n"
+"                          stage polycube: when the kept exact PolyCube still has inverted elements,\n"
+"                          solve its labeling once more with a stronger untangling (100 instead of 50\n"
+"                          iterations per barrier step, stopping after 8 instead of 4 steps without\n"
+"                          progress) and keep it when it has fewer inverted elements (default on)\n"
 "  --untangling-work-limit W\n"
 "                          stage polycube: a deterministic bound on the work of the untangling of each\n"
 "                          exact PolyCube, in element evaluations, W > 0 (default 1.2e8; larger: slower,\n"
@@ -265,6 +272,13 @@ inline Parse_outcome parse_options(const std::vector<std::string>& args, Options
           start = comma + 1;
         }
       }
+    }
+    else if(a == "--stronger-untangling")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      if(v != "on" && v != "off")
+      { error = "--stronger-untangling expects on or off, got '" + v + "'"; return Parse_outcome::ERROR; }
+      opt.stronger_untangling = v == "on";
     }
     else if(a == "--untangling-work-limit")
     {

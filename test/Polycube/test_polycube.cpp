@@ -323,6 +323,74 @@ TEST(ExactPolycube, UntanglingWorkLimitIsDeterministic)
   EXPECT_EQ(c.flipped_tetrahedra, 0u);
 }
 
+// the untangling's inner iterations and stall iterations reach the untangler; a candidate solved
+// again with the same parameters is the same PolyCube, with others it is another
+TEST(PolycubeCandidates, CandidateSolvedAgainWithAnotherUntangling)
+{
+  const Mesh m = make_sphere(8);
+  const PC::Polycube_labeling l{"normal", 3., normal_labeling(m)};
+  std::vector<PC::Polycube_candidate> made;
+  ASSERT_EQ(PC::solve_polycube_labeling(m, l, made, PC::parameters::optimize_boundaries(false)), 1u);
+  const PC::Polycube_candidate& c = made[0];
+  ASSERT_GT(c.polycube.flipped_tetrahedra_before_untangling + c.polycube.flipped_triangles_before_untangling, 0u)
+    << "the untangling does not run on this input: the test needs another";
+  EXPECT_EQ(c.untangling_inner_iterations, 50u);
+  EXPECT_EQ(c.untangling_stall_iterations, 4u);
+  const PC::Polycube_candidate same = PC::solve_polycube_candidate_again(m, c);
+  EXPECT_EQ(same.source, c.source);
+  EXPECT_EQ(same.labels, c.labels);
+  EXPECT_EQ(same.repair_realizability, c.repair_realizability);
+  EXPECT_TRUE(same.shared_boundary_optimization);
+  EXPECT_EQ(same.polycube.polycube_points, c.polycube.polycube_points);
+  // one L-BFGS iteration per barrier step: other points, more barrier steps
+  const PC::Polycube_candidate weak =
+    PC::solve_polycube_candidate_again(m, c, PC::parameters::number_of_untangling_inner_iterations(1u));
+  EXPECT_EQ(weak.untangling_inner_iterations, 1u);
+  EXPECT_EQ(weak.untangling_stall_iterations, 4u);
+  EXPECT_EQ(weak.labels, c.labels);
+  EXPECT_NE(weak.polycube.polycube_points, c.polycube.polycube_points);
+  EXPECT_GT(weak.polycube.untangling_moves, c.polycube.untangling_moves);
+  EXPECT_LE(weak.polycube.max_planarity_deviation, 1e-9);
+}
+
+// a tetrahedron that cannot be untangled (every unknown fixed) stops the untangling after
+// `stall_iterations` outer iterations at a small eps
+TEST(ExactPolycube, UntanglerStopsAfterItsStallIterations)
+{
+  PC::Tetrahedral_mesh tm;
+  tm.points = {{{0., 0., 0.}}, {{1., 0., 0.}}, {{0., 1., 0.}}, {{0., 0., 1.}}};
+  tm.tetrahedra = {{{0, 1, 2, 3}}};
+  tm.number_of_surface_points = 0;
+  PC::internal::Reduced_coordinates rc;
+  for(int a = 0; a < 3; ++a)
+  {
+    rc.var[a] = {0, 1, 2, 3};
+    rc.offset[a] = rc.size;
+    rc.size += 4;
+  }
+  std::vector<double> mirrored(rc.size, 0.);
+  for(std::size_t u = 0; u < 4; ++u)
+    for(int a = 0; a < 3; ++a)
+      mirrored[rc.index(u, a)] = (a == 0 ? -1. : 1.) * tm.points[u][std::size_t(a)];
+  const std::vector<char> fixed(rc.size, 1);
+  std::size_t outer[2] = {0, 0};
+  for(unsigned int k = 0; k < 2; ++k)
+  {
+    PC::internal::Foldover_free_untangler::Settings s;
+    s.fixed_unknowns = &fixed;
+    s.stall_iterations = 4u + 3u * k;
+    PC::internal::Foldover_free_untangler u(tm, {}, {}, rc, s);
+    std::vector<double> x = mirrored;
+    ASSERT_LT(u.min_det(x), 0.);
+    u.run(x);
+    EXPECT_EQ(x, mirrored);
+    EXPECT_EQ(u.statistics().inverted_left, 1u);
+    EXPECT_LT(u.statistics().outer_iterations, s.max_outer_iterations);
+    outer[k] = u.statistics().outer_iterations;
+  }
+  EXPECT_EQ(outer[1], outer[0] + 3u);
+}
+
 TEST(ExactPolycube, RotatedBoxWithNormalLabeling)
 {
   const Mesh m = make_rotated_box(20., 3);

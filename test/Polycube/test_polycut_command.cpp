@@ -268,6 +268,14 @@ TEST(PolycutOptions, DefaultsAndValues)
   polycut::Options uw;
   ASSERT_EQ(polycut::parse_options({"m.off", "--untangling-work-limit", "5e6"}, uw, err), polycut::Parse_outcome::RUN) << err;
   EXPECT_EQ(uw.untangling_work_limit, 5e6);
+  EXPECT_TRUE(uw.stronger_untangling); // the default
+  polycut::Options su;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--stronger-untangling", "off"}, su, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_FALSE(su.stronger_untangling);
+  polycut::Options su_on;
+  su_on.stronger_untangling = false;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--stronger-untangling=on"}, su_on, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_TRUE(su_on.stronger_untangling);
   EXPECT_TRUE(uw.labels_file.empty()); // the default: the topological step
   polycut::Options lf;
   ASSERT_EQ(polycut::parse_options({"m.off", "--labels", "l.txt", "--stage", "polycube"}, lf, err),
@@ -314,6 +322,8 @@ TEST(PolycutOptions, HelpVersionAndErrors)
     {"a.off", "--compactness-retries", "two"},     // not a number
     {"a.off", "--compactness-retries"},            // missing value
     {"a.off", "--untangling-work-limit", "0"},     // not positive
+    {"a.off", "--stronger-untangling", "twice"},   // not on/off
+    {"a.off", "--stronger-untangling"},            // missing value
     {"a.off", "--labels"},                         // missing value
     {"a.off", "--labels", ""},                     // empty file name
     {"a.off", "--labels", "l.txt", "--stage", "graphcut"}, // a labeling replaces the topological step
@@ -334,7 +344,7 @@ TEST(PolycutOptions, HelpExplainsEveryOption)
   for(const char* opt : {"-o", "--compactness", "--stage", "graphcut", "label", "--hill-climbing", "--threads",
                          "--quiet", "--verbose", "--help", "--version", "--energy-weighting", "labels.txt", "report.json",
                          "--boundary-optimization", "--slivers", "--repair-realizability",
-                         "--realizability-iterations", "--compactness-retries", "--untangling-work-limit",
+                         "--realizability-iterations", "--compactness-retries", "--untangling-work-limit", "--stronger-untangling",
                          "--labels"})
     EXPECT_NE(u.find(opt), std::string::npos) << opt;
 }
@@ -464,9 +474,51 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   // when that leaves inverted elements
   const std::string kept = rep["polycube"]["labeling"].string;
   EXPECT_TRUE(kept == "search" || kept == "unsplit" || kept == "first_valid_monotone") << kept;
-  const Value& cands = rep["polycube"]["candidates"];
-  ASSERT_EQ(cands.kind, Value::ARRAY);
-  ASSERT_GE(cands.array.size(), 1u);
+  const Value& all_cands = rep["polycube"]["candidates"];
+  ASSERT_EQ(all_cands.kind, Value::ARRAY);
+  ASSERT_GE(all_cands.array.size(), 1u);
+  // the last candidate is the kept one's labeling solved with the stronger untangling (twice the
+  // inner and stall iterations) when every other keeps inverted elements; the others have the
+  // default untangling
+  Value cands = all_cands;
+  const auto inverted_of = [](const Value& c) { return c["flipped_tetrahedra"].number + c["flipped_triangles"].number; };
+  const bool stronger = cands.array.back()["untangling_inner_iterations"].number != 50.;
+  Value strong;
+  if(stronger)
+  {
+    strong = cands.array.back();
+    cands.array.pop_back();
+    ASSERT_GE(cands.array.size(), 1u);
+  }
+  double fewest_ordinary = 1e300;
+  std::size_t first_fewest = 0;
+  for(std::size_t i = 0; i < cands.array.size(); ++i)
+  {
+    const Value& c = cands.array[i];
+    EXPECT_EQ(c["untangling_inner_iterations"].number, 50.);
+    EXPECT_EQ(c["untangling_stall_iterations"].number, 4.);
+    if(inverted_of(c) < fewest_ordinary)
+    {
+      fewest_ordinary = inverted_of(c);
+      first_fewest = i;
+    }
+  }
+  EXPECT_EQ(rep["parameters"]["stronger_untangling"].string, "on");
+  EXPECT_EQ(stronger, fewest_ordinary > 0.);
+  EXPECT_EQ(rep["timing_s"].has("stronger_untangling"), stronger);
+  const bool strong_kept = stronger && inverted_of(strong) < fewest_ordinary;
+  EXPECT_EQ(rep["polycube"]["untangling_inner_iterations"].number, strong_kept ? 100. : 50.);
+  EXPECT_EQ(rep["polycube"]["untangling_stall_iterations"].number, strong_kept ? 8. : 4.);
+  if(stronger)
+  {
+    EXPECT_EQ(strong["untangling_inner_iterations"].number, 100.);
+    EXPECT_EQ(strong["untangling_stall_iterations"].number, 8.);
+    const Value& from = cands.array[first_fewest];
+    EXPECT_EQ(strong["labeling"].string, from["labeling"].string);
+    EXPECT_EQ(strong["compactness"].number, from["compactness"].number);
+    EXPECT_EQ(strong["repair_realizability"].b, from["repair_realizability"].b);
+    EXPECT_EQ(strong["solved_again"].b, from["solved_again"].b);
+  }
   EXPECT_EQ(cands.array[0]["labeling"].string, "search");
   if(cands.array[0]["flipped_tetrahedra"].number + cands.array[0]["flipped_triangles"].number == 0.)
     EXPECT_EQ(cands.array.size(), 1u); // a clean first candidate is kept without trying another
@@ -511,7 +563,6 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   // fewest inverted elements relabeled faces, kept inverted elements and has fewer than every
   // candidate before them, its final labeling is solved again, after them; that one's too when it
   // has fewer inverted elements, relabeled faces and keeps inverted elements
-  const auto inverted_of = [](const Value& c) { return c["flipped_tetrahedra"].number + c["flipped_triangles"].number; };
   const auto to_solve_again = [&](const Value& c) { return c["relabeled_faces"].number > 0. && inverted_of(c) > 0.; };
   for(std::size_t i = 0; i < cands.array.size(); ++i)
   {
@@ -553,7 +604,9 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
       EXPECT_TRUE(to_solve_again(first_again));
     }
   }
-  EXPECT_EQ(rep["polycube"]["flipped_tetrahedra"].number + rep["polycube"]["flipped_triangles"].number, fewest);
+  EXPECT_EQ(fewest, fewest_ordinary);
+  EXPECT_EQ(rep["polycube"]["flipped_tetrahedra"].number + rep["polycube"]["flipped_triangles"].number,
+            strong_kept ? inverted_of(strong) : fewest);
   EXPECT_EQ(rep["polycube"]["compactness"].number, kept_compactness);
   bool all_at_c0_inverted = true;
   for(const Value& c : cands.array)

@@ -228,6 +228,19 @@ struct Polycube_result
  *     \cgalParamType{unsigned int}
  *     \cgalParamDefault{`200`}
  *   \cgalParamNEnd
+ *   \cgalParamNBegin{number_of_untangling_inner_iterations}
+ *     \cgalParamDescription{maximal number of iterations of the minimization (L-BFGS) in each outer iteration of the
+ *                           untangling}
+ *     \cgalParamType{unsigned int}
+ *     \cgalParamDefault{`50`}
+ *   \cgalParamNEnd
+ *   \cgalParamNBegin{untangling_stall_iterations}
+ *     \cgalParamDescription{the untangling stops after this many outer iterations at a small barrier parameter
+ *                           without fewer inverted elements (elements that cannot be untangled keep det J slightly
+ *                           below 0)}
+ *     \cgalParamType{unsigned int}
+ *     \cgalParamDefault{`4`}
+ *   \cgalParamNEnd
  *   \cgalParamNBegin{untangling_work_limit}
  *     \cgalParamDescription{number of element evaluations (elements in the energy times evaluations of the energy)
  *                           after which the untangling stops, over all its runs; a deterministic limit
@@ -306,6 +319,9 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   const unsigned int n_soft = choose_parameter(get_parameter(np, internal_np::number_of_planarity_iterations), 5u);
   const double w_soft = choose_parameter(get_parameter(np, internal_np::soft_planarity_weight), 1.0);
   const unsigned int n_untangle = choose_parameter(get_parameter(np, internal_np::number_of_untangling_iterations), 200u);
+  const unsigned int n_untangle_inner =
+    choose_parameter(get_parameter(np, internal_np::number_of_untangling_inner_iterations), 50u);
+  const unsigned int n_untangle_stall = choose_parameter(get_parameter(np, internal_np::untangling_stall_iterations), 4u);
   const bool verbose = choose_parameter(get_parameter(np, ::CGAL::internal_np::verbose), false);
   const unsigned int n_repairs = choose_parameter(get_parameter(np, internal_np::number_of_corner_repairs), 3u);
   const double untangle_seconds = choose_parameter(get_parameter(np, internal_np::untangling_time_limit), 60.);
@@ -328,6 +344,19 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   };
 
   const auto t0 = Clock::now();
+  // the untangler's settings for `max_outer_iterations` outer iterations, `work` element evaluations
+  // and `seconds` of wall clock
+  const auto untangler_settings = [&](unsigned int max_outer_iterations, double work, double seconds) {
+    internal::Foldover_free_untangler::Settings fs;
+    fs.max_outer_iterations = max_outer_iterations;
+    fs.max_inner_iterations = n_untangle_inner;
+    fs.stall_iterations = n_untangle_stall;
+    fs.max_work = work;
+    fs.max_seconds = seconds;
+    if(verbose)
+      fs.log = &std::cerr;
+    return fs;
+  };
   // the tetrahedral mesh of an approximate PolyCube of the same surface is reused (no TetGen run)
   const Polycube_deformation_result* approximate = choose_parameter(
     get_parameter(np, internal_np::approximate_polycube), static_cast<const Polycube_deformation_result*>(nullptr));
@@ -499,13 +528,13 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     if(round == 0 && !hard_labels.empty() && hard_labels == work_labels)
     {
       pu = std::move(hard);
-      internal::untangle_planar(pu, res.tets, wcd, tris, work_labels, n_untangle, 0.5 * untangle_work,
-                                left, verbose, false);
+      internal::untangle_planar(pu, res.tets, wcd, tris, work_labels,
+                                untangler_settings(n_untangle, 0.5 * untangle_work, left), verbose, false);
     }
     else
       pu = internal::planar_untangled(res.tets, def, wcd, tris, points, work_labels, u, diag,
-                                      round == 0 ? n_untangle : 0u, 0.5 * untangle_work, left, verbose,
-                                      round == 0 ? nullptr : &h, false, enforce_orders);
+                                      untangler_settings(round == 0 ? n_untangle : 0u, 0.5 * untangle_work, left),
+                                      verbose, round == 0 ? nullptr : &h, false, enforce_orders);
     work_done += pu.untangling.work;
     res.untangling_time_limit_reached = res.untangling_time_limit_reached || pu.untangling.time_cap_reached;
     res.untangling_work_limit_reached = res.untangling_work_limit_reached || pu.untangling.work_cap_reached;
@@ -534,12 +563,9 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
       // elements (e.g. after a repair snapped faces to a new plane) are spread out
       if(n_untangle > 0 && budget > 0.)
       {
-        internal::Foldover_free_untangler::Settings fs;
-        fs.max_outer_iterations = n_untangle;
-        fs.max_seconds = std::max(0., untangle_seconds - std::chrono::duration<double>(Clock::now() - t_untangle).count());
-        fs.max_work = budget;
-        if(verbose)
-          fs.log = &std::cerr;
+        const internal::Foldover_free_untangler::Settings fs = untangler_settings(
+          n_untangle, budget,
+          std::max(0., untangle_seconds - std::chrono::duration<double>(Clock::now() - t_untangle).count()));
         internal::Straight_boundaries sb =
           internal::straighten_boundaries_and_untangle(res.tets, wcd, tris, points, work_labels, h, diag, fs);
         work_done += sb.untangling.work;
@@ -647,12 +673,9 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     // fewer inverted elements (its untangling has a quarter of the untangling work of its own)
     if(internal::count_flipped_triangles(tris, work_labels, h) > 0 && n_untangle > 0)
     {
-      internal::Foldover_free_untangler::Settings fs;
-      fs.max_outer_iterations = n_untangle;
-      fs.max_seconds = std::max(0., untangle_seconds - std::chrono::duration<double>(Clock::now() - t_untangle).count());
-      fs.max_work = 0.25 * untangle_work;
-      if(verbose)
-        fs.log = &std::cerr;
+      const internal::Foldover_free_untangler::Settings fs = untangler_settings(
+        n_untangle, 0.25 * untangle_work,
+        std::max(0., untangle_seconds - std::chrono::duration<double>(Clock::now() - t_untangle).count()));
       internal::Chart_reembedding re =
         internal::reembed_inverted_charts(res.tets, internal::compute_charts(tris, work_labels), tris, points, work_labels, h, diag, fs);
       if(verbose && re.charts == 0)

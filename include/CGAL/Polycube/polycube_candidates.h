@@ -59,6 +59,8 @@ struct Polycube_candidate
   double compactness = 0.;            ///< `Polycube_labeling::compactness`
   bool repair_realizability = true;   ///< whether the exact PolyCube could relabel for realizability (`repair_unrealizable_labeling`)
   bool solved_again = false;          ///< the labeling is the final one (its relabelings included) of the candidate before, solved again
+  unsigned int untangling_inner_iterations = 50; ///< `number_of_untangling_inner_iterations` of its exact PolyCube
+  unsigned int untangling_stall_iterations = 4;  ///< `untangling_stall_iterations` of its exact PolyCube
   std::vector<std::size_t> labels;    ///< the labeling given to the exact PolyCube: after the boundary optimization when it ran
   bool boundary_optimization_ran = false;   ///< the boundary optimization ran (it was asked and its approximate PolyCube could be computed)
   std::string boundary_optimization_error;  ///< why it did not run although it was asked (the exact PolyCube then meets the same problem)
@@ -91,6 +93,8 @@ inline Polycube_candidate candidate_sharing_boundary_optimization(const Polycube
   c.source = from.source;
   c.compactness = from.compactness;
   c.repair_realizability = from.repair_realizability;
+  c.untangling_inner_iterations = from.untangling_inner_iterations;
+  c.untangling_stall_iterations = from.untangling_stall_iterations;
   c.boundary_optimization_ran = from.boundary_optimization_ran;
   c.boundary_optimization_error = from.boundary_optimization_error;
   c.boundary_optimization = from.boundary_optimization;
@@ -171,6 +175,9 @@ std::size_t solve_polycube_labeling(const TriangleMesh& tm, const Polycube_label
   c.source = labeling.source;
   c.compactness = labeling.compactness;
   c.repair_realizability = repair;
+  c.untangling_inner_iterations =
+    choose_parameter(get_parameter(np, internal_np::number_of_untangling_inner_iterations), 50u);
+  c.untangling_stall_iterations = choose_parameter(get_parameter(np, internal_np::untangling_stall_iterations), 4u);
   c.labels = labeling.labels;
   if(optimize)
   {
@@ -236,6 +243,45 @@ std::size_t solve_polycube_labeling(const TriangleMesh& tm, const Polycube_label
     best = candidates.size() - 1;
   }
   return candidates.size() - first_index;
+}
+
+/*!
+ * \ingroup PkgPolycubeRef
+ * Computes the exact PolyCube of the labeling of a candidate again, with other named parameters:
+ * e.g. a stronger untangling (`number_of_untangling_inner_iterations`, `untangling_stall_iterations`)
+ * for the candidate kept when every candidate keeps inverted elements. The result has the source,
+ * the compactness, the boundary optimization and the approximate PolyCube of `from`; its exact
+ * PolyCube is `compute_exact_polycube()` of `from.labels` (the labeling given to the exact PolyCube
+ * of `from`, not its final one) with `from.repair_realizability`, the approximate PolyCube of
+ * `from` and `np`. The untangling of the shared meshes is chaotic (see `bench/RESULTS.md`): a
+ * stronger one can end with more inverted elements, so a caller keeps the candidate with fewer.
+ *
+ * \tparam TriangleMesh a model of `FaceListGraph`
+ * \tparam NamedParameters a sequence of \ref Polycube_namedparameters "Named Parameters"
+ * \param tm the mesh that `from` was computed for
+ * \param from a candidate of `solve_polycube_labeling()` on `tm`
+ * \param np the named parameters of `compute_exact_polycube()` (`approximate_polycube` and
+ *        `repair_unrealizable_labeling` are those of `from`)
+ * \pre `from.labels.size() == num_faces(tm)`
+ */
+template <typename TriangleMesh, typename NamedParameters = parameters::Default_named_parameters>
+Polycube_candidate solve_polycube_candidate_again(const TriangleMesh& tm, const Polycube_candidate& from,
+                                                  const NamedParameters& np = parameters::default_values())
+{
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  CGAL_precondition(from.labels.size() == static_cast<std::size_t>(num_faces(tm)));
+  Polycube_candidate c = internal::candidate_sharing_boundary_optimization(from);
+  c.solved_again = from.solved_again;
+  c.labels = from.labels;
+  c.untangling_inner_iterations =
+    choose_parameter(get_parameter(np, internal_np::number_of_untangling_inner_iterations), 50u);
+  c.untangling_stall_iterations = choose_parameter(get_parameter(np, internal_np::untangling_stall_iterations), 4u);
+  c.polycube = compute_exact_polycube(
+    tm, c.labels,
+    parameters::approximate_polycube(c.approximate.get(),
+                                     parameters::repair_unrealizable_labeling(c.repair_realizability, np)));
+  return c;
 }
 
 /*!

@@ -107,7 +107,8 @@ public:
     double theta = 0.5;               // weight of the volume term
     double triangle_weight = 1.;      // weight of the surface triangles against the tetrahedra
     unsigned int max_outer_iterations = 200;
-    unsigned int max_inner_iterations = 50;
+    unsigned int max_inner_iterations = 50;  // iterations of the minimization per outer iteration
+    unsigned int stall_iterations = 4; // at a small eps, stop after this many outer iterations without fewer inverted elements
     double max_seconds = 60.;         // wall-clock safety limit (results then depend on the machine)
     double max_work = 1.2e8;          // element evaluations (a deterministic limit)
     bool fixed_planes = true;         // keep the chart planes where they are (with free planes the
@@ -264,14 +265,15 @@ public:
         break;
       // elements that cannot be untangled (e.g. a single triangle that would have to span a
       // 270 degree corner of its chart) keep det J slightly below 0 as eps vanishes: stop when
-      // the number of inverted elements has not decreased for 4 iterations at a small eps
+      // the number of inverted elements has not decreased for `stall_iterations` iterations at a
+      // small eps
       const std::size_t bad = count_inverted(x);
       if(bad < best_bad)
       {
         best_bad = bad;
         stalled = 0;
       }
-      else if(eps < 1e-3 && ++stalled >= 4)
+      else if(eps < 1e-3 && ++stalled >= s_.stall_iterations)
         break;
       const double sigma = std::max(decrease, s_.min_sigma);
       const double mu = (1. - sigma) * chi(dmin, eps);

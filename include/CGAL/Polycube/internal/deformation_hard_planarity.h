@@ -598,19 +598,15 @@ Planar_untangled hard_planar_solve(const Tetrahedral_mesh& tets, Deformation& de
 // same `start`), then the triangles left inverted
 inline void untangle_planar(Planar_untangled& pu, const Tetrahedral_mesh& tets, const Chart_decomposition& cd,
                             const std::vector<Tri>& tris, const std::vector<std::size_t>& labels,
-                            unsigned int max_untangling_iterations,
-                            double max_untangling_work, double max_untangling_seconds, bool verbose,
+                            const Foldover_free_untangler::Settings& settings, bool verbose,
                             bool from_start, bool skip_when_polygons_valid = false)
 {
   std::vector<Vec3>& h = pu.points;
   if((pu.flipped_tetrahedra_before_untangling > 0 || pu.flipped_triangles_before_untangling > 0) &&
-     max_untangling_iterations > 0 && max_untangling_seconds > 0. && max_untangling_work > 0. &&
+     settings.max_outer_iterations > 0 && settings.max_seconds > 0. && settings.max_work > 0. &&
      !(skip_when_polygons_valid && pu.polygons_valid))
   {
-    Foldover_free_untangler::Settings fs;
-    fs.max_outer_iterations = max_untangling_iterations;
-    fs.max_seconds = max_untangling_seconds;
-    fs.max_work = max_untangling_work;
+    Foldover_free_untangler::Settings fs = settings;
     // from the hard solve, the planes move too (the lowest and highest of each axis fixed); from a
     // previous untangled configuration, they stay and only the region around the inverted elements moves
     fs.fixed_planes = from_start;
@@ -640,14 +636,12 @@ template <class Deformation>
 Planar_untangled planar_untangled(const Tetrahedral_mesh& tets, Deformation& def, const Chart_decomposition& cd,
                                   const std::vector<Tri>& tris, const std::vector<Vec3>& points,
                                   const std::vector<std::size_t>& labels, const std::vector<Vec3>& u, double diag,
-                                  unsigned int max_untangling_iterations, double max_untangling_work,
-                                  double max_untangling_seconds, bool verbose,
+                                  const Foldover_free_untangler::Settings& settings, bool verbose,
                                   const std::vector<Vec3>* start = nullptr, bool skip_when_polygons_valid = false,
                                   bool enforce_orders = false)
 {
   Planar_untangled pu = hard_planar_solve(tets, def, cd, tris, points, labels, u, diag, start, enforce_orders);
-  untangle_planar(pu, tets, cd, tris, labels, max_untangling_iterations, max_untangling_work,
-                  max_untangling_seconds, verbose, start != nullptr, skip_when_polygons_valid);
+  untangle_planar(pu, tets, cd, tris, labels, settings, verbose, start != nullptr, skip_when_polygons_valid);
   return pu;
 }
 

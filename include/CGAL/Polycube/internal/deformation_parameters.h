@@ -21,6 +21,8 @@ enum number_of_deformation_iterations_t { number_of_deformation_iterations };
 enum number_of_planarity_iterations_t { number_of_planarity_iterations };
 enum soft_planarity_weight_t { soft_planarity_weight };
 enum number_of_untangling_iterations_t { number_of_untangling_iterations };
+enum number_of_untangling_inner_iterations_t { number_of_untangling_inner_iterations };
+enum untangling_stall_iterations_t { untangling_stall_iterations };
 enum number_of_corner_repairs_t { number_of_corner_repairs };
 enum untangling_time_limit_t { untangling_time_limit };
 enum untangling_work_limit_t { untangling_work_limit };
@@ -36,6 +38,8 @@ CGAL_POLYCUBE_ADD_NAMED_PARAMETER(number_of_deformation_iterations_t, number_of_
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(number_of_planarity_iterations_t, number_of_planarity_iterations)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(soft_planarity_weight_t, soft_planarity_weight)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(number_of_untangling_iterations_t, number_of_untangling_iterations)
+CGAL_POLYCUBE_ADD_NAMED_PARAMETER(number_of_untangling_inner_iterations_t, number_of_untangling_inner_iterations)
+CGAL_POLYCUBE_ADD_NAMED_PARAMETER(untangling_stall_iterations_t, untangling_stall_iterations)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(number_of_corner_repairs_t, number_of_corner_repairs)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(untangling_time_limit_t, untangling_time_limit)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(untangling_work_limit_t, untangling_work_limit)

@@ -1593,6 +1593,48 @@ TEST(ChartPolygons, OrientationAndSimplicity)
   EXPECT_STREQ(PC::internal::chart_polygon_status_name(Chart_polygon_status::WRONG_ORIENTATION), "wrong_orientation");
   EXPECT_STREQ(PC::internal::chart_polygon_status_name(Chart_polygon_status::ZERO_LENGTH_SIDE), "zero_length_side");
   EXPECT_STREQ(PC::internal::chart_polygon_status_name(Chart_polygon_status::SIDES_CROSS), "sides_cross");
+  EXPECT_STREQ(PC::internal::chart_polygon_status_name(Chart_polygon_status::HOLE_OUTSIDE), "hole_outside");
+}
+
+TEST(ChartPolygons, HolesLieInsideTheOuterLoopAndOutsideEachOther)
+{
+  using PC::internal::Chart_loop;
+  using PC::internal::Chart_polygon_status;
+  const std::size_t plus_z = 4; // +Z
+  // an outer square [0, 4]^2 (points 0..3, counterclockwise) and three clockwise unit squares:
+  // inside it (4..7), beside it (8..11), and inside the first hole (12..15, a quarter unit)
+  const std::vector<V3> p = plane_points({{0, 0}, {4, 0}, {4, 4}, {0, 4},
+                                          {1, 1}, {1, 2}, {2, 2}, {2, 1},
+                                          {5, 1}, {5, 2}, {6, 2}, {6, 1},
+                                          {1.25, 1.25}, {1.25, 1.5}, {1.5, 1.5}, {1.5, 1.25}});
+  const auto loop_from = [](std::size_t first) {
+    Chart_loop loop;
+    for(std::size_t i = 0; i < 4; ++i)
+    {
+      loop.vertices.push_back(first + i);
+      loop.corners.push_back(i);
+    }
+    return loop;
+  };
+  EXPECT_TRUE(PC::internal::corner_polygon_contains(loop_from(0), plus_z, p, p[4]));
+  EXPECT_FALSE(PC::internal::corner_polygon_contains(loop_from(0), plus_z, p, p[8]));
+  EXPECT_TRUE(PC::internal::corner_polygon_contains(loop_from(4), plus_z, p, p[12]));
+  PC::internal::Chart_decomposition cd;
+  cd.chart_label = {plus_z};
+  PC::internal::Chart_loops cl;
+  const auto status = [&](std::vector<std::size_t> firsts) {
+    cl.loops.assign(1, {});
+    for(std::size_t f : firsts)
+      cl.loops[0].push_back(loop_from(f));
+    return PC::internal::chart_polygon_status(cl, cd, 0, p, 1e-12);
+  };
+  EXPECT_EQ(status({0}), Chart_polygon_status::VALID);
+  EXPECT_EQ(status({0, 4}), Chart_polygon_status::VALID);
+  EXPECT_EQ(status({4, 0}), Chart_polygon_status::VALID); // the outer loop is the largest, wherever it is listed
+  // simple, rightly oriented loops that do not cross, but no polygon with holes
+  EXPECT_EQ(status({0, 8}), Chart_polygon_status::HOLE_OUTSIDE);
+  EXPECT_EQ(status({0, 4, 12}), Chart_polygon_status::HOLE_OUTSIDE);
+  EXPECT_EQ(status({0, 4, 8}), Chart_polygon_status::HOLE_OUTSIDE);
 }
 
 TEST(ChartPolygons, LoopsOfAnExactPolycubeAndArcLengthPlacement)

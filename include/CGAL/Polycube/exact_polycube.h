@@ -72,7 +72,7 @@ struct Polycube_result
   std::size_t relabeled_faces = 0;                    ///< faces whose label differs from the input's in `labels`: relabeled at chart corners, in merged charts, away from collapsing triangles or for realizability
   std::size_t merged_charts = 0;                      ///< small charts whose PolyCube face could not be embedded, merged into a neighbour (their faces count in `relabeled_faces`)
   bool surface_self_intersects = false;                ///< tested when inverted tetrahedra remain but no triangle is inverted: the PolyCube surface intersects itself
-  std::size_t invalid_chart_polygons = 0;             ///< charts whose PolyCube face (the polygon through its corners) is not simple and counterclockwise after hard planarity and untangling
+  std::size_t invalid_chart_polygons = 0;             ///< charts whose PolyCube face (the polygon through its corners) is not simple and counterclockwise, or has a hole outside its outer loop or inside another hole, after hard planarity and untangling
   std::size_t straightened_boundary_vertices = 0;     ///< chart-boundary vertices placed on their PolyCube edge by arc length (0 when that step did not help)
   std::size_t enforced_side_orders = 0;              ///< plane orders required by the chart sides enforced after the first hard solve (0: not asked, not needed or not better; see `enforce_side_orders`)
   std::size_t realizability_moves = 0;               ///< relabelings made by `repair_unrealizable_labeling` (their faces count in `relabeled_faces`)

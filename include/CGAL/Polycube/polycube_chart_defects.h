@@ -39,7 +39,8 @@ struct Polycube_chart_defect
   std::size_t genus = 0;              ///< its genus as a surface with boundary: > 0 means a handle, which no plane embeds
   /// its PolyCube face, the polygons of its loops through their corners: `"valid"`, `"no_boundary"`,
   /// `"too_few_corners"` (a loop with fewer than four), `"wrong_orientation"` (the outer loop not
-  /// counterclockwise around the label, or a hole not clockwise), `"zero_length_side"` or `"sides_cross"`
+  /// counterclockwise around the label, or a hole not clockwise), `"zero_length_side"`, `"sides_cross"` or
+  /// `"hole_outside"` (a hole not inside the outer loop, or inside another hole)
   std::string polygon;
   std::size_t inverted_triangles = 0; ///< its triangles whose PolyCube normal does not point along the label
 };

@@ -130,6 +130,25 @@ inline double corner_polygon_area2(const Chart_loop& loop, std::size_t l, const 
   return a;
 }
 
+// whether q lies inside the polygon through the corners of `loop`, in the in-plane coordinates of
+// label l (crossing parity of a ray along the first in-plane axis; q on no side)
+inline bool corner_polygon_contains(const Chart_loop& loop, std::size_t l, const std::vector<Vec3>& p, const Vec3& q)
+{
+  const std::pair<int, int> ij = in_plane_axes(l);
+  const double qx = q[ij.first], qy = q[ij.second];
+  bool inside = false;
+  const std::size_t k = loop.corners.size();
+  for(std::size_t s = 0; s < k; ++s)
+  {
+    const Vec3& x = p[loop.vertices[loop.corners[s]]];
+    const Vec3& y = p[loop.vertices[loop.corners[(s + 1) % k]]];
+    const double xx = x[ij.first], xy = x[ij.second], yx = y[ij.first], yy = y[ij.second];
+    if((xy > qy) != (yy > qy) && qx < xx + (qy - xy) * (yx - xx) / (yy - xy))
+      inside = !inside;
+  }
+  return inside;
+}
+
 // What makes the PolyCube face of a chart (the polygons of its loops through their corners) not a
 // valid polygon; the first that applies, in this order.
 enum class Chart_polygon_status
@@ -139,13 +158,15 @@ enum class Chart_polygon_status
   TOO_FEW_CORNERS,   // a loop with fewer than four corners
   WRONG_ORIENTATION, // the outer loop (largest area) not counterclockwise, or a hole not clockwise
   ZERO_LENGTH_SIDE,  // two consecutive corners at the same point
-  SIDES_CROSS        // two sides cross or overlap (also: consecutive sides folding back)
+  SIDES_CROSS,       // two sides cross or overlap (also: consecutive sides folding back)
+  HOLE_OUTSIDE       // a hole not inside the outer loop, or inside another hole
 };
 
 // a short name of the status (report.json of polycut)
 inline const char* chart_polygon_status_name(Chart_polygon_status s)
 {
-  static const char* names[] = {"valid", "no_boundary", "too_few_corners", "wrong_orientation", "zero_length_side", "sides_cross"};
+  static const char* names[] = {"valid", "no_boundary", "too_few_corners", "wrong_orientation", "zero_length_side", "sides_cross",
+                                "hole_outside"};
   return names[static_cast<int>(s)];
 }
 
@@ -225,7 +246,8 @@ inline bool corner_polygons_are_simple(const std::vector<Chart_loop>& loops, std
 }
 
 // the status of the PolyCube face of chart c: valid when its loops through the corners are simple,
-// the outer one (largest area) counterclockwise and the others (holes) clockwise
+// the outer one (largest area) counterclockwise, the others (holes) clockwise, inside the outer one
+// and not inside each other
 inline Chart_polygon_status chart_polygon_status(const Chart_loops& cl, const Chart_decomposition& cd, std::size_t c,
                                                  const std::vector<Vec3>& p, double tol)
 {
@@ -246,7 +268,20 @@ inline Chart_polygon_status chart_polygon_status(const Chart_loops& cl, const Ch
   for(std::size_t i = 0; i < loops.size(); ++i)
     if(i == outer ? !(area[i] > 0.) : !(area[i] < 0.))
       return Chart_polygon_status::WRONG_ORIENTATION;
-  return corner_polygons_status(loops, cd.chart_label[c], p, tol);
+  const Chart_polygon_status s = corner_polygons_status(loops, cd.chart_label[c], p, tol);
+  if(s != Chart_polygon_status::VALID)
+    return s;
+  // the loops neither cross nor touch: one corner of each hole tells where the hole lies
+  for(std::size_t i = 0; i < loops.size(); ++i)
+  {
+    if(i == outer)
+      continue;
+    const Vec3& q = p[loops[i].vertices[loops[i].corners[0]]];
+    for(std::size_t j = 0; j < loops.size(); ++j)
+      if(j != i && corner_polygon_contains(loops[j], cd.chart_label[c], p, q) != (j == outer))
+        return Chart_polygon_status::HOLE_OUTSIDE;
+  }
+  return Chart_polygon_status::VALID;
 }
 
 // whether the PolyCube face of chart c is a valid polygon (chart_polygon_status())

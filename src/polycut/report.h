@@ -94,10 +94,11 @@ Json labeling_section(CGAL::Polycube::Segmentation<Mesh>& seg, const CGAL::Polyc
   std::vector<std::array<double, 3> > points(seg.number_of_vertices());
   for(std::size_t v = 0; v < points.size(); ++v)
     points[v] = seg.point(v);
-  const PC::internal::Unrealizable_labeling u = PC::internal::unrealizable_labeling(tris, points, labels);
+  const PC::internal::Unrealizable_labeling u = PC::internal::unrealizable_labeling(tris, points, labels, nullptr, true);
   j["contradictory_chart_sides"] = u.cyclic_sides.size();
   j["charts_not_turning_as_polygons"] = u.bad_charts.size();
   j["charts_with_holes_on_outer_planes"] = u.touching_holes.size();
+  j["coplanar_overlapping_sides"] = u.overlapping_sides.size(); // pairs of sides of a chart overlapping on one plane
   j["charts_with_handles"] = u.handles.size(); // genus > 0: no plane embeds them
   if(mono_out)
     *mono_out = mono;

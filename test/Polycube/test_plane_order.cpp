@@ -239,7 +239,18 @@ TEST(PlaneOrder, HoleOnThePlaneOfItsOuterLoop)
   EXPECT_EQ(u.touching_holes[0].axis, 0);
   EXPECT_EQ(cd.chart_label[c], 4u); // the top annulus, +Z
   EXPECT_EQ(cl.loops[c].size(), 2u);
-  EXPECT_EQ(u.score(), u.cyclic_sides.size() + 4 * (u.bad_charts.size() + u.handles.size() + 1));
+  EXPECT_EQ(u.score(), u.cyclic_sides.size() + 4 * (u.bad_charts.size() + u.handles.size() + 1) + 2 * u.overlapping_sides.size());
+  // the hole's side on x = 2 and the outer loop's on x = 3 are on one plane, y in [1, 2] within
+  // [0, 3]: a pair of overlapping sides too, which only the measure of the chart splits counts
+  EXPECT_TRUE(u.overlapping_sides.empty());
+  const PC::internal::Unrealizable_labeling uo = PC::internal::unrealizable_labeling(s.tris, s.pts, s.labels, nullptr, true);
+  ASSERT_EQ(uo.overlapping_sides.size(), 1u);
+  EXPECT_EQ(uo.score(), u.score() + 2);
+  {
+    const PC::internal::Chart_side &p = uo.sides[uo.overlapping_sides[0].first], &q = uo.sides[uo.overlapping_sides[0].second];
+    EXPECT_EQ(p.chart, q.chart);
+    EXPECT_EQ(std::set<double>({s.pts[p.first][0], s.pts[q.first][0]}), (std::set<double>{2., 3.}));
+  }
   const std::vector<std::size_t> rework = u.charts_to_rework();
   EXPECT_TRUE(std::find(rework.begin(), rework.end(), c) != rework.end());
   EXPECT_TRUE(std::find(u.bad_charts.begin(), u.bad_charts.end(), c) == u.bad_charts.end()); // it turns as a polygon
@@ -283,6 +294,68 @@ TEST(PlaneOrder, HoleOnThePlaneOfItsOuterLoop)
     EXPECT_GE(s.pts[v][1], 1.);
     EXPECT_LE(s.pts[v][1], 2.);
   }
+}
+
+// Two sides of a +X chart whose neighbours are +Z charts of one plane group lie on one line of its
+// PolyCube face: when their runs along y overlap (most of the shorter one), no planes realize it.
+// Sides on two plane groups, or overlapping a little, are fine. Two sides with the same neighbour
+// ask for a separation of that neighbour's plane group between their first corners.
+TEST(PlaneOrder, SidesOverlappingOnOnePlane)
+{
+  using PC::internal::Chart_side;
+  PC::internal::Chart_decomposition cd;
+  cd.chart_label = {0, 4, 4, 2}; // +X, +Z, +Z, +Y
+  std::array<PC::internal::Axis_variables, 3> av;
+  const std::size_t none = std::size_t(-1);
+  av[0].chart_group = {0, none, none, none};
+  av[1].chart_group = {none, none, none, 0};
+  av[2].chart_group = {none, 0, 0, none}; // the two +Z charts touch: one plane
+  // on the +X chart at x = 0: a side along the top of its lower part (z = 1, y in [0, 2]) and one
+  // along the top of its upper part (z = 2), y from 1.5 to 0.5: above the first
+  std::vector<V3> pts = {{{0., 0., 1.}}, {{0., 2., 1.}}, {{0., 1.5, 2.}}, {{0., 0.5, 2.}}, {{0., 0., 0.}}};
+  const auto side = [](std::size_t neighbor, std::size_t first, std::size_t last, int axis) {
+    Chart_side sd;
+    sd.chart = 0;
+    sd.neighbor = neighbor;
+    sd.first = first;
+    sd.last = last;
+    sd.axis = axis;
+    return sd;
+  };
+  std::vector<Chart_side> sides = {side(1, 0, 1, 1), side(2, 2, 3, 1), side(3, 1, 4, 2)};
+  typedef std::vector<std::pair<std::size_t, std::size_t> > Pairs;
+  EXPECT_EQ(PC::internal::coplanar_overlapping_sides(sides, cd, av, pts), (Pairs{{0, 1}}));
+  // on two planes: fine
+  av[2].chart_group = {none, 0, 1, none};
+  EXPECT_TRUE(PC::internal::coplanar_overlapping_sides(sides, cd, av, pts).empty());
+  av[2].chart_group = {none, 0, 0, none};
+  // the upper side from y = 3 to 1.5: a third of it over the lower one, which the deformation removes
+  pts[2] = V3{{0., 3., 2.}};
+  pts[3] = V3{{0., 1.5, 2.}};
+  EXPECT_TRUE(PC::internal::coplanar_overlapping_sides(sides, cd, av, pts).empty());
+  EXPECT_EQ(PC::internal::coplanar_overlapping_sides(sides, cd, av, pts, 0.3), (Pairs{{0, 1}}));
+  pts[2] = V3{{0., 1.5, 2.}};
+  pts[3] = V3{{0., 0.5, 2.}};
+  // two sides with one +Z neighbour: its plane group separated between their first corners
+  sides[1].neighbor = 1;
+  const Pairs pairs = PC::internal::coplanar_overlapping_sides(sides, cd, av, pts);
+  ASSERT_EQ(pairs, (Pairs{{0, 1}}));
+  const std::vector<PC::internal::Group_separation> sep = PC::internal::overlap_separations(sides, pairs, av, pts);
+  ASSERT_EQ(sep.size(), 1u);
+  EXPECT_EQ(sep[0].axis, 2);
+  EXPECT_EQ(sep[0].group, 0u);
+  EXPECT_EQ(sep[0].first, 0u);
+  EXPECT_EQ(sep[0].last, 2u);
+  EXPECT_DOUBLE_EQ(sep[0].reach, 1.); // the shorter side
+  // with two neighbours, no chart holds both corners: nothing to separate
+  sides[1].neighbor = 2;
+  EXPECT_TRUE(PC::internal::overlap_separations(sides, pairs, av, pts).empty());
+  // the pairs weigh two in the realizability score
+  PC::internal::Unrealizable_labeling u;
+  u.overlapping_sides = pairs;
+  EXPECT_EQ(u.score(), 2u);
+  EXPECT_EQ(u.size(), 1u);
+  EXPECT_EQ(u.overlapping_side_indices(), (std::vector<std::size_t>{0, 1}));
 }
 
 // A step wall whose top and bottom border one chart: on cuboid_torus_with_step, the top is one +Y

@@ -396,7 +396,8 @@ void check_run(const std::string& mesh, const fs::path& out, const std::string& 
     ASSERT_TRUE(lab.has("final"));
     for(const char* k : {"charts", "corners", "turning_points", "invalid_charts", "opposite_adjacencies",
                          "corner_valence_histogram", "valid", "all_monotone", "energy", "contradictory_chart_sides",
-                         "charts_not_turning_as_polygons", "charts_with_handles", "charts_with_holes_on_outer_planes"})
+                         "charts_not_turning_as_polygons", "charts_with_handles", "charts_with_holes_on_outer_planes",
+                         "coplanar_overlapping_sides"})
       EXPECT_TRUE(lab["final"].has(k)) << k;
     EXPECT_EQ(lab["final"]["opposite_adjacencies"].number, 0.);
     if(extra.find("graphcut") == std::string::npos)

@@ -103,7 +103,8 @@ struct Hill_climbing_result
   std::size_t realizability_iterations = 0;
   /// the realizability score of the searched labeling when it is valid and all-monotone: its chart sides whose
   /// plane orders contradict each other plus four per chart that does not turn as a polygon, has a handle
-  /// (genus > 0) or a hole on a plane of its outer loop's extremes, measured on the input (0: realizable); 0 also
+  /// (genus > 0) or a hole on a plane of its outer loop's extremes, plus two per pair of sides of a chart that
+  /// overlap on one plane, measured on the input (0: realizable); 0 also
   /// when not checked
   std::size_t unrealizable_score = 0;
   /// when the search went on for realizability and returns another labeling: the first valid, all-monotone
@@ -585,10 +586,13 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
  * genus > 0) a chart can have a handle, which no plane embeds, or a hole of a chart can meet the
  * lowest or highest plane of the chart's outer loop along an in-plane axis (a wall of the hole and a
  * side of the outer loop are charts of one axis that touch, so they share a plane, while a hole lies
- * strictly inside its outer loop). This is measured
+ * strictly inside its outer loop), or two sides of a chart whose neighbours are charts of one plane
+ * group can overlap along the axis they run along (both lie on one line of the chart's face, which
+ * would touch itself there; counted when the overlap covers three quarters of the shorter side, here
+ * and in the chart splits below, not in the relabelings of `compute_exact_polycube()`). This is measured
  * on the input, as in `compute_exact_polycube()` (`Polycube_result::contradictory_chart_sides`,
  * `Polycube_result::charts_with_handles`), and scored as the contradictory sides plus four per
- * chart that does not turn as a polygon, has a handle or such a hole. The points of a shortest handle cycle of
+ * chart that does not turn as a polygon, has a handle or such a hole, plus two per pair of overlapping sides. The points of a shortest handle cycle of
  * such a chart (one about every perturbation radius) become defects perturbed like turning points;
  * for a hole on a plane of its outer loop, the end corners of the chart's sides along that plane and
  * the vertices where the charts of that plane meet. When
@@ -608,10 +612,13 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
  * runs along asks that plane to lie above itself, typically a step wall whose top and bottom border
  * the same chart, which climbs from one level to the other along a slope elsewhere. Likewise, two
  * orders of a cycle meet on a plane group, one order's corner going to it and the other's leaving
- * it. Perturbations at the corners cannot answer these: when both corners lie on one chart of the
- * group, that chart has to be split between them. When the returned labeling is valid, all-monotone
+ * it; and two sides of a chart overlapping on one plane ask that their neighbour, when it is one
+ * chart, lie on two planes (between the first corners of the two sides). Perturbations at the corners
+ * cannot answer these: when both corners lie on one chart of the group, that chart has to be split
+ * between them. When the returned labeling is valid, all-monotone
  * and not realizable (and `max_realizability_iterations` is not 0), strips of another label are
- * proposed across such a chart (self orders first, then at most 16 corner pairs of cycles): for each
+ * proposed across such a chart (self orders first, then at most 16 corner pairs of cycles, then the
+ * overlapping sides): for each
  * label of another axis, the cheapest path of faces from one arc of the chart's boundary between the
  * two corners to the other, away from the corners, where faces whose normals lean toward that label
  * cost exponentially less and steps back along the strip's direction cost more, widened by one or
@@ -727,19 +734,20 @@ Hill_climbing_result hill_climb(const TriangleMesh& tm, const Labeling_energy& e
       labels.swap(again);
     }
   }
-  // a valid, all-monotone labeling whose chart must lie above itself (a self order) or on a cycle of
-  // plane orders: a strip of another label across that chart, along its most tilted faces
-  if(result.valid && result.all_monotone && result.unrealizable_score > 0 &&
+  // a valid, all-monotone labeling whose chart must lie above itself (a self order), on a cycle of
+  // plane orders or on one plane with two overlapping sides of another chart: a strip of another
+  // label across that chart, along its most tilted faces
+  if(result.valid && result.all_monotone &&
      choose_parameter(get_parameter(np, internal_np::max_realizability_iterations), std::size_t(30)) > 0)
   {
     Segmentation<TriangleMesh> seg(tm);
     const std::vector<std::size_t> before = labels;
     std::size_t score = result.unrealizable_score;
     result.split_charts = internal::split_unrealizable_charts(seg, labels, np, score);
+    result.unrealizable_score = score;
     if(result.split_charts > 0)
     {
       result.unsplit_labels = before;
-      result.unrealizable_score = score;
       result.energy = energy.evaluate(labels);
       result.stop_reason += "; " + std::to_string(result.split_charts) + " charts split by a strip" +
                             (score == 0 ? ", realizable" : "");

@@ -12,7 +12,8 @@
 //
 // The same holds for a cycle of plane orders: where two orders of the cycle meet on a group, the
 // corner of the one going to it and that of the one leaving it must lie on two planes
-// (group_separations()).
+// (group_separations()), and for two sides of a chart that overlap on one plane of a neighbour
+// they share (overlap_separations()).
 //
 // self_order_splits() proposes such strips: in the chart of the group that has both corners on one
 // of its boundary loops, for each label of another axis, the cheapest path of faces (Dijkstra over
@@ -231,7 +232,36 @@ inline std::vector<Group_separation> group_separations(const std::vector<Chart_s
   return out;
 }
 
-// the strips (several per separation of group_separations(), cheapest first) described above,
+// The separations that two sides of a chart overlapping on one plane need (the pairs of
+// coplanar_overlapping_sides()), when the two have the same neighbour: the first corners of the two
+// (the neighbour's loop runs the other way along both, so the two arcs between these corners each
+// hold one side) must lie on two planes of the neighbour's axis.
+inline std::vector<Group_separation> overlap_separations(const std::vector<Chart_side>& sides,
+                                                         const std::vector<std::pair<std::size_t, std::size_t> >& pairs,
+                                                         const std::array<Axis_variables, 3>& avs,
+                                                         const std::vector<Vec3>& points)
+{
+  std::vector<Group_separation> out;
+  auto length = [&](const Chart_side& sd) { return norm3(sub3(points[sd.first], points[sd.last])); };
+  for(const auto& pq : pairs)
+  {
+    const Chart_side &si = sides[pq.first], &sj = sides[pq.second];
+    if(si.neighbor != sj.neighbor || si.first == sj.first)
+      continue;
+    for(int b = 0; b < 3; ++b)
+    {
+      const std::size_t g = avs[std::size_t(b)].chart_group[si.neighbor];
+      if(g == std::size_t(-1))
+        continue;
+      const double reach = std::min(norm3(sub3(points[si.first], points[sj.first])), std::min(length(si), length(sj)));
+      out.push_back(Group_separation{b, g, si.first, sj.first, pq.first, reach});
+    }
+  }
+  return out;
+}
+
+// the strips (several per separation of group_separations() and overlap_separations(), cheapest
+// first) described above,
 // for the labeling `labels` of the surface (`tris`, `points`)
 inline std::vector<Chart_split> self_order_splits(const std::vector<Tri>& tris, const std::vector<Vec3>& points,
                                                   const std::vector<std::size_t>& labels, double tilt_weight = 30.,
@@ -242,7 +272,13 @@ inline std::vector<Chart_split> self_order_splits(const std::vector<Tri>& tris, 
   std::vector<Chart_side> sides = chart_sides(x.cl, x.cd, tris, points);
   correct_side_directions(x.cl, x.cd, sides);
   const std::array<Axis_variables, 3> avs = all_axis_variables(x.cd, tris, points.size());
-  for(const Group_separation& sep : group_separations(sides, avs, points, max_separations))
+  std::vector<Group_separation> separations = group_separations(sides, avs, points, max_separations);
+  {
+    const std::vector<Group_separation> more =
+      overlap_separations(sides, coplanar_overlapping_sides(sides, x.cd, avs, points), avs, points);
+    separations.insert(separations.end(), more.begin(), more.end());
+  }
+  for(const Group_separation& sep : separations)
   {
     const Axis_variables& av = avs[std::size_t(sep.axis)];
     const std::size_t g = sep.group;
@@ -305,8 +341,8 @@ inline std::vector<Chart_split> self_order_splits(const std::vector<Tri>& tris, 
 
 // Applies the strips of self_order_splits() to `labels`, one at a time (cheapest first, at most
 // `max_trials` tried in all), each kept when the labeling stays valid and all-monotone (on `seg`, a
-// segmentation of the mesh, updated) and its realizability score (unrealizable_labeling(), on the
-// input) drops; then looks for strips again, at most `max_rounds` times. Returns the number of
+// segmentation of the mesh, updated) and its realizability score (unrealizable_labeling() with the
+// overlapping sides, on the input) drops; then looks for strips again, at most `max_rounds` times. Returns the number of
 // strips kept; `score` receives the final score.
 template <class Seg, class NamedParameters>
 std::size_t split_unrealizable_charts(Seg& seg, std::vector<std::size_t>& labels, const NamedParameters& np,
@@ -316,7 +352,7 @@ std::size_t split_unrealizable_charts(Seg& seg, std::vector<std::size_t>& labels
   std::vector<Vec3> points(seg.number_of_vertices());
   for(std::size_t v = 0; v < points.size(); ++v)
     points[v] = seg.point(v);
-  score = unrealizable_labeling(tris, points, labels).score();
+  score = unrealizable_labeling(tris, points, labels, nullptr, true).score();
   std::size_t kept = 0;
   unsigned int trials = 0;
   for(unsigned int round = 0; round < max_rounds && score > 0 && trials < max_trials; ++round)
@@ -336,7 +372,7 @@ std::size_t split_unrealizable_charts(Seg& seg, std::vector<std::size_t>& labels
       compute_turning_points(seg, mono, np);
       if(!mono.all_monotone())
         continue;
-      const std::size_t s = unrealizable_labeling(tris, points, candidate).score();
+      const std::size_t s = unrealizable_labeling(tris, points, candidate, nullptr, true).score();
       if(s < score)
       {
         labels.swap(candidate);

@@ -366,7 +366,7 @@ struct Hill_climbing_branch
     std::size_t charts_made_not_good = 0;
     if(shared.check_realizability && seg.is_valid() && mono.all_monotone())
     {
-      const Unrealizable_labeling u = unrealizable_labeling(shared.triangles, shared.points, labels, &shared.adjacency);
+      const Unrealizable_labeling u = unrealizable_labeling(shared.triangles, shared.points, labels, &shared.adjacency, true);
       unrealizable = u.score();
       if(unrealizable > 0 && shared.realizability_active)
       {
@@ -381,6 +381,8 @@ struct Hill_climbing_branch
           unrealizable_charts.push_back(seg_chart[sd.neighbor]);
         };
         for(std::size_t s : u.cyclic_sides)
+          add_side(u.sides[s]);
+        for(std::size_t s : u.overlapping_side_indices())
           add_side(u.sides[s]);
         for(std::size_t c : u.bad_charts)
           for(const Chart_side& sd : u.sides)

@@ -536,10 +536,54 @@ inline std::vector<std::size_t> plane_group_junctions(const Chart_decomposition&
   return junctions;
 }
 
+// Two sides of one chart whose neighbours are charts of one plane group (of the same axis b) lie on
+// one line of the chart's PolyCube face: the line where the chart's plane meets that plane. Where
+// their runs along the third axis overlap, the face touches itself along a segment, so no chart
+// planes realize it: the two neighbours must lie on two planes, at two heights. It happens when a
+// chart wraps around another (a ramp, a spiral) that borders it twice at different heights. On
+// `points` (the input), a pair counts when the overlap covers at least `min_fraction` of the
+// shorter run: a slight overlap, the deformation removes. Returns the pairs (indices in `sides`,
+// first < second).
+inline std::vector<std::pair<std::size_t, std::size_t> >
+coplanar_overlapping_sides(const std::vector<Chart_side>& sides, const Chart_decomposition& cd,
+                           const std::array<Axis_variables, 3>& avs, const std::vector<Vec3>& points,
+                           double min_fraction = 0.75)
+{
+  // the sides of each chart, by the axis and plane group of their neighbour
+  std::map<std::tuple<std::size_t, int, std::size_t>, std::vector<std::size_t> > on_plane;
+  for(std::size_t s = 0; s < sides.size(); ++s)
+  {
+    const Chart_side& sd = sides[s];
+    if(sd.axis < 0)
+      continue;
+    const int b = int(label_axis(cd.chart_label[sd.neighbor]));
+    on_plane[std::make_tuple(sd.chart, b, avs[std::size_t(b)].chart_group[sd.neighbor])].push_back(s);
+  }
+  std::vector<std::pair<std::size_t, std::size_t> > pairs;
+  for(const auto& e : on_plane)
+  {
+    const std::vector<std::size_t>& ss = e.second;
+    for(std::size_t i = 0; i < ss.size(); ++i)
+      for(std::size_t j = i + 1; j < ss.size(); ++j)
+      {
+        const Chart_side &p = sides[ss[i]], &q = sides[ss[j]];
+        const std::size_t r = std::size_t(p.axis);
+        const double p0 = std::min(points[p.first][r], points[p.last][r]), p1 = std::max(points[p.first][r], points[p.last][r]);
+        const double q0 = std::min(points[q.first][r], points[q.last][r]), q1 = std::max(points[q.first][r], points[q.last][r]);
+        const double shorter = std::min(p1 - p0, q1 - q0);
+        if(shorter > 0. && std::min(p1, q1) - std::max(p0, q0) >= min_fraction * shorter)
+          pairs.emplace_back(std::min(ss[i], ss[j]), std::max(ss[i], ss[j]));
+      }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
 // What makes a labeling unrealizable as a PolyCube, measured on the geometry `points` (the input):
 // the sides whose plane order lies on a cycle of orders, the charts whose loops do not turn
 // as a polygon's (one loop +4 quarter turns, each other one -4, after correct_side_directions()),
-// the charts with a handle, and the charts with a hole on a plane of their outer loop's extremes.
+// the charts with a handle, the charts with a hole on a plane of their outer loop's extremes, and
+// the pairs of sides of a chart that overlap on one plane (coplanar_overlapping_sides()).
 struct Unrealizable_labeling
 {
   std::vector<Chart_side> sides;          // all sides, directions corrected
@@ -549,11 +593,34 @@ struct Unrealizable_labeling
   std::vector<Touching_hole> touching_holes; // charts with a hole on an extreme plane of their outer loop
   std::vector<std::size_t> touching_hole_sides;     // their sides (indices in `sides`) along the shared plane group, on the hole and on the outer loop
   std::vector<std::size_t> touching_hole_junctions; // where the charts of their shared plane groups meet (plane_group_junctions())
+  std::vector<std::pair<std::size_t, std::size_t> > overlapping_sides; // pairs of sides of a chart overlapping on one plane (indices in `sides`)
   std::vector<std::size_t> chart_faces;   // per chart, its number of faces
   std::vector<std::size_t> face_chart;    // per face, its chart (the charts of `sides`)
-  std::size_t size() const { return cyclic_sides.size() + bad_charts.size() + handles.size() + touching_holes.size(); }
-  // how far from realizable: a chart that does not turn as a polygon, has a handle or a touching hole weighs four sides
-  std::size_t score() const { return cyclic_sides.size() + 4 * (bad_charts.size() + handles.size() + touching_holes.size()); }
+  std::size_t size() const
+  {
+    return cyclic_sides.size() + bad_charts.size() + handles.size() + touching_holes.size() + overlapping_sides.size();
+  }
+  // how far from realizable: a chart that does not turn as a polygon, has a handle or a touching
+  // hole weighs four sides; a pair of overlapping sides two (it is met again from the neighbour,
+  // which wraps around the chart in the same way)
+  std::size_t score() const
+  {
+    return cyclic_sides.size() + 4 * (bad_charts.size() + handles.size() + touching_holes.size()) +
+           2 * overlapping_sides.size();
+  }
+  // the sides of the overlapping pairs, sorted, unique
+  std::vector<std::size_t> overlapping_side_indices() const
+  {
+    std::vector<std::size_t> s;
+    for(const auto& p : overlapping_sides)
+    {
+      s.push_back(p.first);
+      s.push_back(p.second);
+    }
+    std::sort(s.begin(), s.end());
+    s.erase(std::unique(s.begin(), s.end()), s.end());
+    return s;
+  }
   // the charts whose sides are all suspect (they miscount or have a touching hole)
   std::vector<std::size_t> charts_to_rework() const
   {
@@ -566,9 +633,13 @@ struct Unrealizable_labeling
   }
 };
 
+// The overlapping sides are measured only `with_overlapping_sides`: the hill-climbing search and
+// the chart splits after it use them, the relabelings of the exact stage do not (counted there, they
+// took other paths and made fertility's PolyCube unclean).
 inline Unrealizable_labeling unrealizable_labeling(const std::vector<Tri>& tris, const std::vector<Vec3>& points,
                                                    const std::vector<std::size_t>& labels,
-                                                   const Triangle_adjacency* adjacency = nullptr)
+                                                   const Triangle_adjacency* adjacency = nullptr,
+                                                   bool with_overlapping_sides = false)
 {
   Unrealizable_labeling u;
   const Chart_decomposition cd = compute_charts(tris, labels, adjacency);
@@ -609,6 +680,8 @@ inline Unrealizable_labeling unrealizable_labeling(const std::vector<Tri>& tris,
   std::sort(u.touching_hole_junctions.begin(), u.touching_hole_junctions.end());
   u.touching_hole_junctions.erase(std::unique(u.touching_hole_junctions.begin(), u.touching_hole_junctions.end()),
                                   u.touching_hole_junctions.end());
+  if(with_overlapping_sides)
+    u.overlapping_sides = coplanar_overlapping_sides(u.sides, cd, avs, points);
   if(adjacency)
     u.handles = chart_handles(tris, cd, points, *adjacency);
   else

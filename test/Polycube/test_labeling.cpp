@@ -795,3 +795,34 @@ TEST(CollapsingTriangles, StaircaseBoundaryStaysValidAndMonotone)
     EXPECT_TRUE(r.all_monotone);
   }
 }
+
+// kiss: a +X chart at the mouths wraps around a +Z chart that borders it twice at two heights, so
+// two of its sides overlap on one plane. The search counts such pairs as unrealizable and the chart
+// splits after it try strips for them: the labeling returned has none (2 when only the splits count
+// them), the first valid, all-monotone labeling the search met has some (4).
+TEST(HillClimbing, SidesOverlappingOnOnePlaneOnKiss)
+{
+  const std::string path = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/kiss.off";
+  if(!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " is absent (the shared data folder is not next to the project)";
+  Mesh m;
+  PC::Input_report rep;
+  PC::read_input_mesh(path, m, rep);
+  std::vector<std::size_t> labels = run_label_faces(m, 3.);
+  const PC::Labeling_energy E(m, PC::parameters::compactness(3.));
+  const PC::Hill_climbing_result r = PC::hill_climb(m, E, labels);
+  ASSERT_TRUE(r.valid && r.all_monotone) << r.stop_reason;
+  PC::Segmentation<Mesh> seg(m);
+  const std::vector<PC::internal::Tri> tris = PC::internal::segmentation_triangles(seg);
+  std::vector<PC::internal::Vec3> points(seg.number_of_vertices());
+  for(std::size_t v = 0; v < points.size(); ++v)
+    points[v] = seg.point(v);
+  const auto pairs = [&](const std::vector<std::size_t>& l) {
+    return PC::internal::unrealizable_labeling(tris, points, l, nullptr, true).overlapping_sides.size();
+  };
+  const std::vector<std::size_t>& first = r.first_valid_monotone_labels.empty() ? labels : r.first_valid_monotone_labels;
+  std::cerr << "kiss: overlapping pairs " << pairs(first) << " first valid, all-monotone, " << pairs(labels)
+            << " returned; " << r.stop_reason << std::endl;
+  EXPECT_GT(pairs(first), 0u);
+  EXPECT_EQ(pairs(labels), 0u);
+}

@@ -203,6 +203,7 @@ int run(const polycut::Options& opt)
     h["realizability_iterations"] = hc.realizability_iterations;
     h["unrealizable_score"] = hc.unrealizable_score;
     h["split_charts"] = hc.split_charts;
+    h["level_split_charts"] = hc.level_split_charts;
     first_valid_monotone_labels = hc.first_valid_monotone_labels;
     unsplit_labels = hc.unsplit_labels;
     h["stop_reason"] = hc.stop_reason;

@@ -799,8 +799,10 @@ TEST(CollapsingTriangles, StaircaseBoundaryStaysValidAndMonotone)
 // kiss: a +X chart at the mouths wraps around a +Z chart that borders it twice at two heights, so
 // two of its sides overlap on one plane. The search counts such pairs as unrealizable and the chart
 // splits after it try strips for them: the labeling returned has none (2 when only the splits count
-// them), the first valid, all-monotone labeling the search met has some (4).
-TEST(HillClimbing, SidesOverlappingOnOnePlaneOnKiss)
+// them), the first valid, all-monotone labeling the search met has some (4). Its +Z chart on top has
+// a handle then: split at a level and searched again, the labeling returned has no chart with a handle
+// and is realizable (score 0; 1 handle and score 4 without the level splits).
+TEST(HillClimbing, SidesOverlappingOnOnePlaneAndAHandleOnKiss)
 {
   const std::string path = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/kiss.off";
   if(!std::filesystem::exists(path))
@@ -825,4 +827,10 @@ TEST(HillClimbing, SidesOverlappingOnOnePlaneOnKiss)
             << " returned; " << r.stop_reason << std::endl;
   EXPECT_GT(pairs(first), 0u);
   EXPECT_EQ(pairs(labels), 0u);
+  const PC::internal::Unrealizable_labeling u = PC::internal::unrealizable_labeling(tris, points, labels, nullptr, true);
+  EXPECT_TRUE(u.handles.empty());
+  EXPECT_EQ(u.score(), 0u);
+  EXPECT_EQ(r.unrealizable_score, 0u);
+  EXPECT_EQ(r.level_split_charts, 1u);
+  EXPECT_FALSE(r.unsplit_labels.empty());
 }

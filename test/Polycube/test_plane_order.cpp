@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
+#include <limits>
 #include <set>
 #include <string>
 #include <vector>
@@ -806,4 +807,101 @@ TEST(ChartHandles, AChartTouchingItselfAtVerticesHasNoHandle)
   // itself at the vertices (1,2) and (4,2) (two fans of its faces around each). Counting such a
   // vertex once would give chi = -1 with one boundary loop: a handle that is not there.
   EXPECT_EQ(grid_charts(5, 3, {{1, 1}, {0, 2}, {3, 1}, {4, 2}}, 5), 0u);
+}
+
+// A level split on a known answer: the staircase of two steps with its step wall (+X, at x = 1)
+// labeled +Z, so that one +Z chart spans both treads. Split at the height between them, its wall is
+// the step wall again, labeled +X as its normals say, and the labeling is the normal one. (Each
+// tread has 8 faces: pieces of the chart left join the walls below 4 faces here.)
+TEST(ChartSplit, LevelSplitOfAChartOverAStep)
+{
+  const Mesh m = make_stepped(2, 2);
+  const Surface s = polycube_surface(m);
+  std::vector<std::size_t> labels = s.labels;
+  std::vector<std::size_t> step;
+  for(std::size_t f = 0; f < labels.size(); ++f)
+  {
+    const V3 c = centroid(s, f);
+    if(s.labels[f] == 0 && std::abs(c[0] - 1.) < 1e-9 && c[2] > 1.)
+    {
+      step.push_back(f);
+      labels[f] = 4;
+    }
+  }
+  ASSERT_FALSE(step.empty());
+  const I::Chart_split_context x(s.tris, s.pts, labels);
+  const std::size_t chart = x.cd.face_chart[step.front()];
+  ASSERT_EQ(x.cd.chart_label[chart], 4u);
+
+  std::vector<I::Chart_split> splits;
+  I::level_splits(x, chart, {1.5}, splits, 2, 4);
+  ASSERT_EQ(splits.size(), 2u) << "one wall, then the wall widened by a ring";
+  EXPECT_EQ(splits[0].faces, step);
+  ASSERT_EQ(splits[0].face_labels.size(), step.size());
+  std::vector<std::size_t> split_labels = labels;
+  for(std::size_t i = 0; i < splits[0].faces.size(); ++i)
+  {
+    EXPECT_EQ(splits[0].label_of(i), 0u) << "the wall faces +X";
+    split_labels[splits[0].faces[i]] = splits[0].label_of(i);
+  }
+  EXPECT_EQ(split_labels, s.labels);
+  // widened, it takes the tread faces next to it, and is labeled +X still
+  EXPECT_GT(splits[1].faces.size(), step.size());
+  for(std::size_t i = 0; i < splits[1].faces.size(); ++i)
+  {
+    EXPECT_EQ(splits[1].label_of(i), 0u);
+    EXPECT_EQ(x.cd.face_chart[splits[1].faces[i]], chart);
+  }
+  // a level below every face of the chart crosses none: no split
+  splits.clear();
+  I::level_splits(x, chart, {-1.}, splits, 2, 4);
+  EXPECT_TRUE(splits.empty());
+}
+
+// The level splits of a chart with a handle can cut its handle: a torus lying in the plane z = 0,
+// all of it labeled +X but for a disk. The first split, at the median of x (0), cuts the tube twice:
+// charts of genus 0. Levels with 1.5 < |x| < 2.5 cut a cap off the ring (a contractible curve) and
+// leave the handle: the shortest handle cycle, a meridian, lies there.
+TEST(ChartSplit, LevelSplitsCutAHandle)
+{
+  std::vector<I::Vec3> points;
+  std::vector<I::Tri> tris;
+  make_torus(48, 16, 2., 0.5, points, tris);
+  std::vector<std::size_t> labels(tris.size(), 0);
+  for(std::size_t f = 0; f < 8; ++f)
+    labels[f] = 2;
+  const I::Triangle_adjacency adj(tris);
+  ASSERT_EQ(I::chart_handles(tris, I::compute_charts(tris, labels, &adj), points, adj).size(), 1u);
+  const std::vector<I::Chart_split> splits = I::handle_level_splits(tris, points, labels);
+  ASSERT_FALSE(splits.empty());
+  std::size_t cut = 0;
+  for(std::size_t k = 0; k < splits.size(); ++k)
+  {
+    const I::Chart_split& sp = splits[k];
+    std::vector<std::size_t> l = labels;
+    ASSERT_EQ(sp.face_labels.size(), sp.faces.size());
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for(std::size_t i = 0; i < sp.faces.size(); ++i)
+    {
+      EXPECT_EQ(labels[sp.faces[i]], 0u) << "only the chart's faces";
+      EXPECT_NE(PC::label_axis(sp.label_of(i)), 0u) << "walls of another axis";
+      l[sp.faces[i]] = sp.label_of(i);
+      for(std::size_t v : tris[sp.faces[i]])
+      {
+        lo = std::min(lo, points[v][0]);
+        hi = std::max(hi, points[v][0]);
+      }
+    }
+    const bool no_handle = I::chart_handles(tris, I::compute_charts(tris, l, &adj), points, adj).empty();
+    if(k == 0)
+    {
+      EXPECT_LT(lo, 0.);
+      EXPECT_GT(hi, 0.);
+      EXPECT_TRUE(no_handle) << "the split at x = 0 cuts the tube twice";
+    }
+    if(lo > -1.5 && hi < 1.5)
+      EXPECT_TRUE(no_handle) << "a level with |x| < 1.5 cuts the tube twice";
+    cut += no_handle ? 1 : 0;
+  }
+  EXPECT_LT(cut, splits.size()) << "the levels of the meridian cut caps off";
 }

@@ -403,7 +403,8 @@ void check_run(const std::string& mesh, const fs::path& out, const std::string& 
     if(extra.find("graphcut") == std::string::npos)
     {
       ASSERT_TRUE(lab.has("hill_climbing"));
-      for(const char* k : {"iterations", "stop_reason", "realizability_iterations", "unrealizable_score", "split_charts"})
+      for(const char* k : {"iterations", "stop_reason", "realizability_iterations", "unrealizable_score", "split_charts",
+                            "level_split_charts"})
         EXPECT_TRUE(lab["hill_climbing"].has(k)) << k;
       EXPECT_TRUE(rep["parameters"].has("realizability_iterations"));
     }

@@ -117,7 +117,10 @@ struct Hill_climbing_result
   /// the same chart) or lay on a cycle of plane orders, each kept when the labeling stayed valid and
   /// all-monotone and its realizability score dropped (see `hill_climb()`)
   std::size_t split_charts = 0;
-  /// when charts were split (`split_charts` > 0): the labeling before the splits, collapsing triangles
+  /// charts with a handle split at a level of their axis, the search run again from the split labeling
+  /// (0 or 1, see `hill_climb()`); counted in `iterations` and `graph_cuts` too
+  std::size_t level_split_charts = 0;
+  /// when charts were split (`split_charts` or `level_split_charts` > 0): the labeling before the splits, collapsing triangles
   /// removed likewise (which of the two gives the better exact PolyCube varies: `polycut --stage
   /// polycube` tries this one too when the other leaves inverted elements); empty otherwise
   std::vector<std::size_t> unsplit_labels;
@@ -628,6 +631,20 @@ Hill_climbing_result hill_climb_search(const TriangleMesh& tm, const Labeling_en
  * (`Hill_climbing_result::split_charts`; the labeling before the splits is returned in
  * `Hill_climbing_result::unsplit_labels`). This is not in the paper.
  *
+ * <b>Level splits of charts with a handle.</b> A chart of genus > 0 (a handle) is no planar polygon,
+ * and a strip across it leaves the chart on both of its sides. It is cut at a level of its own axis
+ * instead: the chart's faces that a plane of that axis crosses become walls between its faces below
+ * and above the plane, which become charts at two heights (as the PolyCube of a slope has a step).
+ * Each wall takes the label of another axis along which its faces' normals lean most, among those
+ * not opposite to a chart it touches; pieces of the chart of fewer than 10 faces join the walls.
+ * The levels are the quantiles 0.5, 0.4, 0.6, ..., 0.2, 0.8 of the heights of the chart's faces and
+ * of its shortest handle cycle, each wall also widened by a ring of faces. A level split that leaves
+ * the labeling valid, all-monotone and more realizable is kept like a strip (first, at most 64 tried).
+ * When the returned labeling still is not realizable, the search runs again from the (at most 3) valid
+ * level splits with the fewest turning points, and the result with the lowest realizability score
+ * below the returned one's is kept (`Hill_climbing_result::level_split_charts`). This is not in the
+ * paper.
+ *
  * <b>Collapsing triangles.</b> In the exact PolyCube (`compute_exact_polycube()`), the charts of an
  * axis \f$b\f$ that share a vertex form one <em>plane group</em>, whose vertices all get the same
  * coordinate \f$b\f$. A face of label axis \f$a\f$ whose three vertices all lie on (faces of) one
@@ -751,6 +768,38 @@ Hill_climbing_result hill_climb(const TriangleMesh& tm, const Labeling_energy& e
       result.energy = energy.evaluate(labels);
       result.stop_reason += "; " + std::to_string(result.split_charts) + " charts split by a strip" +
                             (score == 0 ? ", realizable" : "");
+    }
+    // a chart with a handle left: its level splits that are valid but not all-monotone, searched
+    // from (the search removes their turning points locally)
+    if(score > 0)
+    {
+      const std::vector<std::size_t> unsplit = labels;
+      const std::vector<internal::Tri> tris = internal::segmentation_triangles(seg);
+      const std::vector<internal::Vec3> points = internal::segmentation_points(seg);
+      for(std::vector<std::size_t>& l : internal::level_split_starts(seg, labels, np))
+      {
+        const Hill_climbing_result r = internal::hill_climb_search(tm, energy, l, np, absorb_slivers);
+        result.iterations += r.iterations;
+        result.graph_cuts += r.graph_cuts;
+        if(!(r.valid && r.all_monotone))
+          continue;
+        const std::size_t s = internal::unrealizable_labeling(tris, points, l, nullptr, true).score();
+        if(s < score)
+        {
+          score = s;
+          labels.swap(l);
+        }
+      }
+      if(labels != unsplit)
+      {
+        if(result.unsplit_labels.empty())
+          result.unsplit_labels = before;
+        result.unrealizable_score = score;
+        result.level_split_charts = 1;
+        result.energy = energy.evaluate(labels);
+        result.stop_reason += "; a chart with a handle split at a level and searched again" +
+                              std::string(score == 0 ? ", realizable" : "");
+      }
     }
   }
   if(choose_parameter(get_parameter(np, internal_np::remove_collapsing_triangles), true))

@@ -26,12 +26,19 @@
 //
 // (A chart with a handle cannot be cut that way: a strip across a non-separating arc has the chart
 // on both sides and only the charts at its two ends besides, fewer than four neighbours.)
+//
+// A chart with a handle is cut at a level instead (level_splits()): the faces that a plane of the
+// chart's own axis crosses become walls between the chart's faces below it and those above it,
+// which become charts at two heights, as the PolyCube of a slope has a step. The level curves of a
+// handle's faces cut it (a handle cycle climbs and comes down), and the walls border a chart of
+// each height, not one chart on both sides.
 
 #ifndef CGAL_POLYCUBE_INTERNAL_CHART_SPLIT_H
 #define CGAL_POLYCUBE_INTERNAL_CHART_SPLIT_H
 
 #include <CGAL/Polycube/label.h>
 #include <CGAL/Polycube/turning_points.h>
+#include <CGAL/Polycube/internal/chart_handles.h>
 #include <CGAL/Polycube/internal/collapsed_triangles.h>
 #include <CGAL/Polycube/internal/polycube_chart_polygons.h>
 #include <CGAL/Polycube/internal/polycube_plane_order.h>
@@ -49,6 +56,16 @@ namespace CGAL {
 namespace Polycube {
 namespace internal {
 
+// the points of the vertices of `seg`, a segmentation of the mesh
+template <class Seg>
+std::vector<Vec3> segmentation_points(const Seg& seg)
+{
+  std::vector<Vec3> points(seg.number_of_vertices());
+  for(std::size_t v = 0; v < points.size(); ++v)
+    points[v] = seg.point(v);
+  return points;
+}
+
 // a strip of faces across a chart, to be relabeled
 struct Chart_split
 {
@@ -56,7 +73,10 @@ struct Chart_split
   std::size_t side = 0;             // the side (in chart_sides()) whose order it answers
   std::size_t label = 0;            // the strip's label (of another axis than the chart's)
   std::vector<std::size_t> faces;   // the strip, increasing
+  std::vector<std::size_t> face_labels; // per face of `faces`, its label; empty: all get `label`
   double cost = 0.;                 // the cost of its path
+  // the label that face faces[i] gets
+  std::size_t label_of(std::size_t i) const { return face_labels.empty() ? label : face_labels[i]; }
 };
 
 // what the strips are computed from: the charts of a labeling and the geometry of its faces
@@ -179,6 +199,201 @@ inline void strip_candidates(const Chart_split_context& x, std::size_t chart, co
       }
     }
   }
+}
+
+// Labels the walls of a level split (`split.faces`, a part of `faces`, the faces of `chart`): the
+// pieces of the chart left that have fewer than `min_piece` faces (sharing an edge) join the
+// walls; then each wall (faces sharing an edge) gets the label of another axis than the chart's along
+// which the area-weighted normals of its faces lean most, among those not opposite to the label of
+// a face of another chart that it touches (shares a vertex with). A wall with no such label drops
+// the split (its faces are cleared).
+inline void label_level_walls(const Chart_split_context& x, std::size_t chart, const std::vector<std::size_t>& faces,
+                              Chart_split& split, std::size_t min_piece)
+{
+  const std::size_t nf = x.tris.size();
+  const std::size_t a = label_axis(x.cd.chart_label[chart]);
+  std::vector<char> wall(nf, 0);
+  for(std::size_t f : split.faces)
+    wall[f] = 1;
+  auto twin = [&](std::size_t f, int k) { return x.adjacency.twin[f][std::size_t(k)]; };
+  // the pieces (of the chart left, then of the walls) through edges, from `s`
+  auto piece_of = [&](std::size_t s, std::vector<char>& seen) {
+    std::vector<std::size_t> piece{s};
+    seen[s] = 1;
+    for(std::size_t i = 0; i < piece.size(); ++i)
+      for(int k = 0; k < 3; ++k)
+      {
+        const std::size_t e = twin(piece[i], k);
+        if(e != std::size_t(-1) && !seen[e] && x.cd.face_chart[e] == chart && wall[e] == wall[s])
+        {
+          seen[e] = 1;
+          piece.push_back(e);
+        }
+      }
+    return piece;
+  };
+  {
+    std::vector<char> seen(nf, 0);
+    std::vector<std::size_t> joining;
+    for(std::size_t s : faces)
+      if(!seen[s] && !wall[s])
+      {
+        const std::vector<std::size_t> piece = piece_of(s, seen);
+        if(piece.size() < min_piece)
+          joining.insert(joining.end(), piece.begin(), piece.end());
+      }
+    for(std::size_t f : joining)
+      wall[f] = 1;
+  }
+  split.faces.clear();
+  split.face_labels.clear();
+  std::vector<std::size_t> label(nf, NUMBER_OF_LABELS);
+  std::vector<char> seen(nf, 0);
+  for(std::size_t s : faces)
+  {
+    if(seen[s] || !wall[s])
+      continue;
+    const std::vector<std::size_t> piece = piece_of(s, seen);
+    Vec3 n{{0., 0., 0.}};
+    std::array<char, NUMBER_OF_LABELS> touched{};
+    for(std::size_t f : piece)
+    {
+      for(int d = 0; d < 3; ++d)
+        n[std::size_t(d)] += x.size[f] * x.size[f] * x.normal[f][std::size_t(d)];
+      for(std::size_t v : x.tris[f])
+        for(std::size_t e : x.vertex_faces[v])
+          if(x.cd.face_chart[e] != chart)
+            touched[x.cd.chart_label[x.cd.face_chart[e]]] = 1;
+    }
+    std::size_t best = NUMBER_OF_LABELS;
+    double best_dot = -std::numeric_limits<double>::infinity();
+    for(std::size_t l = 0; l < NUMBER_OF_LABELS; ++l)
+      if(label_axis(l) != a && !touched[opposite_label(l)] && dot3(n, label_direction(l)) > best_dot)
+      {
+        best_dot = dot3(n, label_direction(l));
+        best = l;
+      }
+    if(best == NUMBER_OF_LABELS)
+    {
+      split.faces.clear();
+      return;
+    }
+    for(std::size_t f : piece)
+      label[f] = best;
+  }
+  for(std::size_t f : faces)
+    if(wall[f])
+    {
+      split.faces.push_back(f);
+      split.face_labels.push_back(label[f]);
+    }
+}
+
+// The level splits of `chart` (of axis a): for each level t of `levels`, its wall is the chart's
+// faces whose vertices lie on both sides of t (or on it), widened by 0 .. `max_rings` - 1 rings of
+// chart faces, labeled by label_level_walls() (pieces of fewer than `min_piece` faces joining it).
+// A wall faces from the part of the chart further along its label toward the other (the step of a
+// slope), as the faces' normals lean there. Appended to `out` (not twice the same).
+inline void level_splits(const Chart_split_context& x, std::size_t chart, const std::vector<double>& levels,
+                         std::vector<Chart_split>& out, unsigned int max_rings = 2, std::size_t min_piece = 10)
+{
+  const std::size_t nf = x.tris.size();
+  const std::size_t a = label_axis(x.cd.chart_label[chart]);
+  std::vector<std::size_t> faces;
+  for(std::size_t f = 0; f < nf; ++f)
+    if(x.cd.face_chart[f] == chart)
+      faces.push_back(f);
+  if(faces.size() < 3)
+    return;
+  // the faces of the chart sharing a vertex with a face of `in`, added to it
+  auto widen = [&](std::vector<char>& in) {
+    std::vector<char> next = in;
+    for(std::size_t f : faces)
+      if(in[f])
+        for(std::size_t v : x.tris[f])
+          for(std::size_t e : x.vertex_faces[v])
+            if(x.cd.face_chart[e] == chart)
+              next[e] = 1;
+    in.swap(next);
+  };
+  for(double t : levels)
+  {
+    std::vector<char> in(nf, 0);
+    bool any = false;
+    for(std::size_t f : faces)
+    {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for(std::size_t v : x.tris[f])
+      {
+        lo = std::min(lo, x.points[v][a]);
+        hi = std::max(hi, x.points[v][a]);
+      }
+      if(lo <= t && t <= hi)
+        in[f] = any = 1;
+    }
+    if(!any)
+      continue;
+    for(unsigned int rings = 0; rings < std::max(1u, max_rings); ++rings)
+    {
+      if(rings > 0)
+        widen(in);
+      Chart_split split;
+      split.chart = chart;
+      split.label = x.cd.chart_label[chart];
+      for(std::size_t f : faces)
+        if(in[f])
+          split.faces.push_back(f);
+      label_level_walls(x, chart, faces, split, min_piece);
+      if(split.faces.empty())
+        continue;
+      split.label = split.face_labels.front();
+      split.cost = 0.;
+      for(std::size_t f : split.faces)
+        split.cost += x.size[f];
+      const bool seen = std::any_of(out.begin(), out.end(), [&](const Chart_split& o) {
+        return o.faces == split.faces && o.face_labels == split.face_labels;
+      });
+      if(!seen)
+        out.push_back(split);
+    }
+  }
+}
+
+// the level splits (level_splits()) of the charts of `labels` that have a handle (chart_handles.h),
+// at the quantiles 0.5, 0.4, 0.6, ..., 0.2, 0.8 of the heights of the chart's face centroids and of
+// its shortest handle cycle's vertices
+inline std::vector<Chart_split> handle_level_splits(const std::vector<Tri>& tris, const std::vector<Vec3>& points,
+                                                    const std::vector<std::size_t>& labels)
+{
+  std::vector<Chart_split> out;
+  const Chart_split_context x(tris, points, labels);
+  // the quantile q of sorted values
+  auto quantile = [](const std::vector<double>& v, double q) {
+    return v[std::size_t(std::lround(q * double(v.size() - 1)))];
+  };
+  const std::vector<double> qs = {0.5, 0.4, 0.6, 0.3, 0.7, 0.2, 0.8};
+  for(const Chart_handle& h : chart_handles(tris, x.cd, points, x.adjacency))
+  {
+    const std::size_t a = label_axis(x.cd.chart_label[h.chart]);
+    std::vector<double> chart_heights, cycle_heights;
+    for(std::size_t f = 0; f < tris.size(); ++f)
+      if(x.cd.face_chart[f] == h.chart)
+        chart_heights.push_back(x.centroid[f][a]);
+    for(std::size_t v : h.cycle)
+      cycle_heights.push_back(points[v][a]);
+    if(chart_heights.empty() || cycle_heights.empty())
+      continue;
+    std::sort(chart_heights.begin(), chart_heights.end());
+    std::sort(cycle_heights.begin(), cycle_heights.end());
+    std::vector<double> levels;
+    for(double q : qs)
+    {
+      levels.push_back(quantile(chart_heights, q));
+      levels.push_back(quantile(cycle_heights, q));
+    }
+    level_splits(x, h.chart, levels, out);
+  }
+  return out;
 }
 
 // two corners on one plane group that the plane orders need on two (different planes)
@@ -339,32 +554,42 @@ inline std::vector<Chart_split> self_order_splits(const std::vector<Tri>& tris, 
   return out;
 }
 
-// Applies the strips of self_order_splits() to `labels`, one at a time (cheapest first, at most
+// Applies the level splits of the charts with a handle (handle_level_splits()), then the strips of
+// self_order_splits(), to `labels`, one at a time (in that order, cheapest strips first, at most
 // `max_trials` tried in all), each kept when the labeling stays valid and all-monotone (on `seg`, a
 // segmentation of the mesh, updated) and its realizability score (unrealizable_labeling() with the
 // overlapping sides, on the input) drops; then looks for strips again, at most `max_rounds` times. Returns the number of
 // strips kept; `score` receives the final score.
 template <class Seg, class NamedParameters>
 std::size_t split_unrealizable_charts(Seg& seg, std::vector<std::size_t>& labels, const NamedParameters& np,
-                                      std::size_t& score, unsigned int max_rounds = 8, unsigned int max_trials = 48)
+                                      std::size_t& score, unsigned int max_rounds = 8, unsigned int max_trials = 48,
+                                      unsigned int max_level_trials = 64)
 {
   const std::vector<Tri> tris = segmentation_triangles(seg);
-  std::vector<Vec3> points(seg.number_of_vertices());
-  for(std::size_t v = 0; v < points.size(); ++v)
-    points[v] = seg.point(v);
+  const std::vector<Vec3> points = segmentation_points(seg);
   score = unrealizable_labeling(tris, points, labels, nullptr, true).score();
   std::size_t kept = 0;
-  unsigned int trials = 0;
+  unsigned int trials = 0, level_trials = 0;
   for(unsigned int round = 0; round < max_rounds && score > 0 && trials < max_trials; ++round)
   {
     bool split_one = false;
-    for(const Chart_split& split : self_order_splits(tris, points, labels))
+    std::vector<Chart_split> splits = handle_level_splits(tris, points, labels);
     {
-      if(trials++ >= max_trials)
+      const std::vector<Chart_split> strips = self_order_splits(tris, points, labels);
+      splits.insert(splits.end(), strips.begin(), strips.end());
+    }
+    for(const Chart_split& split : splits)
+    {
+      const bool level = !split.face_labels.empty();
+      if(level ? level_trials++ >= max_level_trials : trials++ >= max_trials)
+      {
+        if(level)
+          continue;
         break;
+      }
       std::vector<std::size_t> candidate = labels;
-      for(std::size_t f : split.faces)
-        candidate[f] = split.label;
+      for(std::size_t i = 0; i < split.faces.size(); ++i)
+        candidate[split.faces[i]] = split.label_of(i);
       seg.update(candidate);
       if(!seg.is_valid())
         continue;
@@ -387,6 +612,40 @@ std::size_t split_unrealizable_charts(Seg& seg, std::vector<std::size_t>& labels
   }
   seg.update(labels);
   return kept;
+}
+
+// The labelings of the level splits of the charts with a handle (handle_level_splits()) that are
+// valid but not all-monotone (on `seg`, a segmentation of the mesh, restored to `labels`): starts for
+// the hill-climbing search, which removes their turning points locally. At most `max_starts`, fewest
+// turning points first.
+template <class Seg, class NamedParameters>
+std::vector<std::vector<std::size_t> > level_split_starts(Seg& seg, const std::vector<std::size_t>& labels,
+                                                          const NamedParameters& np, std::size_t max_starts = 3)
+{
+  const std::vector<Tri> tris = segmentation_triangles(seg);
+  const std::vector<Vec3> points = segmentation_points(seg);
+  std::vector<std::pair<std::size_t, std::vector<std::size_t> > > starts;
+  for(const Chart_split& split : handle_level_splits(tris, points, labels))
+  {
+    std::vector<std::size_t> candidate = labels;
+    for(std::size_t i = 0; i < split.faces.size(); ++i)
+      candidate[split.faces[i]] = split.label_of(i);
+    seg.update(candidate);
+    if(!seg.is_valid())
+      continue;
+    Monotonicity_analysis mono;
+    compute_turning_points(seg, mono, np);
+    if(mono.all_monotone())
+      continue;
+    starts.emplace_back(mono.turning_points.size(), std::move(candidate));
+  }
+  seg.update(labels);
+  std::stable_sort(starts.begin(), starts.end(),
+                   [](const auto& p, const auto& q) { return p.first < q.first; });
+  std::vector<std::vector<std::size_t> > out;
+  for(std::size_t i = 0; i < starts.size() && i < max_starts; ++i)
+    out.push_back(std::move(starts[i].second));
+  return out;
 }
 
 } // namespace internal

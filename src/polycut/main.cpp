@@ -16,6 +16,7 @@
 #include <CGAL/Polycube/label_faces.h>
 #include <CGAL/Polycube/polycube_candidates.h>
 #include <CGAL/Polycube/polycube_chart_defects.h>
+#include <CGAL/Polycube/chart_level_split.h>
 #include <CGAL/Polycube/polycube_deformation.h>
 #include <CGAL/Polycube/turning_points.h>
 #include <CGAL/Polycube/read_input_mesh.h>
@@ -105,6 +106,7 @@ int run(const polycut::Options& opt)
   parameters["repair_realizability"] = opt.repair_realizability ? "on" : "off";
   parameters["untangling_work_limit"] = opt.untangling_work_limit;
   parameters["stronger_untangling"] = opt.stronger_untangling ? "on" : "off";
+  parameters["level_splits"] = opt.level_splits ? "on" : "off";
   // a given labeling is not labeled again at other compactness values
   parameters["compactness_retries"] =
     polycut::Json::array(opt.labels_file.empty() ? opt.compactness_retries : std::vector<double>());
@@ -266,6 +268,7 @@ int run(const polycut::Options& opt)
   std::size_t retries_run = 0;
   std::size_t candidates_tried = 0;
   bool kept_stronger_untangling = false;
+  polycut::Json level_splits = polycut::Json::object(); // the level splits' section (empty: not run)
   if(opt.stage == polycut::Stage::POLYCUBE)
   {
     const auto describe = [](const PC::Polycube_candidate& c) {
@@ -348,6 +351,44 @@ int run(const polycut::Options& opt)
     }
     if(!opt.compactness_retries.empty())
       timing["compactness_retries"] = retry_time;
+    // while inverted elements remain: the charts of the kept candidate whose PolyCube face is not a
+    // valid polygon or that have a handle, split at a level of their axis (PC::split_charts_at_levels())
+    if(opt.level_splits && kept->inverted_elements() > 0)
+    {
+      std::vector<std::size_t> faces;
+      for(const PC::Polycube_chart_defect& d : PC::polycube_chart_defects(mesh, kept->polycube))
+        if(d.polygon != "valid" || d.genus > 0)
+          faces.push_back(d.face);
+      polycut::Json ls = polycut::Json::object();
+      ls["charts"] = faces.size();
+      if(!faces.empty())
+      {
+        const std::string step = "level splits of " + std::to_string(faces.size()) + " charts (" + kept->source + ")";
+        progress.begin(step);
+        const double c = kept->compactness;
+        const Labeling_parameters p = parameters_at(c);
+        const PC::Labeling_energy e(mesh, p);
+        const std::vector<std::size_t> from = kept->labels;
+        const PC::Level_split_result r = PC::split_charts_at_levels(mesh, e, from, faces, p);
+        ls["found"] = r.found;
+        ls["splits_tried"] = r.splits_tried;
+        ls["searches"] = r.searches;
+        if(r.found)
+        {
+          ls["quantile"] = r.quantile;
+          ls["rings"] = r.rings;
+          ls["searched"] = r.searched;
+          ls["unrealizable_score"] = r.unrealizable_score;
+        }
+        const double t = progress.end(step, r.found ? "a valid, all-monotone labeling (score " +
+                                                        std::to_string(r.unrealizable_score) + ")"
+                                                    : std::string("no valid, all-monotone labeling"));
+        timing["level_splits"] = t;
+        if(r.found)
+          solve("level_split", c, r.labels);
+      }
+      level_splits = ls;
+    }
     // when every candidate keeps inverted elements: the kept one's labeling once more with a stronger
     // untangling (the untangling is chaotic: kept only when it leaves fewer inverted elements)
     if(opt.stronger_untangling && kept->inverted_elements() > 0)
@@ -436,6 +477,7 @@ int run(const polycut::Options& opt)
     j["untangling_inner_iterations"] = kept->untangling_inner_iterations;
     j["untangling_stall_iterations"] = kept->untangling_stall_iterations;
     j["candidates"] = candidates;
+    j["level_splits"] = level_splits;
     j["tetrahedra"] = pc.tets.tetrahedra.size();
     j["points"] = pc.tets.points.size();
     j["flipped_tetrahedra"] = pc.flipped_tetrahedra;
@@ -516,9 +558,12 @@ int run(const polycut::Options& opt)
                    outdir / "polycube_tets.mesh");
     if(candidates_tried > 1)
       progress.message("kept the exact PolyCube of the " +
-                       std::string(kept->source == "search" ? "labeling of the search"
-                                   : kept->source == "given"  ? "given labeling"
-                                                            : "first valid, all-monotone labeling") +
+                       std::string(kept->source == "search"                 ? "labeling of the search"
+                                   : kept->source == "given"                ? "given labeling"
+                                   : kept->source == "unsplit"              ? "labeling of the search before its chart splits"
+                                   : kept->source == "first_valid_monotone" ? "first valid, all-monotone labeling"
+                                   : kept->source == "level_split"          ? "labeling with charts split at a level"
+                                                                            : kept->source.c_str()) +
                        (kept->compactness != opt.compactness ? " at compactness " + std::to_string(kept->compactness) : std::string()) +
                        (kept->repair_realizability ? "" : " without relabelings for realizability") +
                        (kept->solved_again ? " (its final labeling solved again)" : "") +

@@ -38,6 +38,7 @@ struct Options
   double untangling_work_limit = 1.2e8; // stage polycube: element evaluations of the untangling (compute_exact_polycube's default)
   std::vector<double> compactness_retries{2.}; // stage polycube: factors of `compactness` labeled again when inverted elements remain
   bool stronger_untangling = true; // stage polycube: the kept labeling solved again with a stronger untangling when inverted elements remain
+  bool level_splits = true;        // stage polycube: the kept candidate's invalid charts split at a level when inverted elements remain
   unsigned threads = 0; // 0: all cores
   bool quiet = false;
   bool verbose = false; // detailed log of the exact PolyCube stage
@@ -52,7 +53,7 @@ inline const char* usage()
 "               [--hill-climbing fast|restartable|none] [--energy-weighting none|area_length|scale_free]\n"
 "               [--slivers absorb|keep] [--realizability-iterations N] [--boundary-optimization on|off]\n"
 "               [--repair-realizability on|off] [--compactness-retries F,...|none]\n"
-"               [--stronger-untangling on|off] [--untangling-work-limit W]\n"
+"               [--level-splits on|off] [--stronger-untangling on|off] [--untangling-work-limit W]\n"
 "               [--labels FILE] [--threads N] [--quiet] [--verbose]\n"
 "               [--help] [--version]\n"
 "\n"
@@ -109,6 +110,11 @@ inline const char* usage()
 "                          each factor F in turn, and solve those labelings too, until one is clean;\n"
 "                          the PolyCube with the fewest inverted elements is kept (default 2; none:\n"
 "                          only compactness C)\n"
+"  --level-splits on|off  stage polycube: when every exact PolyCube so far keeps inverted elements, split\n"
+"                          the charts of the kept one whose PolyCube face is not a valid polygon or\n"
+"                          that have a handle at a level of their axis (walls between the parts below\n"
+"                          and above, searched from when not valid), and solve that labeling too\n"
+"                          (default on)\n"
 "  --stronger-untangling on|off\n"
 "                          stage polycube: when the kept exact PolyCube still has inverted elements,\n"
 "                          solve its labeling once more with a stronger untangling (100 instead of 50\n"
@@ -272,6 +278,13 @@ inline Parse_outcome parse_options(const std::vector<std::string>& args, Options
           start = comma + 1;
         }
       }
+    }
+    else if(a == "--level-splits")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      if(v != "on" && v != "off")
+      { error = "--level-splits expects on or off, got '" + v + "'"; return Parse_outcome::ERROR; }
+      opt.level_splits = v == "on";
     }
     else if(a == "--stronger-untangling")
     {

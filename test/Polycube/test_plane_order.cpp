@@ -10,7 +10,10 @@
 
 #include "test_shapes.h"
 
+#include <CGAL/Polycube/chart_level_split.h>
 #include <CGAL/Polycube/exact_polycube.h>
+#include <CGAL/Polycube/label_faces.h>
+#include <CGAL/Polycube/polycube_chart_defects.h>
 #include <CGAL/Polycube/read_input_mesh.h>
 #include <CGAL/Polycube/Segmentation.h>
 #include <CGAL/Polycube/internal/chart_split.h>
@@ -904,4 +907,91 @@ TEST(ChartSplit, LevelSplitsCutAHandle)
     cut += no_handle ? 1 : 0;
   }
   EXPECT_LT(cut, splits.size()) << "the levels of the meridian cut caps off";
+}
+
+// split_charts_at_levels() on the staircase of two steps with half of its step wall (y < 0.5)
+// labeled +Z: one +Z chart over both treads, and the other half of the wall, a +X chart whose top and
+// bottom border it, asks it to lie above itself. The labeling returned is valid and all-monotone,
+// changes only that chart's faces, has two +Z charts, and its exact PolyCube is clean.
+TEST(ChartSplit, SplitChartsAtLevelsOfAStep)
+{
+  const Mesh m = make_stepped(2, 4);
+  const Surface s = polycube_surface(m);
+  std::vector<std::size_t> labels = s.labels;
+  for(std::size_t f = 0; f < labels.size(); ++f)
+  {
+    const V3 c = centroid(s, f);
+    if(s.labels[f] == 0 && std::abs(c[0] - 1.) < 1e-9 && c[2] > 1. && c[1] < 0.5)
+      labels[f] = 4;
+  }
+  const PC::internal::Chart_decomposition cd = PC::internal::compute_charts(s.tris, labels);
+  std::size_t top = 0;
+  for(std::size_t f = 0; f < labels.size(); ++f)
+    if(labels[f] == 4)
+      top = f;
+  const PC::Labeling_energy E(m, PC::parameters::compactness(3.));
+  const PC::Level_split_result r = PC::split_charts_at_levels(m, E, labels, {top});
+  EXPECT_EQ(r.charts, 1u);
+  ASSERT_TRUE(r.found);
+  EXPECT_GT(r.splits_tried, 0u);
+  ASSERT_EQ(r.labels.size(), labels.size());
+  for(std::size_t f = 0; f < labels.size(); ++f)
+    if(r.labels[f] != labels[f])
+      EXPECT_EQ(cd.face_chart[f], cd.face_chart[top]) << "face " << f;
+  PC::Segmentation<Mesh> seg(m);
+  seg.update(r.labels);
+  EXPECT_TRUE(seg.is_valid());
+  PC::Monotonicity_analysis mono;
+  PC::compute_turning_points(seg, mono);
+  EXPECT_TRUE(mono.all_monotone());
+  const PC::internal::Chart_decomposition split = PC::internal::compute_charts(s.tris, r.labels);
+  EXPECT_EQ(std::count(split.chart_label.begin(), split.chart_label.end(), 4u), 2);
+  const PC::Polycube_result pc = PC::compute_exact_polycube(m, r.labels);
+  EXPECT_EQ(pc.flipped_tetrahedra, 0u);
+  EXPECT_EQ(pc.flipped_triangles, 0u);
+  EXPECT_EQ(pc.invalid_chart_polygons, 0u);
+  // the unsplit labeling is not realizable (a self order), the split one is
+  EXPECT_GT(PC::internal::unrealizable_labeling(s.tris, s.pts, labels).score(), 0u);
+  EXPECT_EQ(r.unrealizable_score, 0u);
+  EXPECT_EQ(PC::internal::unrealizable_labeling(s.tris, s.pts, r.labels, nullptr, true).score(), 0u);
+  // no chart given: nothing to split
+  EXPECT_FALSE(PC::split_charts_at_levels(m, E, labels, {}).found);
+}
+
+// in_volume_knot_remeshed: the +Z and -Z strips along the top and the bottom of the knot pass over
+// themselves, so their PolyCube faces cross themselves (sides_cross). Split at a level of z, each
+// becomes charts at two heights: the exact PolyCube of the labeling returned is clean.
+TEST(ChartSplit, SplitChartsAtLevelsOnTheKnot)
+{
+  const std::string path = std::string(POLYCUBE_SHARED_DIR) + "/data/meshes/in_volume_knot_remeshed.off";
+  if(!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " is absent (the shared data folder is not next to the project)";
+  Mesh m;
+  PC::Input_report rep;
+  PC::read_input_mesh(path, m, rep);
+  auto lm = m.add_property_map<Mesh::Face_index, std::size_t>("f:knot_label", 0).first;
+  ASSERT_TRUE(PC::label_faces(m, lm, PC::parameters::compactness(3.)).success);
+  std::vector<std::size_t> labels(m.number_of_faces());
+  for(Mesh::Face_index f : faces(m))
+    labels[std::size_t(f)] = lm[f];
+  const PC::Labeling_energy E(m, PC::parameters::compactness(3.));
+  const PC::Hill_climbing_result hc = PC::hill_climb(m, E, labels);
+  ASSERT_TRUE(hc.valid && hc.all_monotone) << hc.stop_reason;
+  const PC::Polycube_result pc = PC::compute_exact_polycube(m, labels);
+  std::vector<std::size_t> crossing;
+  for(const PC::Polycube_chart_defect& d : PC::polycube_chart_defects(m, pc))
+    if(d.polygon == "sides_cross")
+      crossing.push_back(d.face);
+  std::cerr << "knot: " << pc.flipped_tetrahedra << " / " << pc.flipped_triangles << " inverted, "
+            << crossing.size() << " faces crossing themselves" << std::endl;
+  ASSERT_GE(crossing.size(), 1u);
+  EXPECT_GT(pc.flipped_tetrahedra + pc.flipped_triangles, 0u);
+  const PC::Level_split_result r = PC::split_charts_at_levels(m, E, pc.labels, crossing);
+  ASSERT_TRUE(r.found);
+  const PC::Polycube_result split = PC::compute_exact_polycube(m, r.labels);
+  std::cerr << "knot split at the quantile " << r.quantile << ": " << split.flipped_tetrahedra << " / "
+            << split.flipped_triangles << " inverted" << std::endl;
+  EXPECT_EQ(split.invalid_chart_polygons, 0u);
+  EXPECT_EQ(split.flipped_tetrahedra, 0u);
+  EXPECT_EQ(split.flipped_triangles, 0u);
 }

@@ -276,6 +276,14 @@ TEST(PolycutOptions, DefaultsAndValues)
   su_on.stronger_untangling = false;
   ASSERT_EQ(polycut::parse_options({"m.off", "--stronger-untangling=on"}, su_on, err), polycut::Parse_outcome::RUN) << err;
   EXPECT_TRUE(su_on.stronger_untangling);
+  polycut::Options ls;
+  EXPECT_TRUE(ls.level_splits); // the default
+  ASSERT_EQ(polycut::parse_options({"m.off", "--level-splits", "off"}, ls, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_FALSE(ls.level_splits);
+  polycut::Options ls_on;
+  ls_on.level_splits = false;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--level-splits=on"}, ls_on, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_TRUE(ls_on.level_splits);
   EXPECT_TRUE(uw.labels_file.empty()); // the default: the topological step
   polycut::Options lf;
   ASSERT_EQ(polycut::parse_options({"m.off", "--labels", "l.txt", "--stage", "polycube"}, lf, err),
@@ -322,6 +330,7 @@ TEST(PolycutOptions, HelpVersionAndErrors)
     {"a.off", "--compactness-retries", "two"},     // not a number
     {"a.off", "--compactness-retries"},            // missing value
     {"a.off", "--untangling-work-limit", "0"},     // not positive
+    {"a.off", "--level-splits", "maybe"},          // not on/off
     {"a.off", "--stronger-untangling", "twice"},   // not on/off
     {"a.off", "--stronger-untangling"},            // missing value
     {"a.off", "--labels"},                         // missing value
@@ -344,7 +353,7 @@ TEST(PolycutOptions, HelpExplainsEveryOption)
   for(const char* opt : {"-o", "--compactness", "--stage", "graphcut", "label", "--hill-climbing", "--threads",
                          "--quiet", "--verbose", "--help", "--version", "--energy-weighting", "labels.txt", "report.json",
                          "--boundary-optimization", "--slivers", "--repair-realizability",
-                         "--realizability-iterations", "--compactness-retries", "--untangling-work-limit", "--stronger-untangling",
+                         "--realizability-iterations", "--compactness-retries", "--untangling-work-limit", "--stronger-untangling", "--level-splits",
                          "--labels"})
     EXPECT_NE(u.find(opt), std::string::npos) << opt;
 }
@@ -470,15 +479,29 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
                        "relabeled_faces", "merged_charts", "invalid_chart_polygons", "straightened_boundary_vertices",
                        "enforced_side_orders", "contradictory_chart_sides", "realizability_moves", "local_moves",
                        "unfolded_sides", "locally_relabeled_faces", "refined_edges", "collapsed_edges", "refilled_cavities", "reembedded_charts", "split_edges", "split_tetrahedra", "split_facets", "labeling", "repair_realizability", "solved_again", "candidates",
-                       "charts_with_handles", "chart_defects"})
+                       "charts_with_handles", "chart_defects", "level_splits"})
     EXPECT_TRUE(rep["polycube"].has(k)) << k;
   // the labeling of the search first; the one before its chart splits and the first valid, all-monotone one only
   // when that leaves inverted elements
   const std::string kept = rep["polycube"]["labeling"].string;
-  EXPECT_TRUE(kept == "search" || kept == "unsplit" || kept == "first_valid_monotone") << kept;
+  EXPECT_TRUE(kept == "search" || kept == "unsplit" || kept == "first_valid_monotone" || kept == "level_split") << kept;
   const Value& all_cands = rep["polycube"]["candidates"];
   ASSERT_EQ(all_cands.kind, Value::ARRAY);
   ASSERT_GE(all_cands.array.size(), 1u);
+  // the level splits run only when every candidate before them keeps inverted elements, and give one
+  // candidate when they find a valid, all-monotone labeling
+  EXPECT_EQ(rep["parameters"]["level_splits"].string, "on");
+  const Value& ls = rep["polycube"]["level_splits"];
+  std::size_t level_candidates = 0;
+  for(std::size_t i = 0; i < all_cands.array.size(); ++i)
+    if(all_cands.array[i]["labeling"].string == "level_split" && all_cands.array[i]["untangling_inner_iterations"].number == 50.)
+    {
+      ++level_candidates;
+      for(std::size_t j = 0; j < i; ++j)
+        EXPECT_GT(all_cands.array[j]["flipped_tetrahedra"].number + all_cands.array[j]["flipped_triangles"].number, 0.);
+    }
+  EXPECT_EQ(level_candidates, ls.has("found") && ls["found"].b ? 1u : 0u);
+  EXPECT_EQ(rep["timing_s"].has("level_splits"), ls.has("found"));
   // the last candidate is the kept one's labeling solved with the stronger untangling (twice the
   // inner and stall iterations) when every other keeps inverted elements; the others have the
   // default untangling
@@ -892,9 +915,9 @@ TEST(PolycutCommand, GivenLabelsReplaceTheTopologicalStep)
   EXPECT_EQ(rt["input"]["genus"].number, 1.);
   EXPECT_EQ(rt["labeling"]["final"]["charts"].number, 1.);
   EXPECT_EQ(rt["labeling"]["final"]["charts_with_handles"].number, 1.);
-  // its exact PolyCube keeps inverted elements, and polycut says why (3 s)
+  // its exact PolyCube keeps inverted elements, and polycut says why (3 s; without the level splits)
   r = run_polycut("\"" + torus.string() + "\" -o \"" + (dir / "torus_polycube").string() + "\" --stage polycube --labels \"" +
-                  torus_labels.string() + "\"");
+                  torus_labels.string() + "\" --level-splits off");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("(1 charts with a handle: cannot be clean)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("charts have a handle (genus > 0)"), std::string::npos) << r.output;
@@ -911,6 +934,23 @@ TEST(PolycutCommand, GivenLabelsReplaceTheTopologicalStep)
   EXPECT_EQ(defect["corners"].number, 0.);
   EXPECT_EQ(defect["polygon"].string, "no_boundary");
   EXPECT_GT(rtp["polycube"]["flipped_tetrahedra"].number + rtp["polycube"]["flipped_triangles"].number, 0.);
+  EXPECT_EQ(rtp["parameters"]["level_splits"].string, "off");
+  EXPECT_FALSE(rtp["polycube"]["level_splits"].has("charts"));
+  // with the level splits (the default), the chart is split at a level of x, the split searched from:
+  // that labeling is kept, and its PolyCube is clean
+  r = run_polycut("\"" + torus.string() + "\" -o \"" + (dir / "torus_split").string() + "\" -q --stage polycube --labels \"" +
+                  torus_labels.string() + "\"");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Value rts = read_json(dir / "torus_split" / "report.json");
+  const Value& ls = rts["polycube"]["level_splits"];
+  EXPECT_EQ(ls["charts"].number, 1.);
+  EXPECT_TRUE(ls["found"].b);
+  EXPECT_GT(ls["splits_tried"].number, 0.);
+  EXPECT_EQ(rts["polycube"]["labeling"].string, "level_split");
+  EXPECT_EQ(rts["polycube"]["charts_with_handles"].number, 0.);
+  EXPECT_EQ(rts["polycube"]["flipped_tetrahedra"].number, 0.);
+  EXPECT_EQ(rts["polycube"]["flipped_triangles"].number, 0.);
+  EXPECT_GT(rts["labeling"]["final"]["charts"].number, 1.);
 
   // a labels file that does not fit the mesh: exit status 1, one line naming the file
   write_int_lines(labels_file, std::vector<int>(normal.begin(), normal.end() - 1));

@@ -352,8 +352,12 @@ int run(const polycut::Options& opt)
     if(!opt.compactness_retries.empty())
       timing["compactness_retries"] = retry_time;
     // while inverted elements remain: the charts of the kept candidate whose PolyCube face is not a
-    // valid polygon or that have a handle, split at a level of their axis (PC::split_charts_at_levels())
-    if(opt.level_splits && kept->inverted_elements() > 0)
+    // valid polygon or that have a handle, split at a level of their axis (PC::split_charts_at_levels()),
+    // again from the result while that gives the kept candidate (3 rounds at most)
+    polycut::Json level_rounds = polycut::Json::array();
+    std::size_t level_rounds_run = 0;
+    double level_time = 0.;
+    for(unsigned int round = 0; opt.level_splits && round < 3 && kept->inverted_elements() > 0; ++round)
     {
       std::vector<std::size_t> faces;
       for(const PC::Polycube_chart_defect& d : PC::polycube_chart_defects(mesh, kept->polycube))
@@ -361,33 +365,45 @@ int run(const polycut::Options& opt)
           faces.push_back(d.face);
       polycut::Json ls = polycut::Json::object();
       ls["charts"] = faces.size();
-      if(!faces.empty())
+      ls["from"] = kept->source;
+      ++level_rounds_run;
+      if(faces.empty())
       {
-        const std::string step = "level splits of " + std::to_string(faces.size()) + " charts (" + kept->source + ")";
-        progress.begin(step);
-        const double c = kept->compactness;
-        const Labeling_parameters p = parameters_at(c);
-        const PC::Labeling_energy e(mesh, p);
-        const std::vector<std::size_t> from = kept->labels;
-        const PC::Level_split_result r = PC::split_charts_at_levels(mesh, e, from, faces, p);
-        ls["found"] = r.found;
-        ls["splits_tried"] = r.splits_tried;
-        ls["searches"] = r.searches;
-        if(r.found)
-        {
-          ls["quantile"] = r.quantile;
-          ls["rings"] = r.rings;
-          ls["searched"] = r.searched;
-          ls["unrealizable_score"] = r.unrealizable_score;
-        }
-        const double t = progress.end(step, r.found ? "a valid, all-monotone labeling (score " +
-                                                        std::to_string(r.unrealizable_score) + ")"
-                                                    : std::string("no valid, all-monotone labeling"));
-        timing["level_splits"] = t;
-        if(r.found)
-          solve("level_split", c, r.labels);
+        level_rounds.push_back(ls);
+        break;
       }
-      level_splits = ls;
+      const std::string step = "level splits of " + std::to_string(faces.size()) + " charts (" + kept->source + ")";
+      progress.begin(step);
+      const double c = kept->compactness;
+      const Labeling_parameters p = parameters_at(c);
+      const PC::Labeling_energy e(mesh, p);
+      const std::vector<std::size_t> from = kept->labels;
+      const PC::Level_split_result r = PC::split_charts_at_levels(mesh, e, from, faces, p);
+      ls["found"] = r.found;
+      ls["splits_tried"] = r.splits_tried;
+      ls["searches"] = r.searches;
+      if(r.found)
+      {
+        ls["quantile"] = r.quantile;
+        ls["rings"] = r.rings;
+        ls["searched"] = r.searched;
+        ls["unrealizable_score"] = r.unrealizable_score;
+      }
+      level_time += progress.end(step, r.found ? "a valid, all-monotone labeling (score " +
+                                                   std::to_string(r.unrealizable_score) + ")"
+                                               : std::string("no valid, all-monotone labeling"));
+      level_rounds.push_back(ls);
+      if(!r.found)
+        break;
+      const PC::Polycube_candidate* before = kept.get();
+      solve("level_split", c, r.labels);
+      if(kept.get() == before)
+        break;
+    }
+    if(level_rounds_run > 0)
+    {
+      level_splits["rounds"] = level_rounds;
+      timing["level_splits"] = level_time;
     }
     // when every candidate keeps inverted elements: the kept one's labeling once more with a stronger
     // untangling (the untangling is chaotic: kept only when it leaves fewer inverted elements)

@@ -489,19 +489,29 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   ASSERT_EQ(all_cands.kind, Value::ARRAY);
   ASSERT_GE(all_cands.array.size(), 1u);
   // the level splits run only when every candidate before them keeps inverted elements, and give one
-  // candidate when they find a valid, all-monotone labeling
+  // labeling to solve per round that finds a valid, all-monotone labeling (a round only after one
+  // whose labeling was kept)
   EXPECT_EQ(rep["parameters"]["level_splits"].string, "on");
   const Value& ls = rep["polycube"]["level_splits"];
-  std::size_t level_candidates = 0;
+  std::size_t level_labelings = 0, first_level = all_cands.array.size();
   for(std::size_t i = 0; i < all_cands.array.size(); ++i)
     if(all_cands.array[i]["labeling"].string == "level_split" && all_cands.array[i]["untangling_inner_iterations"].number == 50.)
+      first_level = std::min(first_level, i);
+  for(std::size_t j = 0; j < first_level; ++j)
+    EXPECT_GT(all_cands.array[j]["flipped_tetrahedra"].number + all_cands.array[j]["flipped_triangles"].number, 0.);
+  if(ls.has("rounds"))
+  {
+    ASSERT_EQ(ls["rounds"].kind, Value::ARRAY);
+    ASSERT_GE(ls["rounds"].array.size(), 1u);
+    EXPECT_LE(ls["rounds"].array.size(), 3u);
+    for(const Value& round : ls["rounds"].array)
     {
-      ++level_candidates;
-      for(std::size_t j = 0; j < i; ++j)
-        EXPECT_GT(all_cands.array[j]["flipped_tetrahedra"].number + all_cands.array[j]["flipped_triangles"].number, 0.);
+      EXPECT_TRUE(round.has("charts") && round.has("from"));
+      level_labelings += round.has("found") && round["found"].b ? 1u : 0u;
     }
-  EXPECT_EQ(level_candidates, ls.has("found") && ls["found"].b ? 1u : 0u);
-  EXPECT_EQ(rep["timing_s"].has("level_splits"), ls.has("found"));
+  }
+  EXPECT_EQ(first_level < all_cands.array.size(), level_labelings > 0);
+  EXPECT_EQ(rep["timing_s"].has("level_splits"), ls.has("rounds"));
   // the last candidate is the kept one's labeling solved with the stronger untangling (twice the
   // inner and stall iterations) when every other keeps inverted elements; the others have the
   // default untangling
@@ -935,15 +945,19 @@ TEST(PolycutCommand, GivenLabelsReplaceTheTopologicalStep)
   EXPECT_EQ(defect["polygon"].string, "no_boundary");
   EXPECT_GT(rtp["polycube"]["flipped_tetrahedra"].number + rtp["polycube"]["flipped_triangles"].number, 0.);
   EXPECT_EQ(rtp["parameters"]["level_splits"].string, "off");
-  EXPECT_FALSE(rtp["polycube"]["level_splits"].has("charts"));
+  EXPECT_FALSE(rtp["polycube"]["level_splits"].has("rounds"));
   // with the level splits (the default), the chart is split at a level of x, the split searched from:
   // that labeling is kept, and its PolyCube is clean
   r = run_polycut("\"" + torus.string() + "\" -o \"" + (dir / "torus_split").string() + "\" -q --stage polycube --labels \"" +
                   torus_labels.string() + "\"");
   ASSERT_EQ(r.status, 0) << r.output;
   const Value rts = read_json(dir / "torus_split" / "report.json");
-  const Value& ls = rts["polycube"]["level_splits"];
+  const Value& rounds = rts["polycube"]["level_splits"]["rounds"];
+  ASSERT_EQ(rounds.kind, Value::ARRAY);
+  ASSERT_EQ(rounds.array.size(), 1u) << "clean after the first round";
+  const Value& ls = rounds.array[0];
   EXPECT_EQ(ls["charts"].number, 1.);
+  EXPECT_EQ(ls["from"].string, "given");
   EXPECT_TRUE(ls["found"].b);
   EXPECT_GT(ls["splits_tried"].number, 0.);
   EXPECT_EQ(rts["polycube"]["labeling"].string, "level_split");

@@ -518,6 +518,7 @@ int run(const polycut::Options& opt)
     j["realizability_moves"] = pc.realizability_moves;
     j["local_moves"] = pc.local_moves;
     j["locally_relabeled_faces"] = pc.locally_relabeled_faces;
+    j["fan_relabeled_faces"] = pc.fan_relabeled_faces;
     j["refined_edges"] = pc.refined_edges;
     j["collapsed_edges"] = pc.collapsed_edges;
     j["refilled_cavities"] = pc.refilled_cavities;

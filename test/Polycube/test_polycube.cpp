@@ -1176,6 +1176,72 @@ TEST(ExactPolycube, CornerRelabeledLocallyAfterTheUntangling)
   EXPECT_EQ(PC::internal::relabel_corners_locally(r.tets, tris, l, ns, h, {}), 0u);
 }
 
+// the local fan relabeling after the untangling: the faces of one chart around a vertex on a cube
+// edge are taken into the chart across the edge (the exact PolyCube of that labeling is the
+// geometry); with their old label back they lie flat in the other chart's plane, inverted against
+// their label. No face is alone at a corner, so the corner repair does nothing; the fan relabeling
+// moves the side across the vertex again and leaves nothing inverted, the chart graph kept.
+TEST(ExactPolycube, FanRelabeledLocallyAfterTheUntangling)
+{
+  const Mesh m = make_subdivided_cube(3);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  std::vector<V3> pts;
+  std::vector<PC::internal::Tri> tris;
+  surface_arrays(m, pts, tris);
+  const std::size_t ns = pts.size();
+  // a vertex on a cube edge (two labels) whose faces of one label are at least two
+  std::vector<std::size_t> fan;
+  std::size_t target = std::size_t(-1);
+  for(std::size_t v = 0; v < ns && fan.empty(); ++v)
+  {
+    const Faces_at_vertex at = faces_at_vertex(tris, labels, v);
+    if(at.labels.size() != 2)
+      continue;
+    const std::size_t own = *at.labels.begin();
+    for(std::size_t f : at.around)
+      if(labels[f] == own)
+        fan.push_back(f);
+    if(fan.size() < 2)
+      fan.clear();
+    else
+      target = *at.labels.rbegin();
+  }
+  ASSERT_FALSE(fan.empty()) << "no vertex on a cube edge with two faces of one label";
+  std::vector<std::size_t> moved = labels;
+  for(std::size_t f : fan)
+    moved[f] = target;
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, moved);
+  ASSERT_EQ(r.flipped_tetrahedra + r.flipped_triangles, 0u);
+  for(std::size_t f : fan)
+    ASSERT_EQ(r.labels[f], target); // (the exact stage may relabel around it)
+  std::vector<V3> h = r.polycube_points;
+  std::vector<std::size_t> l = r.labels;
+  for(std::size_t f : fan)
+    l[f] = labels[f];
+  for(std::size_t f : fan)
+    ASSERT_TRUE(PC::internal::is_flipped_triangle(tris[f], l[f], h));
+  const std::vector<std::size_t> before = l;
+  {
+    std::vector<V3> h2 = h;
+    std::vector<std::size_t> l2 = l;
+    EXPECT_EQ(PC::internal::relabel_corners_locally(r.tets, tris, l2, ns, h2, {}), 0u);
+  }
+  const std::size_t relabeled = PC::internal::relabel_fans_locally(r.tets, tris, l, ns, h, {});
+  EXPECT_GE(relabeled, 1u);
+  std::size_t differ = 0;
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    differ += l[f] != before[f] ? 1 : 0;
+  EXPECT_GE(differ, 1u);
+  EXPECT_LE(differ, relabeled);
+  EXPECT_EQ(PC::internal::chart_graph_size(tris, l), PC::internal::chart_graph_size(tris, before));
+  EXPECT_EQ(PC::internal::count_inverted_tetrahedra(r.tets, h), 0u);
+  EXPECT_EQ(PC::internal::count_flipped_triangles(tris, l, h), 0u);
+  const PC::internal::Chart_decomposition cd = PC::internal::compute_charts(tris, l);
+  EXPECT_LE(PC::internal::max_chart_spread(cd, h), 1e-12);
+  // nothing inverted: nothing to do
+  EXPECT_EQ(PC::internal::relabel_fans_locally(r.tets, tris, l, ns, h, {}), 0u);
+}
+
 // the sweep of the line search: the middle of the interval where the most affine functions are
 // positive, the one nearest to 0 among equals
 TEST(ExactPolycube, BestParameterOnALine)

@@ -21,6 +21,7 @@
 #include <CGAL/Polycube/internal/deformation_edge_collapse.h>
 #include <CGAL/Polycube/internal/deformation_edge_split.h>
 #include <CGAL/Polycube/internal/deformation_local_moves.h>
+#include <CGAL/Polycube/internal/deformation_fan_relabel.h>
 #include <CGAL/Polycube/internal/deformation_unfold_sides.h>
 #include <CGAL/Polycube/internal/deformation_straight_boundaries.h>
 #include <CGAL/Polycube/internal/realizability_repair.h>
@@ -83,6 +84,7 @@ struct Polycube_result
   std::size_t refilled_cavities = 0;                 ///< cavities around tetrahedra inverted after the edge splits and collapses (the stars of one to three interior vertices) filled again by a cone from one new vertex, placed at the centre of its kernel in the input and in the PolyCube; counted in `tets`
   std::size_t reembedded_charts = 0;                  ///< charts with inverted triangles after the untangling embedded again in their PolyCube face (mean value weights on the input, boundary kept or placed by arc length), the volume untangled with the surface fixed; kept when that leaves fewer inverted elements
   std::size_t locally_relabeled_faces = 0;           ///< faces alone in their chart at a corner, inverted after the untangling, relabeled with their vertices snapped to the planes of their new charts (they count in `relabeled_faces`)
+  std::size_t fan_relabeled_faces = 0;               ///< faces around a boundary vertex of an inverted triangle, relabeled after the untangling to the chart across the boundary (they count in `relabeled_faces`)
   std::size_t contradictory_chart_sides = 0;         ///< chart sides whose required plane order contradicts others (a cycle of orders) after the first hard solve: the labeling cannot realize them
   std::size_t charts_with_handles = 0;               ///< charts of `labels` of genus > 0 (possible on inputs of genus > 0): no plane embeds them, so their triangles cannot all be untangled
   bool untangling_time_limit_reached = false;         ///< the untangling stopped at `untangling_time_limit` (wall clock)
@@ -166,7 +168,14 @@ struct Polycube_result
  * greedy pass alone (`Polycube_result::unfolded_sides`). Faces alone in their chart at a corner
  * that are still inverted then are relabeled as in a repair round, their vertices snapped to the
  * planes of their new charts, and the greedy pass runs again, when that leaves fewer inverted
- * elements (`Polycube_result::locally_relabeled_faces`). A chart that still has inverted
+ * elements (`Polycube_result::locally_relabeled_faces`). Triangles still inverted next to a chart
+ * boundary then have the faces of one chart around one of their boundary vertices relabeled to the
+ * chart across that boundary (the side moves across the vertex: e.g. the vertex next to a corner
+ * is folded back past it because the chart across cannot span its corner sector with its few
+ * triangles there), or one of them to the label across one of its edges; a relabeling is tried
+ * when the chart graph stays the same, no opposite labels meet and no new defect appears, its
+ * vertices are snapped to their new planes and the greedy pass runs again; the first that leaves
+ * fewer inverted elements is kept, up to 8 rounds (`Polycube_result::fan_relabeled_faces`). A chart that still has inverted
  * triangles, and whose PolyCube face is a valid polygon, is then embedded again as in §4 of the
  * paper: its interior vertices at the mean value combination (weights measured on the input) of
  * their neighbours, with its boundary kept, or its sides out of order placed by arc length, or all
@@ -665,6 +674,18 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
         internal::relabel_corners_locally(res.tets, tris, work_labels, points.size(), h, no_new_defects, n_repairs);
       if(verbose && res.locally_relabeled_faces > 0)
         std::cerr << "polycube: " << res.locally_relabeled_faces << " faces relabeled at corners after the untangling: "
+                  << internal::count_inverted_tetrahedra(res.tets, h) + internal::count_flipped_triangles(tris, work_labels, h)
+                  << " inverted elements" << std::endl;
+    }
+    // triangles still inverted next to a chart boundary: the faces of one chart around one of
+    // their boundary vertices relabeled to the chart across it (the side moves across the vertex),
+    // snapped to their new planes, greedy moves again; kept when fewer elements are inverted
+    if(n_repairs > 0 && internal::count_flipped_triangles(tris, work_labels, h) > 0)
+    {
+      res.fan_relabeled_faces =
+        internal::relabel_fans_locally(res.tets, tris, work_labels, points.size(), h, no_new_defects);
+      if(verbose)
+        std::cerr << "polycube: " << res.fan_relabeled_faces << " faces relabeled around boundary vertices of inverted triangles: "
                   << internal::count_inverted_tetrahedra(res.tets, h) + internal::count_flipped_triangles(tris, work_labels, h)
                   << " inverted elements" << std::endl;
     }

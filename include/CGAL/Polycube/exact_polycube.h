@@ -682,12 +682,13 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     // snapped to their new planes, greedy moves again; kept when fewer elements are inverted
     if(n_repairs > 0 && internal::count_flipped_triangles(tris, work_labels, h) > 0)
     {
+      const auto t_fans = Clock::now();
       res.fan_relabeled_faces =
         internal::relabel_fans_locally(res.tets, tris, work_labels, points.size(), h, no_new_defects);
       if(verbose)
         std::cerr << "polycube: " << res.fan_relabeled_faces << " faces relabeled around boundary vertices of inverted triangles: "
                   << internal::count_inverted_tetrahedra(res.tets, h) + internal::count_flipped_triangles(tris, work_labels, h)
-                  << " inverted elements" << std::endl;
+                  << " inverted elements, " << std::chrono::duration<double>(Clock::now() - t_fans).count() << " s" << std::endl;
     }
     // charts with inverted triangles embedded again in their PolyCube face (mean value weights),
     // the volume untangled with the surface fixed, then the greedy moves; kept when that ends with

@@ -15,14 +15,15 @@
 // chart across the side, and the vertex becomes a vertex of the other chart's interior (or the
 // side moves across a single triangle).
 //
-// For each inverted triangle f and each of its vertices v on a chart boundary, the candidates are:
+// For each inverted triangle f of a chart whose PolyCube face is a valid polygon (the others need
+// other planes, not a local change) and each of its vertices v on a chart boundary, the candidates are:
 // the faces around v of the chart of f relabeled to each other chart at v, and the faces around v
 // of each other chart relabeled to the chart of f; last, f alone relabeled to the label across one
 // of its edges. A candidate is tried only when the chart graph stays the same, no vertex of the
 // relabeled faces touches the opposite label, the number of collapsing triangles does not grow and
 // `accept` accepts the labels. The vertices of the relabeled faces are snapped to the planes of
-// their new charts and the greedy moves run again; the first candidate that lowers the number of
-// inverted tetrahedra and triangles is kept, then the next round starts.
+// their new charts and the greedy moves run again within two rings of them; the first candidate
+// that lowers the number of inverted tetrahedra and triangles is kept, then the next round starts.
 
 #ifndef CGAL_POLYCUBE_INTERNAL_DEFORMATION_FAN_RELABEL_H
 #define CGAL_POLYCUBE_INTERNAL_DEFORMATION_FAN_RELABEL_H
@@ -30,6 +31,7 @@
 #include <CGAL/Polycube/label.h>
 #include <CGAL/Polycube/internal/collapsed_triangles.h>
 #include <CGAL/Polycube/internal/deformation_corner_repair.h>
+#include <CGAL/Polycube/internal/deformation_hard_planarity.h>
 #include <CGAL/Polycube/internal/deformation_local_moves.h>
 #include <CGAL/Polycube/internal/deformation_tet_mesh.h>
 
@@ -119,17 +121,55 @@ inline std::size_t relabel_fans_locally(const Tetrahedral_mesh& tets, const std:
                                         unsigned int max_rounds = 8, std::size_t max_candidates = 200)
 {
   std::size_t relabeled = 0, tried = 0;
+  const double diagonal = bbox_diagonal(h, number_of_surface_points);
   std::size_t inverted = count_inverted_tetrahedra(tets, h) + count_flipped_triangles(tris, labels, h);
   const std::pair<std::size_t, std::size_t> graph = chart_graph_size(tris, labels);
   std::vector<std::vector<std::size_t> > vertex_faces(number_of_surface_points);
   for(std::size_t f = 0; f < tris.size(); ++f)
     for(std::size_t v : tris[f])
       vertex_faces[v].push_back(f);
+  std::vector<std::vector<std::size_t> > vertex_tets(h.size());
+  for(std::size_t t = 0; t < tets.tetrahedra.size(); ++t)
+    for(std::size_t v : tets.tetrahedra[t])
+      vertex_tets[v].push_back(t);
+  // the greedy moves after a candidate: only within two rings (of tetrahedra) of its faces
+  std::vector<char> region(h.size(), 0);
+  std::vector<std::size_t> marked;
+  auto mark_region = [&](const std::vector<std::size_t>& faces) {
+    for(std::size_t v : marked)
+      region[v] = 0;
+    marked.clear();
+    for(std::size_t f : faces)
+      for(std::size_t v : tris[f])
+        if(!region[v])
+        {
+          region[v] = 1;
+          marked.push_back(v);
+        }
+    for(int ring = 0; ring < 2; ++ring)
+    {
+      const std::size_t n = marked.size();
+      for(std::size_t i = 0; i < n; ++i)
+        for(std::size_t t : vertex_tets[marked[i]])
+          for(std::size_t w : tets.tetrahedra[t])
+            if(!region[w])
+            {
+              region[w] = 1;
+              marked.push_back(w);
+            }
+    }
+  };
   for(unsigned int round = 0; round < max_rounds && inverted > 0 && tried < max_candidates; ++round)
   {
+    // the inverted triangles of charts whose PolyCube face is a valid polygon (in the others no
+    // local relabeling can help: their planes cannot realize them)
+    const Chart_decomposition cd = compute_charts(tris, labels);
+    std::vector<char> invalid(cd.chart_label.size(), 0);
+    for(std::size_t c : invalid_chart_polygons(cd, tris, h, number_of_surface_points, 1e-9 * diagonal))
+      invalid[c] = 1;
     std::vector<std::size_t> flipped;
     for(std::size_t f = 0; f < tris.size(); ++f)
-      if(is_flipped_triangle(tris[f], labels[f], h))
+      if(!invalid[cd.face_chart[f]] && is_flipped_triangle(tris[f], labels[f], h))
         flipped.push_back(f);
     if(flipped.empty())
       break;
@@ -157,7 +197,8 @@ inline std::size_t relabel_fans_locally(const Tetrahedral_mesh& tets, const std:
       std::vector<Vec3> g = h;
       if(!snap_to_chart_planes(tris, l, r.faces, number_of_surface_points, g))
         continue;
-      greedy_local_untangling(tets, tris, l, number_of_surface_points, g);
+      mark_region(r.faces);
+      greedy_local_untangling(tets, tris, l, number_of_surface_points, g, 10, &region);
       const std::size_t after = count_inverted_tetrahedra(tets, g) + count_flipped_triangles(tris, l, g);
       if(after < inverted)
       {

@@ -114,6 +114,10 @@ public:
         vertex_tris_[v].push_back(f);
   }
 
+  // only the vertices v with (*region)[v] != 0 move, and only the inverted elements with such a
+  // vertex are tried (nullptr: all of them)
+  void restrict_to(const std::vector<char>* region) { region_ = region; }
+
   // at most `max_passes` passes of single moves over the vertices of the inverted elements;
   // returns the number of moves kept
   std::size_t single_passes(unsigned int max_passes)
@@ -122,12 +126,16 @@ public:
     for(unsigned int pass = 0; pass < max_passes; ++pass)
     {
       std::set<std::size_t> candidates;
+      auto add = [&](std::size_t v) {
+        if(in_region(v))
+          candidates.insert(v);
+      };
       for(const Tet& T : tets_.tetrahedra)
         if(is_inverted_tetrahedron(T, h_))
-          candidates.insert(T.begin(), T.end());
+          std::for_each(T.begin(), T.end(), add);
       for(std::size_t f = 0; f < tris_.size(); ++f)
         if(is_flipped_triangle(tris_[f], labels_[f], h_))
-          candidates.insert(tris_[f].begin(), tris_[f].end());
+          std::for_each(tris_[f].begin(), tris_[f].end(), add);
       std::size_t moved = 0;
       for(std::size_t v : candidates)
         moved += improve(v) ? 1 : 0;
@@ -147,10 +155,10 @@ public:
     {
       std::vector<Element> inverted;
       for(std::size_t t = 0; t < tets_.tetrahedra.size(); ++t)
-        if(is_inverted_tetrahedron(tets_.tetrahedra[t], h_))
+        if(touches_region(tets_.tetrahedra[t]) && is_inverted_tetrahedron(tets_.tetrahedra[t], h_))
           inverted.emplace_back(t, true);
       for(std::size_t f = 0; f < tris_.size(); ++f)
-        if(is_flipped_triangle(tris_[f], labels_[f], h_))
+        if(touches_region(tris_[f]) && is_flipped_triangle(tris_[f], labels_[f], h_))
           inverted.emplace_back(f, false);
       // nested paired moves only when few elements are left inverted (they branch)
       const unsigned int depth = inverted.size() <= 20 ? 3u : 0u;
@@ -581,6 +589,17 @@ private:
     return false;
   }
 
+  bool in_region(std::size_t v) const { return region_ == nullptr || (*region_)[v] != 0; }
+
+  template <class Element_vertices>
+  bool touches_region(const Element_vertices& e) const
+  {
+    for(std::size_t v : e)
+      if(in_region(v))
+        return true;
+    return false;
+  }
+
   static constexpr std::size_t max_paired_calls = 5000;
 
   const Tetrahedral_mesh& tets_;
@@ -590,18 +609,22 @@ private:
   std::vector<Vec3>& h_;
   std::vector<std::vector<std::size_t> > vertex_tets_, vertex_tris_;
   std::size_t paired_calls_ = 0;
+  const std::vector<char>* region_ = nullptr;
 };
 
 // Moves the points `h` of the tetrahedral mesh (the first `number_of_surface_points` are the
 // surface, whose triangles `tris` carry `labels`) as described above, at most `max_passes` passes
 // of single moves over the vertices of inverted elements, then at most four rounds of paired moves
 // (nested three levels deep when at most 20 elements are inverted; 5000 paired moves tried at
-// most). Returns the number of moves kept (a paired move counts once).
+// most). With `region`, only the vertices v with (*region)[v] != 0 are tried, and the inverted
+// elements with such a vertex. Returns the number of moves kept (a paired move counts once).
 inline std::size_t greedy_local_untangling(const Tetrahedral_mesh& tets, const std::vector<Tri>& tris,
                                            const std::vector<std::size_t>& labels, std::size_t number_of_surface_points,
-                                           std::vector<Vec3>& h, unsigned int max_passes = 10)
+                                           std::vector<Vec3>& h, unsigned int max_passes = 10,
+                                           const std::vector<char>* region = nullptr)
 {
   Greedy_local_untangler untangler(tets, tris, labels, number_of_surface_points, h);
+  untangler.restrict_to(region);
   const std::size_t kept = untangler.single_passes(max_passes);
   return kept + untangler.paired_rounds(4);
 }

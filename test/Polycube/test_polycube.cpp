@@ -1409,6 +1409,68 @@ TEST_F(ExactPolycubeDisplacedVertex, CavitiesRefilledAroundInvertedTetrahedra)
   EXPECT_LE(tets.points.size(), r.tets.points.size()); // each cavity's new vertex replaces one of its own
 }
 
+// the larger sets of interior vertices whose cavity is filled again when no single vertex, pair or
+// triangle of them repairs it: the paths u - w - x (x not a neighbour of u), then u with its
+// interior neighbours within one and two steps, as long as they are small enough
+TEST_F(ExactPolycubeDisplacedVertex, LargerCavitiesArePathsThenRings)
+{
+  std::vector<std::set<std::size_t> > adjacent(tets.points.size());
+  for(const PC::internal::Tet& T : tets.tetrahedra)
+    for(std::size_t a : T)
+      for(std::size_t b : T)
+        if(a != b && a >= ns && b >= ns)
+          adjacent[a].insert(b);
+  const auto neighbours = [&](std::size_t v) { return std::vector<std::size_t>(adjacent[v].begin(), adjacent[v].end()); };
+  std::size_t u = std::size_t(-1), expected_paths = 0;
+  for(std::size_t a = ns; a < tets.points.size() && u == std::size_t(-1); ++a)
+  {
+    std::size_t paths = 0;
+    for(std::size_t w : adjacent[a])
+      for(std::size_t x : adjacent[w])
+        paths += x != a && adjacent[a].count(x) == 0 ? 1 : 0;
+    if(paths > 0)
+    {
+      u = a;
+      expected_paths = paths;
+    }
+  }
+  ASSERT_NE(u, std::size_t(-1)) << "an interior vertex with an interior vertex two steps away";
+  std::set<std::size_t> one_ring(adjacent[u].begin(), adjacent[u].end()), two_rings;
+  one_ring.insert(u);
+  for(std::size_t v : one_ring)
+  {
+    two_rings.insert(v);
+    two_rings.insert(adjacent[v].begin(), adjacent[v].end());
+  }
+  ASSERT_GT(two_rings.size(), one_ring.size());
+  const std::size_t large = two_rings.size();
+  const auto sets = PC::internal::larger_cavity_sets(u, neighbours, large);
+  ASSERT_EQ(sets.size(), expected_paths + 2);
+  std::set<std::vector<std::size_t> > distinct;
+  for(std::size_t k = 0; k < expected_paths; ++k)
+  {
+    const std::vector<std::size_t>& S = sets[k];
+    ASSERT_EQ(S.size(), 3u);
+    EXPECT_TRUE(std::is_sorted(S.begin(), S.end()));
+    EXPECT_TRUE(distinct.insert(S).second);
+    ASSERT_EQ(std::count(S.begin(), S.end(), u), 1);
+    // the two others: one neighbour of u, and one neighbour of it that is not a neighbour of u
+    std::vector<std::size_t> others;
+    for(std::size_t v : S)
+      if(v != u)
+        others.push_back(v);
+    const bool first_is_w = adjacent[u].count(others[0]) > 0 && adjacent[u].count(others[1]) == 0;
+    const bool second_is_w = adjacent[u].count(others[1]) > 0 && adjacent[u].count(others[0]) == 0;
+    ASSERT_TRUE(first_is_w || second_is_w);
+    EXPECT_EQ(adjacent[others[0]].count(others[1]), 1u);
+  }
+  EXPECT_EQ(std::set<std::size_t>(sets[expected_paths].begin(), sets[expected_paths].end()), one_ring);
+  EXPECT_EQ(std::set<std::size_t>(sets[expected_paths + 1].begin(), sets[expected_paths + 1].end()), two_rings);
+  // the rings only while they are small enough
+  EXPECT_EQ(PC::internal::larger_cavity_sets(u, neighbours, large - 1).size(), expected_paths + 1);
+  EXPECT_EQ(PC::internal::larger_cavity_sets(u, neighbours, one_ring.size() - 1).size(), expected_paths);
+}
+
 // the cavity of one or two neighbouring interior vertices is a ball whose kernel holds their
 // positions; that of two interior vertices with disjoint stars is two balls, refused
 TEST_F(ExactPolycubeDisplacedVertex, CavityOfNeighbouringInteriorVertices)

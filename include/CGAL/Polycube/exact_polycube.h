@@ -81,7 +81,7 @@ struct Polycube_result
   std::size_t unfolded_sides = 0;                    ///< chart sides whose vertices were out of order along their PolyCube edge after the untangling, placed again by arc length
   std::size_t refined_edges = 0;                     ///< interior edges of tetrahedra inverted after the untangling split at a new vertex (midpoint in the input), each kept when fewer tetrahedra around it are inverted; counted in `tets`
   std::size_t collapsed_edges = 0;                   ///< edges of tetrahedra inverted after the edge splits collapsed into one of their ends, removing an interior vertex, each when the input stays positive and fewer tetrahedra of its star are inverted; counted in `tets`
-  std::size_t refilled_cavities = 0;                 ///< cavities around tetrahedra inverted after the edge splits and collapses (the stars of one to three interior vertices) filled again by a cone from one new vertex, placed at the centre of its kernel in the input and in the PolyCube; counted in `tets`
+  std::size_t refilled_cavities = 0;                 ///< cavities around tetrahedra inverted after the edge splits and collapses (the stars of a few neighbouring interior vertices: one, two, three, or an interior vertex with its interior neighbours within one or two steps) filled again by a cone from one new vertex, placed at the centre of its kernel in the input and in the PolyCube; counted in `tets`
   std::size_t reembedded_charts = 0;                  ///< charts with inverted triangles after the untangling embedded again in their PolyCube face (mean value weights on the input, boundary kept or placed by arc length), the volume untangled with the surface fixed; kept when that leaves fewer inverted elements
   std::size_t locally_relabeled_faces = 0;           ///< faces alone in their chart at a corner, inverted after the untangling, relabeled with their vertices snapped to the planes of their new charts (they count in `relabeled_faces`)
   std::size_t fan_relabeled_faces = 0;               ///< faces around a boundary vertex of an inverted triangle, relabeled after the untangling to the chart across the boundary (they count in `relabeled_faces`)
@@ -190,8 +190,9 @@ struct Polycube_result
  * end in its place, in the input and in the PolyCube; a collapse is made when the input tetrahedra
  * stay positive (the star is then the same ball, cut anew) and fewer tetrahedra of the star are
  * inverted in the PolyCube, and the greedy pass runs again (`Polycube_result::collapsed_edges`;
- * `tets` no longer has the removed points). Tetrahedra inverted after that have one to three
- * neighbouring interior vertices removed together, and the union of their stars (a cavity whose
+ * `tets` no longer has the removed points). Tetrahedra inverted after that have a few
+ * neighbouring interior vertices removed together (one, two, three in a triangle or a path, then an
+ * interior vertex with its interior neighbours within one or two steps, at most 12), and the union of their stars (a cavity whose
  * boundary must be one sphere) filled again by the cone from one new vertex, placed in the input
  * and in the PolyCube at the centre of the kernel of the cavity's boundary (the point farthest
  * inside the planes of its faces, an exact linear program); this is made when the input cone is

@@ -184,16 +184,53 @@ inline bool make_cavity(const std::vector<std::size_t>& S, const std::vector<Tet
   return euler == 2 && !faces.empty();
 }
 
+// The sets of interior vertices tried after the pairs and the triangles around the interior vertex
+// u (`neighbours(v)`: the interior neighbours of v, sorted): the paths u, w, x with w a neighbour
+// of u and x a neighbour of w that is neither u nor a neighbour of u (the link of u and w can hold
+// a point that only its own star can move), then u with its neighbours within one step, then within
+// two, each while it has at most `max_ring_set` vertices. Each set is sorted.
+template <class Neighbours>
+std::vector<std::vector<std::size_t> > larger_cavity_sets(std::size_t u, const Neighbours& neighbours,
+                                                          std::size_t max_ring_set)
+{
+  std::vector<std::vector<std::size_t> > out;
+  const std::vector<std::size_t> nu = neighbours(u);
+  for(std::size_t w : nu)
+    for(std::size_t x : neighbours(w))
+      if(x != u && !std::binary_search(nu.begin(), nu.end(), x))
+      {
+        std::vector<std::size_t> S{u, w, x};
+        std::sort(S.begin(), S.end());
+        out.push_back(S);
+      }
+  std::vector<std::size_t> S(1, u);
+  for(int ring = 0; ring < 2; ++ring)
+  {
+    std::set<std::size_t> grown(S.begin(), S.end());
+    for(std::size_t v : S)
+      for(std::size_t w : neighbours(v))
+        grown.insert(w);
+    if(grown.size() == S.size() || grown.size() > max_ring_set)
+      break;
+    S.assign(grown.begin(), grown.end());
+    out.push_back(S);
+  }
+  return out;
+}
+
 // Re-fills, as described above, cavities around the inverted tetrahedra of `tets` (PolyCube points
 // `h`, same indexing as `tets.points`), in at most `max_passes` passes. For each inverted
 // tetrahedron the sets S tried are each of its interior vertices u, alone and with each interior
-// neighbour of u (and, when no pair qualifies, with two such neighbours that are neighbours of
-// each other), at most `max_programs` linear programs per tetrahedron; the set whose cone has the
+// neighbour of u; while none leaves the cavity without inverted tetrahedra, u with two such
+// neighbours that are neighbours of each other, then u with a neighbour w and a neighbour of w
+// (a path), then u with its interior neighbours within one and two steps (at most `max_ring_set`
+// vertices); at most `max_programs` linear programs per tetrahedron. The set whose cone has the
 // fewest inverted tetrahedra is taken, the smaller set on ties. The vertices of S but one are
 // removed from `tets.points` and `h` (the tetrahedra renumbered), the remaining one becomes the
 // new vertex. Returns the number of cavities re-filled.
 inline std::size_t refill_cavities_of_inverted_tetrahedra(Tetrahedral_mesh& tets, std::vector<Vec3>& h,
-                                                          unsigned int max_passes = 4, std::size_t max_programs = 400)
+                                                          unsigned int max_passes = 4, std::size_t max_programs = 400,
+                                                          std::size_t max_ring_set = 12)
 {
   const std::size_t ns = tets.number_of_surface_points;
   std::vector<char> alive(tets.tetrahedra.size(), 1);
@@ -311,6 +348,14 @@ inline std::size_t refill_cavities_of_inverted_tetrahedra(Tetrahedral_mesh& tets
           }
         }
       }
+      // then, while no set leaves the cavity without inverted tetrahedra, the larger sets
+      for(std::size_t i = 0; i < singles && best_after != 0; ++i)
+        for(const std::vector<std::size_t>& S : larger_cavity_sets(sets[i][0], neighbours, max_ring_set))
+        {
+          if(best_after == 0)
+            break;
+          try_set(S);
+        }
       if(best_after == std::size_t(-1))
         continue;
       // apply: the cavity's tetrahedra die, the cone's are added with the first vertex of S as the

@@ -357,21 +357,15 @@ int run(const polycut::Options& opt)
     polycut::Json level_rounds = polycut::Json::array();
     std::size_t level_rounds_run = 0;
     double level_time = 0.;
-    for(unsigned int round = 0; opt.level_splits && round < 3 && kept->inverted_elements() > 0; ++round)
-    {
-      std::vector<std::size_t> faces;
-      for(const PC::Polycube_chart_defect& d : PC::polycube_chart_defects(mesh, kept->polycube))
-        if(d.polygon != "valid" || d.genus > 0)
-          faces.push_back(d.face);
+    // one round: the charts of the kept candidate holding `faces` split at a level, and the result
+    // solved; true when that gives the kept candidate
+    const auto level_split_round = [&](const std::vector<std::size_t>& faces, bool single) {
       polycut::Json ls = polycut::Json::object();
       ls["charts"] = faces.size();
       ls["from"] = kept->source;
+      if(single)
+        ls["face"] = faces.front();
       ++level_rounds_run;
-      if(faces.empty())
-      {
-        level_rounds.push_back(ls);
-        break;
-      }
       const std::string step = "level splits of " + std::to_string(faces.size()) + " charts (" + kept->source + ")";
       progress.begin(step);
       const double c = kept->compactness;
@@ -392,13 +386,54 @@ int run(const polycut::Options& opt)
       level_time += progress.end(step, r.found ? "a valid, all-monotone labeling (score " +
                                                    std::to_string(r.unrealizable_score) + ")"
                                                : std::string("no valid, all-monotone labeling"));
+      bool improved = false;
+      if(r.found)
+      {
+        const PC::Polycube_candidate* before = kept.get();
+        solve("level_split", c, r.labels);
+        improved = kept.get() != before;
+      }
+      ls["kept"] = improved;
       level_rounds.push_back(ls);
-      if(!r.found)
+      return improved;
+    };
+    // the charts whose PolyCube face is not a valid polygon or that have a handle, with the number
+    // of their inverted triangles
+    const auto charts_to_split = [&]() {
+      std::vector<std::pair<std::size_t, std::size_t> > out;
+      for(const PC::Polycube_chart_defect& d : PC::polycube_chart_defects(mesh, kept->polycube))
+        if(d.polygon != "valid" || d.genus > 0)
+          out.emplace_back(d.face, d.inverted_triangles);
+      return out;
+    };
+    for(unsigned int round = 0; opt.level_splits && round < 3 && kept->inverted_elements() > 0; ++round)
+    {
+      std::vector<std::size_t> faces;
+      for(const auto& d : charts_to_split())
+        faces.push_back(d.first);
+      if(faces.empty())
+      {
+        polycut::Json ls = polycut::Json::object();
+        ls["charts"] = 0;
+        ls["from"] = kept->source;
+        ++level_rounds_run;
+        level_rounds.push_back(ls);
         break;
-      const PC::Polycube_candidate* before = kept.get();
-      solve("level_split", c, r.labels);
-      if(kept.get() == before)
+      }
+      if(!level_split_round(faces, false))
         break;
+    }
+    // then, when several charts were split together and inverted elements remain: each of them
+    // alone (at most 3, those with the most inverted triangles first), each from the kept candidate
+    if(opt.level_splits && kept->inverted_elements() > 0)
+    {
+      std::vector<std::pair<std::size_t, std::size_t> > charts = charts_to_split();
+      std::stable_sort(charts.begin(), charts.end(),
+                       [](const std::pair<std::size_t, std::size_t>& x, const std::pair<std::size_t, std::size_t>& y) {
+                         return x.second > y.second;
+                       });
+      for(std::size_t k = 0; charts.size() > 1 && k < charts.size() && k < 3 && kept->inverted_elements() > 0; ++k)
+        level_split_round(std::vector<std::size_t>(1, charts[k].first), true);
     }
     if(level_rounds_run > 0)
     {

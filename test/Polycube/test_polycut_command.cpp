@@ -489,8 +489,9 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   ASSERT_EQ(all_cands.kind, Value::ARRAY);
   ASSERT_GE(all_cands.array.size(), 1u);
   // the level splits run only when every candidate before them keeps inverted elements, and give one
-  // labeling to solve per round that finds a valid, all-monotone labeling (a round only after one
-  // whose labeling was kept)
+  // labeling to solve per round that finds a valid, all-monotone labeling (a round of the charts
+  // together only after one whose labeling was kept; then, when inverted elements remain and
+  // several charts are left to split, each of at most 3 alone)
   EXPECT_EQ(rep["parameters"]["level_splits"].string, "on");
   const Value& ls = rep["polycube"]["level_splits"];
   std::size_t level_labelings = 0, first_level = all_cands.array.size();
@@ -503,12 +504,34 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   {
     ASSERT_EQ(ls["rounds"].kind, Value::ARRAY);
     ASSERT_GE(ls["rounds"].array.size(), 1u);
-    EXPECT_LE(ls["rounds"].array.size(), 3u);
+    EXPECT_LE(ls["rounds"].array.size(), 6u);
+    std::size_t together = 0, alone = 0;
+    bool last_kept = true;
     for(const Value& round : ls["rounds"].array)
     {
       EXPECT_TRUE(round.has("charts") && round.has("from"));
       level_labelings += round.has("found") && round["found"].b ? 1u : 0u;
+      if(round.has("face"))
+      {
+        ++alone;
+        EXPECT_EQ(round["charts"].number, 1.);
+      }
+      else
+      {
+        EXPECT_EQ(alone, 0u) << "the charts together before each alone";
+        EXPECT_TRUE(last_kept) << "a round of the charts together only after a kept one";
+        ++together;
+      }
+      if(round["charts"].number > 0.)
+      {
+        ASSERT_TRUE(round.has("kept"));
+        EXPECT_TRUE(!round["kept"].b || (round.has("found") && round["found"].b));
+        if(!round.has("face"))
+          last_kept = round["kept"].b;
+      }
     }
+    EXPECT_LE(together, 3u);
+    EXPECT_LE(alone, 3u);
   }
   EXPECT_EQ(first_level < all_cands.array.size(), level_labelings > 0);
   EXPECT_EQ(rep["timing_s"].has("level_splits"), ls.has("rounds"));

@@ -17,6 +17,7 @@
 #include <CGAL/Polycube/polycube_candidates.h>
 #include <CGAL/Polycube/polycube_chart_defects.h>
 #include <CGAL/Polycube/chart_level_split.h>
+#include <CGAL/Polycube/chart_label_flip.h>
 #include <CGAL/Polycube/polycube_deformation.h>
 #include <CGAL/Polycube/turning_points.h>
 #include <CGAL/Polycube/read_input_mesh.h>
@@ -107,6 +108,7 @@ int run(const polycut::Options& opt)
   parameters["untangling_work_limit"] = opt.untangling_work_limit;
   parameters["stronger_untangling"] = opt.stronger_untangling ? "on" : "off";
   parameters["level_splits"] = opt.level_splits ? "on" : "off";
+  parameters["chart_flips"] = opt.chart_flips ? "on" : "off";
   // a given labeling is not labeled again at other compactness values
   parameters["compactness_retries"] =
     polycut::Json::array(opt.labels_file.empty() ? opt.compactness_retries : std::vector<double>());
@@ -269,6 +271,7 @@ int run(const polycut::Options& opt)
   std::size_t candidates_tried = 0;
   bool kept_stronger_untangling = false;
   polycut::Json level_splits = polycut::Json::object(); // the level splits' section (empty: not run)
+  polycut::Json chart_flips = polycut::Json::object();  // the chart flips' section (empty: not run)
   if(opt.stage == polycut::Stage::POLYCUBE)
   {
     const auto describe = [](const PC::Polycube_candidate& c) {
@@ -286,8 +289,10 @@ int run(const polycut::Options& opt)
       e["time_s"] = c.own_time();
       return e;
     };
-    // solves a labeling and keeps a candidate of it that has fewer inverted elements than the kept one
+    // solves a labeling and keeps a candidate of it that has fewer inverted elements than the kept
+    // one; true when one was kept
     const auto solve = [&](const std::string& source, double c, const std::vector<std::size_t>& l) {
+      bool replaced = false;
       std::vector<PC::Polycube_candidate> made;
       // its final labeling is solved again only when that can give the kept candidate
       solve_labeling(PC::Polycube_labeling{source, c, l}, made, kept ? kept->inverted_elements() : std::size_t(-1));
@@ -296,8 +301,12 @@ int run(const polycut::Options& opt)
         candidates.push_back(describe(m));
         ++candidates_tried;
         if(!kept || m.inverted_elements() < kept->inverted_elements())
+        {
           kept.reset(new PC::Polycube_candidate(std::move(m)));
+          replaced = true;
+        }
       }
+      return replaced;
     };
     // the labeling of the search at compactness c, then, while inverted elements remain, the one
     // before its chart splits and the first valid, all-monotone one of that search
@@ -388,11 +397,7 @@ int run(const polycut::Options& opt)
                                                : std::string("no valid, all-monotone labeling"));
       bool improved = false;
       if(r.found)
-      {
-        const PC::Polycube_candidate* before = kept.get();
-        solve("level_split", c, r.labels);
-        improved = kept.get() != before;
-      }
+        improved = solve("level_split", c, r.labels);
       ls["kept"] = improved;
       level_rounds.push_back(ls);
       return improved;
@@ -439,6 +444,36 @@ int run(const polycut::Options& opt)
     {
       level_splits["rounds"] = level_rounds;
       timing["level_splits"] = level_time;
+    }
+    // then, while inverted elements remain: the misaligned charts near the kept candidate's
+    // defective charts flipped to the opposite label of their axis (PC::flip_misaligned_charts()),
+    // and that labeling solved
+    if(opt.chart_flips && kept->inverted_elements() > 0)
+    {
+      const std::string step = "chart flips (" + kept->source + ")";
+      progress.begin(step);
+      std::vector<std::size_t> faces;
+      for(const PC::Polycube_chart_defect& d : PC::polycube_chart_defects(mesh, kept->polycube))
+        faces.push_back(d.face);
+      const double c = kept->compactness;
+      chart_flips["from"] = kept->source;
+      chart_flips["defective_charts"] = faces.size();
+      const PC::Chart_flip_result r = PC::flip_misaligned_charts(mesh, kept->labels, faces, parameters_at(c));
+      chart_flips["misaligned_charts"] = r.misaligned_charts;
+      chart_flips["flipped_charts"] = r.flipped_faces.size();
+      polycut::Json flipped = polycut::Json::array();
+      for(std::size_t k = 0; k < r.flipped_faces.size(); ++k)
+      {
+        polycut::Json fj = polycut::Json::object();
+        fj["face"] = r.flipped_faces[k];
+        fj["alignment"] = r.alignments[k];
+        flipped.push_back(fj);
+      }
+      chart_flips["flipped"] = flipped;
+      const double t = progress.end(step, std::to_string(r.flipped_faces.size()) + " of " +
+                                            std::to_string(r.misaligned_charts) + " misaligned charts flipped");
+      chart_flips["kept"] = r.found && solve("chart_flip", c, r.labels);
+      timing["chart_flips"] = t;
     }
     // when every candidate keeps inverted elements: the kept one's labeling once more with a stronger
     // untangling (the untangling is chaotic: kept only when it leaves fewer inverted elements)
@@ -529,6 +564,7 @@ int run(const polycut::Options& opt)
     j["untangling_stall_iterations"] = kept->untangling_stall_iterations;
     j["candidates"] = candidates;
     j["level_splits"] = level_splits;
+    j["chart_flips"] = chart_flips;
     j["tetrahedra"] = pc.tets.tetrahedra.size();
     j["points"] = pc.tets.points.size();
     j["flipped_tetrahedra"] = pc.flipped_tetrahedra;
@@ -615,6 +651,7 @@ int run(const polycut::Options& opt)
                                    : kept->source == "unsplit"              ? "labeling of the search before its chart splits"
                                    : kept->source == "first_valid_monotone" ? "first valid, all-monotone labeling"
                                    : kept->source == "level_split"          ? "labeling with charts split at a level"
+                                   : kept->source == "chart_flip"           ? "labeling with misaligned charts flipped"
                                                                             : kept->source.c_str()) +
                        (kept->compactness != opt.compactness ? " at compactness " + std::to_string(kept->compactness) : std::string()) +
                        (kept->repair_realizability ? "" : " without relabelings for realizability") +

@@ -39,6 +39,7 @@ struct Options
   std::vector<double> compactness_retries{2.}; // stage polycube: factors of `compactness` labeled again when inverted elements remain
   bool stronger_untangling = true; // stage polycube: the kept labeling solved again with a stronger untangling when inverted elements remain
   bool level_splits = true;        // stage polycube: the kept candidate's invalid charts split at a level when inverted elements remain
+  bool chart_flips = true;         // stage polycube: the misaligned charts near the kept candidate's defects flipped when inverted elements remain
   unsigned threads = 0; // 0: all cores
   bool quiet = false;
   bool verbose = false; // detailed log of the exact PolyCube stage
@@ -53,7 +54,8 @@ inline const char* usage()
 "               [--hill-climbing fast|restartable|none] [--energy-weighting none|area_length|scale_free]\n"
 "               [--slivers absorb|keep] [--realizability-iterations N] [--boundary-optimization on|off]\n"
 "               [--repair-realizability on|off] [--compactness-retries F,...|none]\n"
-"               [--level-splits on|off] [--stronger-untangling on|off] [--untangling-work-limit W]\n"
+"               [--level-splits on|off] [--chart-flips on|off] [--stronger-untangling on|off]\n"
+"               [--untangling-work-limit W]\n"
 "               [--labels FILE] [--threads N] [--quiet] [--verbose]\n"
 "               [--help] [--version]\n"
 "\n"
@@ -117,6 +119,11 @@ inline const char* usage()
 "                          again from it while it is kept, 3 rounds at most; then, when inverted\n"
 "                          elements remain and several charts are to split, each of at most 3 of\n"
 "                          them alone (default on)\n"
+"  --chart-flips on|off   stage polycube: after the level splits, when inverted elements remain, flip\n"
+"                          the charts near the kept PolyCube's defective charts whose faces look\n"
+"                          across or against their label (alignment below 0.3) to the opposite label\n"
+"                          of their axis, where the labeling stays valid, all-monotone and not less\n"
+"                          realizable, and solve that labeling too (default on)\n"
 "  --stronger-untangling on|off\n"
 "                          stage polycube: when the kept exact PolyCube still has inverted elements,\n"
 "                          solve its labeling once more with a stronger untangling (100 instead of 50\n"
@@ -287,6 +294,13 @@ inline Parse_outcome parse_options(const std::vector<std::string>& args, Options
       if(v != "on" && v != "off")
       { error = "--level-splits expects on or off, got '" + v + "'"; return Parse_outcome::ERROR; }
       opt.level_splits = v == "on";
+    }
+    else if(a == "--chart-flips")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      if(v != "on" && v != "off")
+      { error = "--chart-flips expects on or off, got '" + v + "'"; return Parse_outcome::ERROR; }
+      opt.chart_flips = v == "on";
     }
     else if(a == "--stronger-untangling")
     {

@@ -10,6 +10,7 @@
 
 #include "test_shapes.h"
 
+#include <CGAL/Polycube/chart_label_flip.h>
 #include <CGAL/Polycube/chart_level_split.h>
 #include <CGAL/Polycube/exact_polycube.h>
 #include <CGAL/Polycube/label_faces.h>
@@ -26,6 +27,7 @@
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
+#include <iostream>
 #include <limits>
 #include <set>
 #include <string>
@@ -994,4 +996,69 @@ TEST(ChartSplit, SplitChartsAtLevelsOnTheKnot)
   EXPECT_EQ(split.invalid_chart_polygons, 0u);
   EXPECT_EQ(split.flipped_tetrahedra, 0u);
   EXPECT_EQ(split.flipped_triangles, 0u);
+}
+
+// flip_misaligned_charts() on the subdivided cube whose top chart is labeled -Z, against its
+// normal: from a face of that chart, the chart is flipped back to +Z and the labeling is the normal
+// one again (alignment -1 before the flip). The faces' charts and their neighbours only are
+// considered: from a face of the bottom chart (whose neighbours are the four sides), nothing is
+// misaligned; with a threshold of -1, nothing is.
+TEST(ChartFlip, FlipsTheChartLabeledAgainstItsNormal)
+{
+  const Mesh m = make_subdivided_cube(3);
+  const Surface s = polycube_surface(m);
+  std::vector<std::size_t> labels = s.labels;
+  std::size_t top = labels.size(), bottom = labels.size();
+  for(std::size_t f = 0; f < labels.size(); ++f)
+  {
+    if(labels[f] == 4)
+    {
+      labels[f] = 5;
+      top = std::min(top, f);
+    }
+    else if(labels[f] == 5)
+      bottom = std::min(bottom, f);
+  }
+  ASSERT_LT(top, labels.size());
+  ASSERT_LT(bottom, labels.size());
+  PC::Segmentation<Mesh> seg(m);
+  seg.update(labels);
+  ASSERT_TRUE(seg.is_valid()) << "the top labeled -Z is a valid labeling (no opposite labels meet)";
+  const std::size_t wrong_score = PC::internal::unrealizable_labeling(s.tris, s.pts, labels, nullptr, true).score();
+  std::cerr << "cube with its top labeled -Z: realizability score " << wrong_score << std::endl;
+  EXPECT_GT(wrong_score, 0u);
+
+  const PC::Chart_flip_result r = PC::flip_misaligned_charts(m, labels, {top});
+  EXPECT_EQ(r.misaligned_charts, 1u);
+  ASSERT_TRUE(r.found);
+  EXPECT_EQ(r.labels, s.labels);
+  ASSERT_EQ(r.flipped_faces.size(), 1u);
+  EXPECT_EQ(r.flipped_faces[0], top);
+  ASSERT_EQ(r.alignments.size(), 1u);
+  EXPECT_NEAR(r.alignments[0], -1., 1e-12);
+  EXPECT_EQ(r.unrealizable_score, 0u);
+
+  const PC::Chart_flip_result far = PC::flip_misaligned_charts(m, labels, {bottom});
+  EXPECT_EQ(far.misaligned_charts, 0u);
+  EXPECT_FALSE(far.found);
+  EXPECT_TRUE(far.labels.empty());
+  EXPECT_FALSE(PC::flip_misaligned_charts(m, labels, {top}, CGAL::parameters::default_values(), -1.).found);
+  EXPECT_FALSE(PC::flip_misaligned_charts(m, labels, {}).found);
+}
+
+// A flip that makes the labeling less realizable is not made: on the rotated box, every chart is
+// within 30 degrees of its label, so with a threshold of 1 all of them are misaligned, and flipping
+// any one puts its face on the wrong side of its neighbours' planes.
+TEST(ChartFlip, KeepsTheChartsWhoseFlipIsLessRealizable)
+{
+  const Mesh m = make_rotated_box(20., 2);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  PC::Segmentation<Mesh> seg(m);
+  seg.update(labels);
+  ASSERT_TRUE(seg.is_valid());
+  ASSERT_EQ(seg.number_of_charts(), 6u);
+  const PC::Chart_flip_result r = PC::flip_misaligned_charts(m, labels, {0}, CGAL::parameters::default_values(), 1.);
+  EXPECT_EQ(r.misaligned_charts, 5u) << "the chart of face 0 and its four neighbours";
+  EXPECT_FALSE(r.found);
+  EXPECT_TRUE(r.flipped_faces.empty());
 }

@@ -284,6 +284,14 @@ TEST(PolycutOptions, DefaultsAndValues)
   ls_on.level_splits = false;
   ASSERT_EQ(polycut::parse_options({"m.off", "--level-splits=on"}, ls_on, err), polycut::Parse_outcome::RUN) << err;
   EXPECT_TRUE(ls_on.level_splits);
+  polycut::Options cf;
+  EXPECT_TRUE(cf.chart_flips); // the default
+  ASSERT_EQ(polycut::parse_options({"m.off", "--chart-flips", "off"}, cf, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_FALSE(cf.chart_flips);
+  polycut::Options cf_on;
+  cf_on.chart_flips = false;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--chart-flips=on"}, cf_on, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_TRUE(cf_on.chart_flips);
   EXPECT_TRUE(uw.labels_file.empty()); // the default: the topological step
   polycut::Options lf;
   ASSERT_EQ(polycut::parse_options({"m.off", "--labels", "l.txt", "--stage", "polycube"}, lf, err),
@@ -331,6 +339,7 @@ TEST(PolycutOptions, HelpVersionAndErrors)
     {"a.off", "--compactness-retries"},            // missing value
     {"a.off", "--untangling-work-limit", "0"},     // not positive
     {"a.off", "--level-splits", "maybe"},          // not on/off
+    {"a.off", "--chart-flips", "yes"},             // not on/off
     {"a.off", "--stronger-untangling", "twice"},   // not on/off
     {"a.off", "--stronger-untangling"},            // missing value
     {"a.off", "--labels"},                         // missing value
@@ -353,7 +362,7 @@ TEST(PolycutOptions, HelpExplainsEveryOption)
   for(const char* opt : {"-o", "--compactness", "--stage", "graphcut", "label", "--hill-climbing", "--threads",
                          "--quiet", "--verbose", "--help", "--version", "--energy-weighting", "labels.txt", "report.json",
                          "--boundary-optimization", "--slivers", "--repair-realizability",
-                         "--realizability-iterations", "--compactness-retries", "--untangling-work-limit", "--stronger-untangling", "--level-splits",
+                         "--realizability-iterations", "--compactness-retries", "--untangling-work-limit", "--stronger-untangling", "--level-splits", "--chart-flips",
                          "--labels"})
     EXPECT_NE(u.find(opt), std::string::npos) << opt;
 }
@@ -479,12 +488,14 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
                        "relabeled_faces", "merged_charts", "invalid_chart_polygons", "straightened_boundary_vertices",
                        "enforced_side_orders", "contradictory_chart_sides", "realizability_moves", "local_moves",
                        "unfolded_sides", "locally_relabeled_faces", "fan_relabeled_faces", "refined_edges", "collapsed_edges", "refilled_cavities", "reembedded_charts", "split_edges", "split_tetrahedra", "split_facets", "labeling", "repair_realizability", "solved_again", "candidates",
-                       "charts_with_handles", "chart_defects", "level_splits"})
+                       "charts_with_handles", "chart_defects", "level_splits", "chart_flips"})
     EXPECT_TRUE(rep["polycube"].has(k)) << k;
   // the labeling of the search first; the one before its chart splits and the first valid, all-monotone one only
   // when that leaves inverted elements
   const std::string kept = rep["polycube"]["labeling"].string;
-  EXPECT_TRUE(kept == "search" || kept == "unsplit" || kept == "first_valid_monotone" || kept == "level_split") << kept;
+  EXPECT_TRUE(kept == "search" || kept == "unsplit" || kept == "first_valid_monotone" || kept == "level_split" ||
+              kept == "chart_flip")
+    << kept;
   const Value& all_cands = rep["polycube"]["candidates"];
   ASSERT_EQ(all_cands.kind, Value::ARRAY);
   ASSERT_GE(all_cands.array.size(), 1u);
@@ -506,7 +517,7 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
     ASSERT_GE(ls["rounds"].array.size(), 1u);
     EXPECT_LE(ls["rounds"].array.size(), 6u);
     std::size_t together = 0, alone = 0;
-    bool last_kept = true;
+    bool last_kept = true, any_kept = false;
     for(const Value& round : ls["rounds"].array)
     {
       EXPECT_TRUE(round.has("charts") && round.has("from"));
@@ -526,15 +537,35 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
       {
         ASSERT_TRUE(round.has("kept"));
         EXPECT_TRUE(!round["kept"].b || (round.has("found") && round["found"].b));
+        any_kept = any_kept || round["kept"].b;
         if(!round.has("face"))
           last_kept = round["kept"].b;
       }
     }
     EXPECT_LE(together, 3u);
     EXPECT_LE(alone, 3u);
+    // a level-split labeling is kept only by a round that says so
+    EXPECT_EQ(kept == "level_split", any_kept);
   }
+  else
+    EXPECT_NE(kept, "level_split");
   EXPECT_EQ(first_level < all_cands.array.size(), level_labelings > 0);
   EXPECT_EQ(rep["timing_s"].has("level_splits"), ls.has("rounds"));
+  // the chart flips run after the level splits, when inverted elements remain: a section then, kept
+  // only when its labeling gave the kept candidate
+  EXPECT_EQ(rep["parameters"]["chart_flips"].string, "on");
+  const Value& cf = rep["polycube"]["chart_flips"];
+  EXPECT_EQ(rep["timing_s"].has("chart_flips"), cf.has("from"));
+  if(cf.has("from"))
+  {
+    EXPECT_LE(cf["flipped_charts"].number, cf["misaligned_charts"].number);
+    EXPECT_EQ(cf["flipped"].array.size(), std::size_t(cf["flipped_charts"].number));
+    for(const Value& f : cf["flipped"].array)
+      EXPECT_LT(f["alignment"].number, 0.3);
+    EXPECT_EQ(kept == "chart_flip", cf["kept"].b);
+  }
+  else
+    EXPECT_NE(kept, "chart_flip");
   // the last candidate is the kept one's labeling solved with the stronger untangling (twice the
   // inner and stall iterations) when every other keeps inverted elements; the others have the
   // default untangling
@@ -988,6 +1019,49 @@ TEST(PolycutCommand, GivenLabelsReplaceTheTopologicalStep)
   EXPECT_EQ(rts["polycube"]["flipped_tetrahedra"].number, 0.);
   EXPECT_EQ(rts["polycube"]["flipped_triangles"].number, 0.);
   EXPECT_GT(rts["labeling"]["final"]["charts"].number, 1.);
+
+  // the box whose top is labeled -Z, against its faces: its exact PolyCube keeps inverted elements;
+  // the chart flips turn the top chart over to +Z, which is kept and clean (11 s each; without the
+  // level splits)
+  std::vector<int> upside_down = normal;
+  std::size_t first_top = upside_down.size();
+  for(std::size_t f = 0; f < upside_down.size(); ++f)
+    if(upside_down[f] == 4)
+    {
+      upside_down[f] = 5;
+      first_top = std::min(first_top, f);
+    }
+  const fs::path upside_down_labels = dir / "upside_down.txt";
+  write_int_lines(upside_down_labels, upside_down);
+  r = run_polycut("\"" + mesh.string() + "\" -o \"" + (dir / "flip").string() + "\" -q --stage polycube --labels \"" +
+                  upside_down_labels.string() + "\" --level-splits off");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Value rf = read_json(dir / "flip" / "report.json");
+  EXPECT_EQ(rf["parameters"]["chart_flips"].string, "on");
+  const Value& flips = rf["polycube"]["chart_flips"];
+  EXPECT_EQ(flips["from"].string, "given");
+  EXPECT_EQ(flips["misaligned_charts"].number, 1.);
+  EXPECT_EQ(flips["flipped_charts"].number, 1.);
+  ASSERT_EQ(flips["flipped"].array.size(), 1u);
+  EXPECT_EQ(flips["flipped"].array[0]["face"].number, double(first_top));
+  EXPECT_NEAR(flips["flipped"].array[0]["alignment"].number, -1., 1e-9);
+  EXPECT_TRUE(flips["kept"].b);
+  EXPECT_EQ(rf["polycube"]["labeling"].string, "chart_flip");
+  EXPECT_EQ(rf["polycube"]["flipped_tetrahedra"].number, 0.);
+  EXPECT_EQ(rf["polycube"]["flipped_triangles"].number, 0.);
+  EXPECT_EQ(read_int_lines(dir / "flip" / "labels.txt"), normal);
+  EXPECT_GT(rf["polycube"]["candidates"].array[0]["flipped_tetrahedra"].number +
+              rf["polycube"]["candidates"].array[0]["flipped_triangles"].number,
+            0.);
+  r = run_polycut("\"" + mesh.string() + "\" -o \"" + (dir / "no_flip").string() + "\" -q --stage polycube --labels \"" +
+                  upside_down_labels.string() + "\" --level-splits off --chart-flips off");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Value rnf = read_json(dir / "no_flip" / "report.json");
+  EXPECT_EQ(rnf["parameters"]["chart_flips"].string, "off");
+  EXPECT_FALSE(rnf["polycube"]["chart_flips"].has("from"));
+  EXPECT_FALSE(rnf["timing_s"].has("chart_flips"));
+  EXPECT_EQ(rnf["polycube"]["labeling"].string, "given");
+  EXPECT_GT(rnf["polycube"]["flipped_tetrahedra"].number + rnf["polycube"]["flipped_triangles"].number, 0.);
 
   // a labels file that does not fit the mesh: exit status 1, one line naming the file
   write_int_lines(labels_file, std::vector<int>(normal.begin(), normal.end() - 1));

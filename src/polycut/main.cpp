@@ -31,6 +31,7 @@
 #include <tbb/global_control.h>
 #endif
 
+#include <algorithm>
 #include <exception>
 #include <filesystem>
 #include <functional>
@@ -429,16 +430,33 @@ int run(const polycut::Options& opt)
         break;
     }
     // then, when several charts were split together and inverted elements remain: each of them
-    // alone (at most 3, those with the most inverted triangles first), each from the kept candidate
+    // alone (at most 3, those with the most inverted triangles first), each from the kept candidate;
+    // after a kept round, the next is taken among the charts to split of the new kept candidate
+    // (those of the old one may be split or valid now)
     if(opt.level_splits && kept->inverted_elements() > 0)
     {
-      std::vector<std::pair<std::size_t, std::size_t> > charts = charts_to_split();
-      std::stable_sort(charts.begin(), charts.end(),
-                       [](const std::pair<std::size_t, std::size_t>& x, const std::pair<std::size_t, std::size_t>& y) {
-                         return x.second > y.second;
-                       });
-      for(std::size_t k = 0; charts.size() > 1 && k < charts.size() && k < 3 && kept->inverted_elements() > 0; ++k)
-        level_split_round(std::vector<std::size_t>(1, charts[k].first), true);
+      const auto sorted_charts_to_split = [&]() {
+        std::vector<std::pair<std::size_t, std::size_t> > charts = charts_to_split();
+        std::stable_sort(charts.begin(), charts.end(),
+                         [](const std::pair<std::size_t, std::size_t>& x, const std::pair<std::size_t, std::size_t>& y) {
+                           return x.second > y.second;
+                         });
+        return charts;
+      };
+      std::vector<std::pair<std::size_t, std::size_t> > charts = sorted_charts_to_split();
+      const bool several = charts.size() > 1;
+      std::vector<std::size_t> tried; // the faces of the charts split alone
+      for(std::size_t k = 0; several && k < 3 && kept->inverted_elements() > 0; ++k)
+      {
+        const auto next = std::find_if(charts.begin(), charts.end(), [&](const std::pair<std::size_t, std::size_t>& d) {
+          return std::find(tried.begin(), tried.end(), d.first) == tried.end();
+        });
+        if(next == charts.end())
+          break;
+        tried.push_back(next->first);
+        if(level_split_round(std::vector<std::size_t>(1, next->first), true))
+          charts = sorted_charts_to_split();
+      }
     }
     if(level_rounds_run > 0)
     {

@@ -118,7 +118,7 @@ inline const char* usage()
 "                          and above, searched from when not valid), and solve that labeling too,\n"
 "                          again from it while it is kept, 3 rounds at most; then, when inverted\n"
 "                          elements remain and several charts are to split, each of at most 3 of\n"
-"                          them alone (default on)\n"
+"                          them alone, the next one among those of the kept PolyCube (default on)\n"
 "  --chart-flips on|off   stage polycube: after the level splits, when inverted elements remain, flip\n"
 "                          the charts near the kept PolyCube's defective charts whose faces look\n"
 "                          across or against their label (alignment below 0.3) to the opposite label\n"

@@ -518,6 +518,7 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
     EXPECT_LE(ls["rounds"].array.size(), 6u);
     std::size_t together = 0, alone = 0;
     bool last_kept = true, any_kept = false;
+    std::set<double> alone_faces;
     for(const Value& round : ls["rounds"].array)
     {
       EXPECT_TRUE(round.has("charts") && round.has("from"));
@@ -526,6 +527,7 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
       {
         ++alone;
         EXPECT_EQ(round["charts"].number, 1.);
+        EXPECT_TRUE(alone_faces.insert(round["face"].number).second) << "each chart alone once";
       }
       else
       {

@@ -107,9 +107,12 @@ int run(const polycut::Options& opt)
   parameters["realizability_iterations"] = opt.realizability_iterations;
   parameters["repair_realizability"] = opt.repair_realizability ? "on" : "off";
   parameters["untangling_work_limit"] = opt.untangling_work_limit;
+  parameters["untangling_time_limit"] = opt.untangling_time_limit;
+  parameters["tetgen_switches"] = opt.tetgen_switches;
   parameters["stronger_untangling"] = opt.stronger_untangling ? "on" : "off";
   parameters["level_splits"] = opt.level_splits ? "on" : "off";
   parameters["chart_flips"] = opt.chart_flips ? "on" : "off";
+  parameters["misaligned_pieces"] = opt.misaligned_pieces ? "on" : "off";
   // a given labeling is not labeled again at other compactness values
   parameters["compactness_retries"] =
     polycut::Json::array(opt.labels_file.empty() ? opt.compactness_retries : std::vector<double>());
@@ -245,7 +248,11 @@ int run(const polycut::Options& opt)
             opt.repair_realizability,
             PC::parameters::untangling_work_limit(
               opt.untangling_work_limit,
-              PC::parameters::boundary_alignment_sigma(sigma, parameters_at(l.compactness)).verbose(opt.verbose))))));
+              PC::parameters::untangling_time_limit(
+                opt.untangling_time_limit,
+                PC::parameters::tetgen_switches(
+                  opt.tetgen_switches,
+                  PC::parameters::boundary_alignment_sigma(sigma, parameters_at(l.compactness)).verbose(opt.verbose))))))));
     std::string summary;
     for(const PC::Polycube_candidate& c : made)
     {
@@ -273,6 +280,7 @@ int run(const polycut::Options& opt)
   bool kept_stronger_untangling = false;
   polycut::Json level_splits = polycut::Json::object(); // the level splits' section (empty: not run)
   polycut::Json chart_flips = polycut::Json::object();  // the chart flips' section (empty: not run)
+  polycut::Json misaligned_pieces = polycut::Json::object(); // the piece relabelings' section (empty: not run)
   if(opt.stage == polycut::Stage::POLYCUBE)
   {
     const auto describe = [](const PC::Polycube_candidate& c) {
@@ -493,6 +501,41 @@ int run(const polycut::Options& opt)
       chart_flips["kept"] = r.found && solve("chart_flip", c, r.labels);
       timing["chart_flips"] = t;
     }
+    // then, while inverted elements remain: the pieces of the charts near the kept candidate's
+    // defective charts whose faces look against their label, relabeled (with a wall of another
+    // axis when they get the opposite label: PC::relabel_misaligned_pieces()), and that labeling solved
+    if(opt.misaligned_pieces && kept->inverted_elements() > 0)
+    {
+      const std::string step = "misaligned pieces (" + kept->source + ")";
+      progress.begin(step);
+      std::vector<std::size_t> faces;
+      for(const PC::Polycube_chart_defect& d : PC::polycube_chart_defects(mesh, kept->polycube))
+        faces.push_back(d.face);
+      const double c = kept->compactness;
+      misaligned_pieces["from"] = kept->source;
+      misaligned_pieces["defective_charts"] = faces.size();
+      const PC::Piece_relabel_result r = PC::relabel_misaligned_pieces(mesh, kept->labels, faces, parameters_at(c));
+      misaligned_pieces["misaligned_pieces"] = r.misaligned_pieces;
+      misaligned_pieces["relabeled_pieces"] = r.relabeled_faces.size();
+      polycut::Json relabeled = polycut::Json::array();
+      for(std::size_t k = 0; k < r.relabeled_faces.size(); ++k)
+      {
+        polycut::Json pj = polycut::Json::object();
+        pj["face"] = r.relabeled_faces[k];
+        pj["faces"] = r.piece_sizes[k];
+        pj["wall_faces"] = r.wall_sizes[k];
+        pj["label"] = r.piece_labels[k];
+        pj["alignment"] = r.alignments[k];
+        relabeled.push_back(pj);
+      }
+      misaligned_pieces["relabeled"] = relabeled;
+      if(r.found)
+        misaligned_pieces["turning_points"] = r.turning_points;
+      const double t = progress.end(step, std::to_string(r.relabeled_faces.size()) + " of " +
+                                            std::to_string(r.misaligned_pieces) + " misaligned pieces relabeled");
+      misaligned_pieces["kept"] = r.found && solve("misaligned_pieces", c, r.labels);
+      timing["misaligned_pieces"] = t;
+    }
     // when every candidate keeps inverted elements: the kept one's labeling once more with a stronger
     // untangling (the untangling is chaotic: kept only when it leaves fewer inverted elements)
     if(opt.stronger_untangling && kept->inverted_elements() > 0)
@@ -505,7 +548,10 @@ int run(const polycut::Options& opt)
           2u * kept->untangling_inner_iterations,
           PC::parameters::untangling_stall_iterations(
             2u * kept->untangling_stall_iterations,
-            PC::parameters::untangling_work_limit(opt.untangling_work_limit).verbose(opt.verbose))));
+            PC::parameters::untangling_work_limit(
+              opt.untangling_work_limit,
+              PC::parameters::untangling_time_limit(
+                opt.untangling_time_limit, PC::parameters::tetgen_switches(opt.tetgen_switches).verbose(opt.verbose))))));
       const double t = progress.end(step, std::to_string(s.polycube.flipped_tetrahedra) + " inverted, " +
                                             std::to_string(s.polycube.flipped_triangles) + " flipped triangles");
       timing["stronger_untangling"] = t;
@@ -583,6 +629,7 @@ int run(const polycut::Options& opt)
     j["candidates"] = candidates;
     j["level_splits"] = level_splits;
     j["chart_flips"] = chart_flips;
+    j["misaligned_pieces"] = misaligned_pieces;
     j["tetrahedra"] = pc.tets.tetrahedra.size();
     j["points"] = pc.tets.points.size();
     j["flipped_tetrahedra"] = pc.flipped_tetrahedra;
@@ -670,6 +717,7 @@ int run(const polycut::Options& opt)
                                    : kept->source == "first_valid_monotone" ? "first valid, all-monotone labeling"
                                    : kept->source == "level_split"          ? "labeling with charts split at a level"
                                    : kept->source == "chart_flip"           ? "labeling with misaligned charts flipped"
+                                   : kept->source == "misaligned_pieces"    ? "labeling with misaligned pieces of charts relabeled"
                                                                             : kept->source.c_str()) +
                        (kept->compactness != opt.compactness ? " at compactness " + std::to_string(kept->compactness) : std::string()) +
                        (kept->repair_realizability ? "" : " without relabelings for realizability") +

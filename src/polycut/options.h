@@ -36,10 +36,13 @@ struct Options
   unsigned realizability_iterations = 30; // hill climbing: more iterations for a realizable labeling
   bool repair_realizability = true; // exact PolyCube (stage polycube)
   double untangling_work_limit = 1.2e8; // stage polycube: element evaluations of the untangling (compute_exact_polycube's default)
+  double untangling_time_limit = 60.;   // stage polycube: wall-clock seconds of each untangling (compute_exact_polycube's default)
+  std::string tetgen_switches = "q2.0"; // stage polycube: TetGen quality switches (compute_exact_polycube's default)
   std::vector<double> compactness_retries{2.}; // stage polycube: factors of `compactness` labeled again when inverted elements remain
   bool stronger_untangling = true; // stage polycube: the kept labeling solved again with a stronger untangling when inverted elements remain
   bool level_splits = true;        // stage polycube: the kept candidate's invalid charts split at a level when inverted elements remain
   bool chart_flips = true;         // stage polycube: the misaligned charts near the kept candidate's defects flipped when inverted elements remain
+  bool misaligned_pieces = true;   // stage polycube: the misaligned pieces of charts near the kept candidate's defects relabeled when inverted elements remain
   unsigned threads = 0; // 0: all cores
   bool quiet = false;
   bool verbose = false; // detailed log of the exact PolyCube stage
@@ -54,8 +57,9 @@ inline const char* usage()
 "               [--hill-climbing fast|restartable|none] [--energy-weighting none|area_length|scale_free]\n"
 "               [--slivers absorb|keep] [--realizability-iterations N] [--boundary-optimization on|off]\n"
 "               [--repair-realizability on|off] [--compactness-retries F,...|none]\n"
-"               [--level-splits on|off] [--chart-flips on|off] [--stronger-untangling on|off]\n"
-"               [--untangling-work-limit W]\n"
+"               [--level-splits on|off] [--chart-flips on|off] [--misaligned-pieces on|off]\n"
+"               [--stronger-untangling on|off]\n"
+"               [--untangling-work-limit W] [--untangling-time-limit T] [--tetgen-switches S]\n"
 "               [--labels FILE] [--threads N] [--quiet] [--verbose]\n"
 "               [--help] [--version]\n"
 "\n"
@@ -124,6 +128,14 @@ inline const char* usage()
 "                          across or against their label (alignment below 0.3) to the opposite label\n"
 "                          of their axis, where the labeling stays valid, all-monotone and not less\n"
 "                          realizable, and solve that labeling too (default on)\n"
+"  --misaligned-pieces on|off\n"
+"                          stage polycube: after the chart flips, when inverted elements remain, relabel\n"
+"                          the pieces of the charts near the kept PolyCube's defective charts whose faces\n"
+"                          look against their label (at least 3 faces connected within their chart, each\n"
+"                          with alignment below -0.3) with the label closest to their mean normal, behind\n"
+"                          a wall of another axis when that is the opposite label, where the labeling\n"
+"                          stays valid and not less realizable (boundaries may become non-monotone), and\n"
+"                          solve that labeling too (default on)\n"
 "  --stronger-untangling on|off\n"
 "                          stage polycube: when the kept exact PolyCube still has inverted elements,\n"
 "                          solve its labeling once more with a stronger untangling (100 instead of 50\n"
@@ -133,6 +145,15 @@ inline const char* usage()
 "                          stage polycube: a deterministic bound on the work of the untangling of each\n"
 "                          exact PolyCube, in element evaluations, W > 0 (default 1.2e8; larger: slower,\n"
 "                          fewer inverted elements on hard inputs)\n"
+"  --untangling-time-limit T\n"
+"                          stage polycube: a wall-clock bound on each untangling, in seconds, T > 0\n"
+"                          (default 60). It makes results depend on the machine's load; raise it for\n"
+"                          reproducible benchmarks, where the work limit alone bounds the untangling\n"
+"  --tetgen-switches S    stage polycube: the quality switches of the tetrahedral mesh (TetGen), made of\n"
+"                          q (radius-edge bound, q[R][/A]), a (volume bound, aV), O (mesh optimization,\n"
+"                          O[L][/M]), S (Steiner point limit, SN) and T (tolerance, TE) with plain decimal\n"
+"                          numbers; p, Y, z and Q are always on, so that the surface is kept exactly\n"
+"                          (default q2.0; a smaller q bound adds interior points)\n"
 "  --labels FILE           use the labeling in FILE (one label 0..5 per input face, in input face order,\n"
 "                          as labels.txt) instead of the topological step: no graph cut, no hill\n"
 "                          climbing, no compactness retries. Stage label: its analysis (validity,\n"
@@ -174,6 +195,40 @@ inline bool parse_unsigned(const std::string& s, unsigned& out)
     if(c < '0' || c > '9')
       return false;
   out = static_cast<unsigned>(std::stoul(s));
+  return true;
+}
+// TetGen quality switches that keep the surface (p, Y, z and Q are set by the wrapper): each
+// of q, a, O, S, T followed by an optional decimal number and, for q and O, an optional /number
+inline bool valid_tetgen_switches(const std::string& s)
+{
+  std::size_t i = 0;
+  const auto number = [&]() {
+    const std::size_t start = i;
+    bool dot = false;
+    for(; i < s.size() && ((s[i] >= '0' && s[i] <= '9') || (s[i] == '.' && !dot)); ++i)
+      if(s[i] == '.')
+        dot = true;
+    return i > start && !(i == start + 1 && s[start] == '.');
+  };
+  while(i < s.size())
+  {
+    const char c = s[i++];
+    if(c != 'q' && c != 'a' && c != 'O' && c != 'S' && c != 'T')
+      return false;
+    const bool has_number = i < s.size() && s[i] != '/' && std::string("qaOST").find(s[i]) == std::string::npos;
+    if(has_number && !number())
+      return false;
+    if(i < s.size() && s[i] == '/')
+    {
+      if(c != 'q' && c != 'O')
+        return false;
+      ++i;
+      if(!number())
+        return false;
+    }
+    if((c == 'a' || c == 'S' || c == 'T') && !has_number)
+      return false;
+  }
   return true;
 }
 } // namespace detail
@@ -302,6 +357,13 @@ inline Parse_outcome parse_options(const std::vector<std::string>& args, Options
       { error = "--chart-flips expects on or off, got '" + v + "'"; return Parse_outcome::ERROR; }
       opt.chart_flips = v == "on";
     }
+    else if(a == "--misaligned-pieces")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      if(v != "on" && v != "off")
+      { error = "--misaligned-pieces expects on or off, got '" + v + "'"; return Parse_outcome::ERROR; }
+      opt.misaligned_pieces = v == "on";
+    }
     else if(a == "--stronger-untangling")
     {
       if(!need_value(v)) return Parse_outcome::ERROR;
@@ -314,6 +376,19 @@ inline Parse_outcome parse_options(const std::vector<std::string>& args, Options
       if(!need_value(v)) return Parse_outcome::ERROR;
       if(!detail::parse_double(v, opt.untangling_work_limit) || opt.untangling_work_limit <= 0.)
       { error = "--untangling-work-limit expects a positive number, got '" + v + "'"; return Parse_outcome::ERROR; }
+    }
+    else if(a == "--untangling-time-limit")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      if(!detail::parse_double(v, opt.untangling_time_limit) || opt.untangling_time_limit <= 0.)
+      { error = "--untangling-time-limit expects a positive number of seconds, got '" + v + "'"; return Parse_outcome::ERROR; }
+    }
+    else if(a == "--tetgen-switches")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      if(!detail::valid_tetgen_switches(v))
+      { error = "--tetgen-switches expects TetGen switches among q, a, O, S and T with decimal numbers (e.g. q1.5 or q1.8a0.001), got '" + v + "'"; return Parse_outcome::ERROR; }
+      opt.tetgen_switches = v;
     }
     else if(a == "--realizability-iterations")
     {

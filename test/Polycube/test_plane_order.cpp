@@ -1062,3 +1062,97 @@ TEST(ChartFlip, KeepsTheChartsWhoseFlipIsLessRealizable)
   EXPECT_FALSE(r.found);
   EXPECT_TRUE(r.flipped_faces.empty());
 }
+
+// relabel_misaligned_pieces() on the box with a hole whose outer +X chart wraps over the top into
+// the hole: the top band between the outer +X wall and the hole, and the hole's wall that looks
+// along -X, are labeled +X (the situation of grayloc's hole, whose PolyCube collapses onto a
+// line: 2 faces not valid polygons, inverted elements). From a face of that chart, the hole's
+// wall is a misaligned piece (alignment -1): it gets -X back, and the band's faces touching it
+// become a wall of +Z between the two (without it, -X and +X faces meet). The result is checked
+// with an independent Segmentation, and its exact PolyCube is clean. Nothing is found from a chart not next to the piece,
+// with a threshold of -1, or with more faces asked for than the piece has.
+TEST(PieceRelabel, RelabelsTheHoleWallOfAChartWrappingIntoTheHole)
+{
+  const int n = 2;
+  const Mesh m = make_box_with_hole(n);
+  std::vector<std::size_t> labels = normal_labeling(m);
+  std::vector<std::size_t> piece, band;
+  std::size_t far = labels.size();
+  for(Face f : m.faces())
+  {
+    const std::size_t i = std::size_t(f);
+    const Point c = face_centroid(m, f);
+    if(labels[i] == 1 && std::abs(c.x() - 2.) < 1e-9) // the hole's wall looking along -X
+      piece.push_back(i);
+    else if(labels[i] == 4 && c.x() > 2. && c.y() > 1. && c.y() < 2.) // the top between it and the outer +X wall
+      band.push_back(i);
+    else if(labels[i] == 0 && std::abs(c.x() - 1.) < 1e-9 && far == labels.size()) // the hole's wall looking along +X
+      far = i;
+  }
+  ASSERT_EQ(piece.size(), std::size_t(2 * n * n));
+  ASSERT_EQ(band.size(), std::size_t(2 * n * n));
+  ASSERT_LT(far, labels.size());
+  for(std::size_t f : piece)
+    labels[f] = 0;
+  for(std::size_t f : band)
+    labels[f] = 0;
+  std::size_t outer = labels.size(); // a face of the outer +X wall
+  for(Face f : m.faces())
+    if(labels[std::size_t(f)] == 0 && face_centroid(m, f).x() > 3. - 1e-9)
+      outer = std::min(outer, std::size_t(f));
+  ASSERT_LT(outer, labels.size());
+
+  const PC::Piece_relabel_result r = PC::relabel_misaligned_pieces(m, labels, {outer});
+  EXPECT_EQ(r.misaligned_pieces, 1u);
+  ASSERT_TRUE(r.found);
+  ASSERT_EQ(r.relabeled_faces.size(), 1u);
+  EXPECT_EQ(r.relabeled_faces[0], piece.front());
+  EXPECT_EQ(r.piece_sizes[0], piece.size());
+  EXPECT_EQ(r.piece_labels[0], 1u);
+  EXPECT_NEAR(r.alignments[0], -1., 1e-12);
+  for(std::size_t f : piece)
+    EXPECT_EQ(r.labels[f], 1u) << "face " << f;
+  std::size_t wall = 0;
+  for(std::size_t f : band)
+  {
+    EXPECT_TRUE(r.labels[f] == 0u || r.labels[f] == 4u) << "face " << f << ": " << r.labels[f];
+    wall += r.labels[f] == 4u;
+  }
+  EXPECT_EQ(r.wall_sizes[0], wall);
+  EXPECT_GT(wall, 0u);
+  EXPECT_LT(wall, band.size()) << "only the band's faces touching the piece";
+  std::size_t changed = 0;
+  for(std::size_t f = 0; f < labels.size(); ++f)
+    changed += r.labels[f] != labels[f];
+  EXPECT_EQ(changed, piece.size() + wall);
+  PC::Segmentation<Mesh> seg(m);
+  seg.update(r.labels);
+  EXPECT_TRUE(seg.is_valid());
+  PC::Monotonicity_analysis mono;
+  PC::compute_turning_points(seg, mono);
+  EXPECT_EQ(r.turning_points, mono.turning_points.size());
+  std::vector<std::size_t> no_wall = labels;
+  for(std::size_t f : piece)
+    no_wall[f] = 1;
+  seg.update(no_wall);
+  EXPECT_FALSE(seg.is_valid()) << "without the wall, -X and +X faces meet";
+  const PC::Polycube_result before = PC::compute_exact_polycube(m, labels);
+  const PC::Polycube_result after = PC::compute_exact_polycube(m, r.labels);
+  std::cerr << "box with a hole, its +X chart wrapping into the hole: " << before.flipped_tetrahedra << " / "
+            << before.flipped_triangles << " inverted, " << before.invalid_chart_polygons << " invalid faces; its piece relabeled: "
+            << after.flipped_tetrahedra << " / " << after.flipped_triangles << " inverted, "
+            << after.invalid_chart_polygons << " invalid faces, " << r.turning_points << " turning points" << std::endl;
+  EXPECT_GT(before.invalid_chart_polygons, 0u);
+  EXPECT_GT(before.flipped_tetrahedra + before.flipped_triangles, 0u);
+  EXPECT_EQ(after.invalid_chart_polygons, 0u);
+  EXPECT_EQ(after.flipped_tetrahedra, 0u);
+  EXPECT_EQ(after.flipped_triangles, 0u);
+
+  EXPECT_EQ(PC::relabel_misaligned_pieces(m, labels, {far}).misaligned_pieces, 0u);
+  EXPECT_FALSE(PC::relabel_misaligned_pieces(m, labels, {far}).found);
+  EXPECT_FALSE(PC::relabel_misaligned_pieces(m, labels, {outer}, CGAL::parameters::default_values(), -1.).found);
+  EXPECT_EQ(PC::relabel_misaligned_pieces(m, labels, {outer}, CGAL::parameters::default_values(), -0.3,
+                                          piece.size() + 1)
+              .misaligned_pieces,
+            0u);
+}

@@ -268,7 +268,19 @@ TEST(PolycutOptions, DefaultsAndValues)
   polycut::Options uw;
   ASSERT_EQ(polycut::parse_options({"m.off", "--untangling-work-limit", "5e6"}, uw, err), polycut::Parse_outcome::RUN) << err;
   EXPECT_EQ(uw.untangling_work_limit, 5e6);
-  EXPECT_TRUE(uw.stronger_untangling); // the default
+  EXPECT_TRUE(uw.stronger_untangling);          // the default
+  EXPECT_EQ(uw.untangling_time_limit, 60.);     // the default
+  EXPECT_EQ(uw.tetgen_switches, "q2.0");         // the default
+  polycut::Options ut;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--untangling-time-limit=600"}, ut, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_EQ(ut.untangling_time_limit, 600.);
+  for(const std::string sw : {"q1.5", "q1.4/15", "q", "", "q1.8a0.001", "O3/7S1000", "qT0.000001", "a0.5O2"})
+  {
+    polycut::Options ts;
+    ASSERT_EQ(polycut::parse_options({"m.off", "--tetgen-switches", sw}, ts, err), polycut::Parse_outcome::RUN)
+      << sw << ": " << err;
+    EXPECT_EQ(ts.tetgen_switches, sw);
+  }
   polycut::Options su;
   ASSERT_EQ(polycut::parse_options({"m.off", "--stronger-untangling", "off"}, su, err), polycut::Parse_outcome::RUN) << err;
   EXPECT_FALSE(su.stronger_untangling);
@@ -292,6 +304,14 @@ TEST(PolycutOptions, DefaultsAndValues)
   cf_on.chart_flips = false;
   ASSERT_EQ(polycut::parse_options({"m.off", "--chart-flips=on"}, cf_on, err), polycut::Parse_outcome::RUN) << err;
   EXPECT_TRUE(cf_on.chart_flips);
+  polycut::Options mp;
+  EXPECT_TRUE(mp.misaligned_pieces); // the default
+  ASSERT_EQ(polycut::parse_options({"m.off", "--misaligned-pieces", "off"}, mp, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_FALSE(mp.misaligned_pieces);
+  polycut::Options mp_on;
+  mp_on.misaligned_pieces = false;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--misaligned-pieces=on"}, mp_on, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_TRUE(mp_on.misaligned_pieces);
   EXPECT_TRUE(uw.labels_file.empty()); // the default: the topological step
   polycut::Options lf;
   ASSERT_EQ(polycut::parse_options({"m.off", "--labels", "l.txt", "--stage", "polycube"}, lf, err),
@@ -338,8 +358,20 @@ TEST(PolycutOptions, HelpVersionAndErrors)
     {"a.off", "--compactness-retries", "two"},     // not a number
     {"a.off", "--compactness-retries"},            // missing value
     {"a.off", "--untangling-work-limit", "0"},     // not positive
+    {"a.off", "--untangling-time-limit", "-5"},    // not positive
+    {"a.off", "--untangling-time-limit"},          // missing value
+    {"a.off", "--tetgen-switches", "q1.5Y"},       // Y (and p, z, Q) are always on
+    {"a.off", "--tetgen-switches", "pq1.5"},       // p is always on
+    {"a.off", "--tetgen-switches", "r"},           // refinement of a given mesh: not a quality switch
+    {"a.off", "--tetgen-switches", "q1.5 a2"},     // a space
+    {"a.off", "--tetgen-switches", "a"},           // a volume bound needs its number
+    {"a.off", "--tetgen-switches", "S/3"},         // only q and O take a second number
+    {"a.off", "--tetgen-switches", "q1..5"},       // not a decimal number
+    {"a.off", "--tetgen-switches", "q./2"},        // not a decimal number
+    {"a.off", "--tetgen-switches"},                // missing value
     {"a.off", "--level-splits", "maybe"},          // not on/off
     {"a.off", "--chart-flips", "yes"},             // not on/off
+    {"a.off", "--misaligned-pieces", "1"},         // not on/off
     {"a.off", "--stronger-untangling", "twice"},   // not on/off
     {"a.off", "--stronger-untangling"},            // missing value
     {"a.off", "--labels"},                         // missing value
@@ -363,7 +395,7 @@ TEST(PolycutOptions, HelpExplainsEveryOption)
                          "--quiet", "--verbose", "--help", "--version", "--energy-weighting", "labels.txt", "report.json",
                          "--boundary-optimization", "--slivers", "--repair-realizability",
                          "--realizability-iterations", "--compactness-retries", "--untangling-work-limit", "--stronger-untangling", "--level-splits", "--chart-flips",
-                         "--labels"})
+                         "--misaligned-pieces", "--untangling-time-limit", "--tetgen-switches", "--labels"})
     EXPECT_NE(u.find(opt), std::string::npos) << opt;
 }
 
@@ -488,13 +520,13 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
                        "relabeled_faces", "merged_charts", "invalid_chart_polygons", "straightened_boundary_vertices",
                        "enforced_side_orders", "contradictory_chart_sides", "realizability_moves", "local_moves",
                        "unfolded_sides", "locally_relabeled_faces", "fan_relabeled_faces", "refined_edges", "collapsed_edges", "refilled_cavities", "reembedded_charts", "split_edges", "split_tetrahedra", "split_facets", "labeling", "repair_realizability", "solved_again", "candidates",
-                       "charts_with_handles", "chart_defects", "level_splits", "chart_flips"})
+                       "charts_with_handles", "chart_defects", "level_splits", "chart_flips", "misaligned_pieces"})
     EXPECT_TRUE(rep["polycube"].has(k)) << k;
   // the labeling of the search first; the one before its chart splits and the first valid, all-monotone one only
   // when that leaves inverted elements
   const std::string kept = rep["polycube"]["labeling"].string;
   EXPECT_TRUE(kept == "search" || kept == "unsplit" || kept == "first_valid_monotone" || kept == "level_split" ||
-              kept == "chart_flip")
+              kept == "chart_flip" || kept == "misaligned_pieces")
     << kept;
   const Value& all_cands = rep["polycube"]["candidates"];
   ASSERT_EQ(all_cands.kind, Value::ARRAY);
@@ -564,10 +596,31 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
     EXPECT_EQ(cf["flipped"].array.size(), std::size_t(cf["flipped_charts"].number));
     for(const Value& f : cf["flipped"].array)
       EXPECT_LT(f["alignment"].number, 0.3);
-    EXPECT_EQ(kept == "chart_flip", cf["kept"].b);
+    if(kept == "chart_flip")
+      EXPECT_TRUE(cf["kept"].b);
+    if(cf["kept"].b) // the misaligned pieces, later, can give the kept candidate
+      EXPECT_TRUE(kept == "chart_flip" || kept == "misaligned_pieces") << kept;
   }
   else
     EXPECT_NE(kept, "chart_flip");
+  EXPECT_EQ(rep["parameters"]["misaligned_pieces"].string, "on");
+  const Value& mp = rep["polycube"]["misaligned_pieces"];
+  EXPECT_EQ(rep["timing_s"].has("misaligned_pieces"), mp.has("from"));
+  if(mp.has("from"))
+  {
+    EXPECT_LE(mp["relabeled_pieces"].number, mp["misaligned_pieces"].number);
+    EXPECT_EQ(mp["relabeled"].array.size(), std::size_t(mp["relabeled_pieces"].number));
+    for(const Value& f : mp["relabeled"].array)
+    {
+      EXPECT_LT(f["alignment"].number, -0.3);
+      EXPECT_GE(f["faces"].number, 3.);
+      EXPECT_LE(f["label"].number, 5.);
+    }
+    EXPECT_EQ(mp.has("turning_points"), mp["relabeled_pieces"].number > 0.);
+    EXPECT_EQ(kept == "misaligned_pieces", mp["kept"].b);
+  }
+  else
+    EXPECT_NE(kept, "misaligned_pieces");
   // the last candidate is the kept one's labeling solved with the stronger untangling (twice the
   // inner and stall iterations) when every other keeps inverted elements; the others have the
   // default untangling
@@ -895,6 +948,55 @@ std::size_t write_torus_off(const fs::path& file, std::size_t n, std::size_t m)
   return 2 * n * m;
 }
 
+// writes the surface of a union of unit voxels (voxel (i,j,k) = [i,i+1]x[j,j+1]x[k,k+1]), each
+// voxel face cut into two triangles, outward oriented, as OFF; returns per face its normal label
+// and the centroid of its voxel face
+std::vector<std::pair<int, std::array<double, 3> > > write_voxels_off(const fs::path& file,
+                                                                     const std::set<std::array<int, 3> >& voxels)
+{
+  std::map<std::array<int, 3>, std::size_t> index;
+  std::vector<std::array<int, 3> > points;
+  std::vector<std::array<std::size_t, 3> > triangles;
+  std::vector<std::pair<int, std::array<double, 3> > > faces;
+  for(const std::array<int, 3>& vx : voxels)
+    for(int a = 0; a < 3; ++a)
+      for(int side = 0; side < 2; ++side)
+      {
+        std::array<int, 3> nb = vx;
+        nb[std::size_t(a)] += side == 0 ? 1 : -1;
+        if(voxels.count(nb))
+          continue;
+        const std::size_t u = std::size_t(a + 1) % 3, v = std::size_t(a + 2) % 3; // u x v = +a
+        std::array<std::size_t, 4> q;
+        std::array<double, 3> centroid{{double(vx[0]) + 0.5, double(vx[1]) + 0.5, double(vx[2]) + 0.5}};
+        centroid[std::size_t(a)] += side == 0 ? 0.5 : -0.5;
+        const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+        for(int k = 0; k < 4; ++k)
+        {
+          std::array<int, 3> p = vx;
+          p[std::size_t(a)] += side == 0 ? 1 : 0;
+          p[u] += corner[k][0];
+          p[v] += corner[k][1];
+          const auto it = index.emplace(p, points.size());
+          if(it.second)
+            points.push_back(p);
+          q[std::size_t(k)] = it.first->second;
+        }
+        if(side == 1)
+          std::swap(q[1], q[3]);
+        triangles.push_back({{q[0], q[1], q[2]}});
+        triangles.push_back({{q[0], q[2], q[3]}});
+        faces.insert(faces.end(), 2, std::make_pair(2 * a + side, centroid));
+      }
+  std::ofstream os(file);
+  os << "OFF\n" << points.size() << ' ' << triangles.size() << " 0\n";
+  for(const std::array<int, 3>& p : points)
+    os << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
+  for(const std::array<std::size_t, 3>& t : triangles)
+    os << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+  return faces;
+}
+
 void write_int_lines(const fs::path& file, const std::vector<int>& v)
 {
   std::ofstream os(file);
@@ -981,9 +1083,10 @@ TEST(PolycutCommand, GivenLabelsReplaceTheTopologicalStep)
   EXPECT_EQ(rt["input"]["genus"].number, 1.);
   EXPECT_EQ(rt["labeling"]["final"]["charts"].number, 1.);
   EXPECT_EQ(rt["labeling"]["final"]["charts_with_handles"].number, 1.);
-  // its exact PolyCube keeps inverted elements, and polycut says why (3 s; without the level splits)
+  // its exact PolyCube keeps inverted elements, and polycut says why (3 s; without the level splits
+  // and the misaligned pieces, which relabel the half of the chart that looks along -X)
   r = run_polycut("\"" + torus.string() + "\" -o \"" + (dir / "torus_polycube").string() + "\" --stage polycube --labels \"" +
-                  torus_labels.string() + "\" --level-splits off");
+                  torus_labels.string() + "\" --level-splits off --misaligned-pieces off");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("(1 charts with a handle: cannot be clean)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("charts have a handle (genus > 0)"), std::string::npos) << r.output;
@@ -1064,6 +1167,70 @@ TEST(PolycutCommand, GivenLabelsReplaceTheTopologicalStep)
   EXPECT_FALSE(rnf["timing_s"].has("chart_flips"));
   EXPECT_EQ(rnf["polycube"]["labeling"].string, "given");
   EXPECT_GT(rnf["polycube"]["flipped_tetrahedra"].number + rnf["polycube"]["flipped_triangles"].number, 0.);
+
+  // a 3 x 3 x 2 slab with a hole through its centre, whose outer +X chart wraps over the top into
+  // the hole: the top between the two and the hole's wall looking along -X are labeled +X. The
+  // hole's wall is relabeled -X, the top between becomes the wall of +Z that separates it from
+  // the +X chart, which gives the normal labeling back, kept and clean (a few seconds each;
+  // without the level splits and the chart flips)
+  std::set<std::array<int, 3> > slab;
+  for(int i = 0; i < 3; ++i)
+    for(int j = 0; j < 3; ++j)
+      for(int k = 0; k < 2; ++k)
+        if(i != 1 || j != 1)
+          slab.insert({{i, j, k}});
+  const fs::path holed = dir / "slab.off", wrapped_labels = dir / "wrapped.txt";
+  const auto slab_faces = write_voxels_off(holed, slab);
+  std::vector<int> slab_normal, wrapped;
+  std::size_t first_hole_wall = slab_faces.size();
+  for(std::size_t f = 0; f < slab_faces.size(); ++f)
+  {
+    const int l = slab_faces[f].first;
+    const std::array<double, 3>& c = slab_faces[f].second;
+    slab_normal.push_back(l);
+    const bool hole_wall = l == 1 && c[0] == 2.;
+    if(hole_wall)
+      first_hole_wall = std::min(first_hole_wall, f);
+    wrapped.push_back(hole_wall || (l == 4 && c[0] == 2.5 && c[1] == 1.5) ? 0 : l);
+  }
+  ASSERT_LT(first_hole_wall, slab_faces.size());
+  write_int_lines(wrapped_labels, wrapped);
+  r = run_polycut("\"" + holed.string() + "\" -o \"" + (dir / "pieces").string() + "\" -q --stage polycube --labels \"" +
+                  wrapped_labels.string() + "\" --level-splits off --chart-flips off");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Value rp = read_json(dir / "pieces" / "report.json");
+  EXPECT_EQ(rp["parameters"]["misaligned_pieces"].string, "on");
+  const Value& pieces = rp["polycube"]["misaligned_pieces"];
+  EXPECT_EQ(pieces["from"].string, "given");
+  EXPECT_GT(pieces["defective_charts"].number, 0.);
+  EXPECT_EQ(pieces["misaligned_pieces"].number, 1.);
+  EXPECT_EQ(pieces["relabeled_pieces"].number, 1.);
+  ASSERT_EQ(pieces["relabeled"].array.size(), 1u);
+  const Value& piece = pieces["relabeled"].array[0];
+  EXPECT_EQ(piece["face"].number, double(first_hole_wall));
+  EXPECT_EQ(piece["faces"].number, 4.);
+  EXPECT_EQ(piece["wall_faces"].number, 2.);
+  EXPECT_EQ(piece["label"].number, 1.);
+  EXPECT_NEAR(piece["alignment"].number, -1., 1e-9);
+  EXPECT_EQ(pieces["turning_points"].number, 0.);
+  EXPECT_TRUE(pieces["kept"].b);
+  EXPECT_TRUE(rp["timing_s"].has("misaligned_pieces"));
+  EXPECT_EQ(rp["polycube"]["labeling"].string, "misaligned_pieces");
+  EXPECT_EQ(rp["polycube"]["flipped_tetrahedra"].number, 0.);
+  EXPECT_EQ(rp["polycube"]["flipped_triangles"].number, 0.);
+  EXPECT_EQ(read_int_lines(dir / "pieces" / "labels.txt"), slab_normal);
+  EXPECT_GT(rp["polycube"]["candidates"].array[0]["flipped_tetrahedra"].number +
+              rp["polycube"]["candidates"].array[0]["flipped_triangles"].number,
+            0.);
+  r = run_polycut("\"" + holed.string() + "\" -o \"" + (dir / "no_pieces").string() + "\" -q --stage polycube --labels \"" +
+                  wrapped_labels.string() + "\" --level-splits off --chart-flips off --misaligned-pieces off");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Value rnp = read_json(dir / "no_pieces" / "report.json");
+  EXPECT_EQ(rnp["parameters"]["misaligned_pieces"].string, "off");
+  EXPECT_FALSE(rnp["polycube"]["misaligned_pieces"].has("from"));
+  EXPECT_FALSE(rnp["timing_s"].has("misaligned_pieces"));
+  EXPECT_EQ(rnp["polycube"]["labeling"].string, "given");
+  EXPECT_GT(rnp["polycube"]["flipped_tetrahedra"].number + rnp["polycube"]["flipped_triangles"].number, 0.);
 
   // a labels file that does not fit the mesh: exit status 1, one line naming the file
   write_int_lines(labels_file, std::vector<int>(normal.begin(), normal.end() - 1));

@@ -1004,6 +1004,32 @@ void write_int_lines(const fs::path& file, const std::vector<int>& v)
     os << x << '\n';
 }
 
+// a `--labels` run of stage polycube whose step `labeling` (a labeling source) gave the kept
+// candidate: clean, with the final labels `expected`, while the given labeling's own exact PolyCube
+// (the first candidate) was not
+void expect_step_kept_clean(const Value& rep, const std::string& labeling, const std::vector<int>& final_labels,
+                            const std::vector<int>& expected)
+{
+  EXPECT_EQ(rep["polycube"]["labeling"].string, labeling);
+  EXPECT_EQ(rep["polycube"]["flipped_tetrahedra"].number, 0.);
+  EXPECT_EQ(rep["polycube"]["flipped_triangles"].number, 0.);
+  EXPECT_EQ(final_labels, expected);
+  const Value& first = rep["polycube"]["candidates"].array.at(0);
+  EXPECT_EQ(first["labeling"].string, "given");
+  EXPECT_GT(first["flipped_tetrahedra"].number + first["flipped_triangles"].number, 0.);
+}
+
+// the same run with the step whose report.json section is `section` turned off: not run, and the
+// given labeling kept with its inverted elements
+void expect_step_off(const Value& rep, const std::string& section)
+{
+  EXPECT_EQ(rep["parameters"][section].string, "off");
+  EXPECT_FALSE(rep["polycube"][section].has("from"));
+  EXPECT_FALSE(rep["timing_s"].has(section));
+  EXPECT_EQ(rep["polycube"]["labeling"].string, "given");
+  EXPECT_GT(rep["polycube"]["flipped_tetrahedra"].number + rep["polycube"]["flipped_triangles"].number, 0.);
+}
+
 } // namespace
 
 TEST(PolycutCommand, GivenLabelsReplaceTheTopologicalStep)
@@ -1151,22 +1177,11 @@ TEST(PolycutCommand, GivenLabelsReplaceTheTopologicalStep)
   EXPECT_EQ(flips["flipped"].array[0]["face"].number, double(first_top));
   EXPECT_NEAR(flips["flipped"].array[0]["alignment"].number, -1., 1e-9);
   EXPECT_TRUE(flips["kept"].b);
-  EXPECT_EQ(rf["polycube"]["labeling"].string, "chart_flip");
-  EXPECT_EQ(rf["polycube"]["flipped_tetrahedra"].number, 0.);
-  EXPECT_EQ(rf["polycube"]["flipped_triangles"].number, 0.);
-  EXPECT_EQ(read_int_lines(dir / "flip" / "labels.txt"), normal);
-  EXPECT_GT(rf["polycube"]["candidates"].array[0]["flipped_tetrahedra"].number +
-              rf["polycube"]["candidates"].array[0]["flipped_triangles"].number,
-            0.);
+  expect_step_kept_clean(rf, "chart_flip", read_int_lines(dir / "flip" / "labels.txt"), normal);
   r = run_polycut("\"" + mesh.string() + "\" -o \"" + (dir / "no_flip").string() + "\" -q --stage polycube --labels \"" +
                   upside_down_labels.string() + "\" --level-splits off --chart-flips off");
   ASSERT_EQ(r.status, 0) << r.output;
-  const Value rnf = read_json(dir / "no_flip" / "report.json");
-  EXPECT_EQ(rnf["parameters"]["chart_flips"].string, "off");
-  EXPECT_FALSE(rnf["polycube"]["chart_flips"].has("from"));
-  EXPECT_FALSE(rnf["timing_s"].has("chart_flips"));
-  EXPECT_EQ(rnf["polycube"]["labeling"].string, "given");
-  EXPECT_GT(rnf["polycube"]["flipped_tetrahedra"].number + rnf["polycube"]["flipped_triangles"].number, 0.);
+  expect_step_off(read_json(dir / "no_flip" / "report.json"), "chart_flips");
 
   // a 3 x 3 x 2 slab with a hole through its centre, whose outer +X chart wraps over the top into
   // the hole: the top between the two and the hole's wall looking along -X are labeled +X. The
@@ -1215,22 +1230,11 @@ TEST(PolycutCommand, GivenLabelsReplaceTheTopologicalStep)
   EXPECT_EQ(pieces["turning_points"].number, 0.);
   EXPECT_TRUE(pieces["kept"].b);
   EXPECT_TRUE(rp["timing_s"].has("misaligned_pieces"));
-  EXPECT_EQ(rp["polycube"]["labeling"].string, "misaligned_pieces");
-  EXPECT_EQ(rp["polycube"]["flipped_tetrahedra"].number, 0.);
-  EXPECT_EQ(rp["polycube"]["flipped_triangles"].number, 0.);
-  EXPECT_EQ(read_int_lines(dir / "pieces" / "labels.txt"), slab_normal);
-  EXPECT_GT(rp["polycube"]["candidates"].array[0]["flipped_tetrahedra"].number +
-              rp["polycube"]["candidates"].array[0]["flipped_triangles"].number,
-            0.);
+  expect_step_kept_clean(rp, "misaligned_pieces", read_int_lines(dir / "pieces" / "labels.txt"), slab_normal);
   r = run_polycut("\"" + holed.string() + "\" -o \"" + (dir / "no_pieces").string() + "\" -q --stage polycube --labels \"" +
                   wrapped_labels.string() + "\" --level-splits off --chart-flips off --misaligned-pieces off");
   ASSERT_EQ(r.status, 0) << r.output;
-  const Value rnp = read_json(dir / "no_pieces" / "report.json");
-  EXPECT_EQ(rnp["parameters"]["misaligned_pieces"].string, "off");
-  EXPECT_FALSE(rnp["polycube"]["misaligned_pieces"].has("from"));
-  EXPECT_FALSE(rnp["timing_s"].has("misaligned_pieces"));
-  EXPECT_EQ(rnp["polycube"]["labeling"].string, "given");
-  EXPECT_GT(rnp["polycube"]["flipped_tetrahedra"].number + rnp["polycube"]["flipped_triangles"].number, 0.);
+  expect_step_off(read_json(dir / "no_pieces" / "report.json"), "misaligned_pieces");
 
   // a labels file that does not fit the mesh: exit status 1, one line naming the file
   write_int_lines(labels_file, std::vector<int>(normal.begin(), normal.end() - 1));

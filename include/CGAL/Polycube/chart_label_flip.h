@@ -34,6 +34,23 @@
 
 namespace CGAL {
 namespace Polycube {
+namespace internal {
+
+// makes `l` the `current` labeling when it is not less realizable (its score, as
+// unrealizable_labeling() with the overlapping sides measures it, not above `score`, then updated)
+inline bool keep_if_not_less_realizable(const std::vector<Tri>& tris, const std::vector<Vec3>& points,
+                                        std::vector<std::size_t>& l, std::vector<std::size_t>& current,
+                                        std::size_t& score)
+{
+  const std::size_t s = unrealizable_labeling(tris, points, l, nullptr, true).score();
+  if(s > score)
+    return false;
+  score = s;
+  current = std::move(l);
+  return true;
+}
+
+} // namespace internal
 
 /*!
  * \ingroup PkgPolycubeRef
@@ -145,13 +162,8 @@ Chart_flip_result flip_misaligned_charts(const TriangleMesh& tm, const std::vect
     for(std::size_t f = 0; f < tris.size(); ++f)
       if(cd.face_chart[f] == c)
         l[f] = flipped;
-    if(!valid_monotone(l))
+    if(!valid_monotone(l) || !internal::keep_if_not_less_realizable(tris, points, l, current, score))
       continue;
-    const std::size_t s = internal::unrealizable_labeling(tris, points, l, nullptr, true).score();
-    if(s > score)
-      continue;
-    score = s;
-    current = std::move(l);
     result.flipped_faces.push_back(first_face[c]);
     result.alignments.push_back(m.first);
   }
@@ -343,13 +355,8 @@ Piece_relabel_result relabel_misaligned_pieces(const TriangleMesh& tm, const std
             }
     }
     seg.update(l);
-    if(!seg.validity().valid)
+    if(!seg.validity().valid || !internal::keep_if_not_less_realizable(tris, points, l, current, score))
       continue;
-    const std::size_t s = internal::unrealizable_labeling(tris, points, l, nullptr, true).score();
-    if(s > score)
-      continue;
-    score = s;
-    current = std::move(l);
     result.relabeled_faces.push_back(p.faces.front());
     result.piece_sizes.push_back(p.faces.size());
     result.wall_sizes.push_back(wall);

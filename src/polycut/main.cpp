@@ -471,6 +471,13 @@ int run(const polycut::Options& opt)
       level_splits["rounds"] = level_rounds;
       timing["level_splits"] = level_time;
     }
+    // a face of each defective chart of the kept candidate (PC::polycube_chart_defects())
+    const auto defective_chart_faces = [&]() {
+      std::vector<std::size_t> faces;
+      for(const PC::Polycube_chart_defect& d : PC::polycube_chart_defects(mesh, kept->polycube))
+        faces.push_back(d.face);
+      return faces;
+    };
     // then, while inverted elements remain: the misaligned charts near the kept candidate's
     // defective charts flipped to the opposite label of their axis (PC::flip_misaligned_charts()),
     // and that labeling solved
@@ -478,9 +485,7 @@ int run(const polycut::Options& opt)
     {
       const std::string step = "chart flips (" + kept->source + ")";
       progress.begin(step);
-      std::vector<std::size_t> faces;
-      for(const PC::Polycube_chart_defect& d : PC::polycube_chart_defects(mesh, kept->polycube))
-        faces.push_back(d.face);
+      const std::vector<std::size_t> faces = defective_chart_faces();
       const double c = kept->compactness;
       chart_flips["from"] = kept->source;
       chart_flips["defective_charts"] = faces.size();
@@ -508,9 +513,7 @@ int run(const polycut::Options& opt)
     {
       const std::string step = "misaligned pieces (" + kept->source + ")";
       progress.begin(step);
-      std::vector<std::size_t> faces;
-      for(const PC::Polycube_chart_defect& d : PC::polycube_chart_defects(mesh, kept->polycube))
-        faces.push_back(d.face);
+      const std::vector<std::size_t> faces = defective_chart_faces();
       const double c = kept->compactness;
       misaligned_pieces["from"] = kept->source;
       misaligned_pieces["defective_charts"] = faces.size();

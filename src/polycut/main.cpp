@@ -708,6 +708,11 @@ int run(const polycut::Options& opt)
     mj["stretch_efficiency"] = m.stretch_efficiency;
     mj["flipped_triangles"] = m.flipped_triangles;
     mj["degenerate_input_triangles"] = m.degenerate_input_triangles;
+    mj["nearly_degenerate_triangles"] = m.nearly_degenerate_triangles;
+    if(m.nearly_degenerate_triangles > 0)
+      progress.warning(std::to_string(m.nearly_degenerate_triangles) +
+                       " surface triangles nearly degenerate in the PolyCube (not inverted, but their area shrinks more "
+                       "than 10^8 times): they dominate the distortion metrics");
     write_or_throw(PC::write_polycube_off((outdir / "polycube.off").string(), mesh, pc), outdir / "polycube.off");
     write_or_throw(PC::write_medit((outdir / "tets.mesh").string(), pc.tets), outdir / "tets.mesh");
     write_or_throw(PC::write_medit((outdir / "polycube_tets.mesh").string(), pc.tets, pc.polycube_points),

@@ -585,6 +585,32 @@ TEST(SurfaceMetrics, AffineScalingOfACube)
   EXPECT_EQ(mm.flipped_triangles, 0u);
 }
 
+TEST(SurfaceMetrics, NearlyDegenerateTrianglesAreCounted)
+{
+  // the cube with one vertex of its top grid moved towards the midpoint of an edge of its link
+  // (the star of a grid vertex is convex): the triangle of that edge keeps a positive area 1e-10
+  // times its own, the others stay positive too; none is flipped, and only that one is nearly
+  // degenerate
+  const Mesh m = make_subdivided_cube(2);
+  std::vector<V3> q = mesh_points(m);
+  Vertex v;
+  for(Vertex u : m.vertices())
+    if(m.point(u) == Point(0.5, 0.5, 1.))
+      v = u;
+  ASSERT_TRUE(v != Vertex());
+  const auto h = m.halfedge(v); // h points to v: the face of h holds v, the source of h and next's target
+  const Point a = m.point(m.source(h)), b = m.point(m.target(m.next(h)));
+  const double eps = 1e-10;
+  for(int k = 0; k < 3; ++k)
+    q[std::size_t(v)][std::size_t(k)] = 0.5 * (a[k] + b[k]) + eps * (m.point(v)[k] - 0.5 * (a[k] + b[k]));
+  const PC::Surface_map_metrics mm = PC::compute_surface_map_metrics(m, q, normal_labeling(m));
+  EXPECT_EQ(mm.flipped_triangles, 0u);
+  EXPECT_EQ(mm.nearly_degenerate_triangles, 1u);
+  EXPECT_GT(mm.angle_distortion, 1e7) << "the nearly degenerate triangle dominates the mean";
+  const PC::Surface_map_metrics identity = PC::compute_surface_map_metrics(m, mesh_points(m), normal_labeling(m));
+  EXPECT_EQ(identity.nearly_degenerate_triangles, 0u);
+}
+
 TEST(SurfaceMetrics, PlanarStretch)
 {
   // one flat square split in two triangles, stretched by (2, 1): sigma = (2, 1) everywhere,

@@ -770,7 +770,8 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   EXPECT_GT(rep["polycube"]["tetrahedra"].number, 0.);
   EXPECT_LE(rep["polycube"]["max_planarity_deviation"].number, 1e-9);
   ASSERT_TRUE(rep.has("metrics"));
-  for(const char* k : {"angle_distortion", "area_distortion", "stretch_efficiency", "l2_stretch", "flipped_triangles"})
+  for(const char* k : {"angle_distortion", "area_distortion", "stretch_efficiency", "l2_stretch", "flipped_triangles",
+                       "degenerate_input_triangles", "nearly_degenerate_triangles"})
     EXPECT_TRUE(rep["metrics"].has(k)) << k;
   EXPECT_GE(rep["metrics"]["angle_distortion"].number, 1.);
   EXPECT_GE(rep["metrics"]["area_distortion"].number, 1.);

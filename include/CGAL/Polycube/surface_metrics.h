@@ -35,6 +35,9 @@ namespace Polycube {
  * the linear map of `T` onto its image, in orthonormal frames of the two triangles, with singular
  * values σ1 ≥ σ2, after the PolyCube is scaled uniformly to the total area of the input.
  * Flipped triangles (det J ≤ 0) are counted in `flipped_triangles` and left out of the four means.
+ * Triangles that are not flipped but whose image is nearly degenerate (det J = σ1σ2 below 1e-8:
+ * their area shrinks more than 10^8 times) are counted in `nearly_degenerate_triangles`; they stay
+ * in the means, which they dominate.
  */
 struct Surface_map_metrics
 {
@@ -44,6 +47,7 @@ struct Surface_map_metrics
   double stretch_efficiency = 1;  ///< 1 / l2_stretch², in (0, 1], optimum 1 (the paper's Table 1)
   std::size_t flipped_triangles = 0; ///< triangles with det J ≤ 0 (degenerate images included)
   std::size_t degenerate_input_triangles = 0; ///< zero-area input triangles, left out
+  std::size_t nearly_degenerate_triangles = 0; ///< triangles not flipped with det J < 1e-8 (kept in the means)
   double input_area = 0;          ///< total area of the input
   double polycube_area = 0;       ///< total area of the PolyCube (before scaling)
 };
@@ -150,6 +154,8 @@ Surface_map_metrics surface_map_metrics_impl(const TriangleMesh& input, const st
     if(!d.j.valid_input || d.flipped)
       continue;
     const double A = d.j.input_area, det = d.j.det * s2, f2 = d.j.frob2_half * s2;
+    if(det < 1e-8)
+      ++m.nearly_degenerate_triangles;
     ang += A * f2 / det;                  // ½(σ1/σ2 + σ2/σ1) = ½(σ1² + σ2²)/(σ1σ2)
     area += A * 0.5 * (det + 1. / det);   // ½(σ1σ2 + 1/(σ1σ2))
     l2 += A * f2 / (det * det);           // ½(1/σ1² + 1/σ2²) = ½(σ1² + σ2²)/(σ1σ2)²

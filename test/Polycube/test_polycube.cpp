@@ -611,6 +611,33 @@ TEST(SurfaceMetrics, NearlyDegenerateTrianglesAreCounted)
   EXPECT_EQ(identity.nearly_degenerate_triangles, 0u);
 }
 
+// the exact stage counts a triangle as flipped when its image is flipped or degenerate: two of
+// its vertices landing on one point up to rounding (grayloc's corners), its orientation positive
+// by rounding only, is degenerate; a thin but sound triangle (smallest angle about 1e-6) is not
+TEST(ExactPolycube, NearlyDegenerateImagesCountAsFlipped)
+{
+  using V = PC::internal::Vec3;
+  const PC::internal::Tri t{{0, 1, 2}};
+  const auto flipped = [&](const std::vector<V>& p, std::size_t label) {
+    return PC::internal::is_flipped_triangle(t, label, p);
+  };
+  // a triangle in the plane z = 5, counterclockwise seen from +Z
+  const std::vector<V> sound = {{{0., 0., 5.}}, {{1., 0., 5.}}, {{0., 1., 5.}}};
+  EXPECT_FALSE(flipped(sound, 4));
+  EXPECT_TRUE(flipped(sound, 5)) << "against its label";
+  const std::vector<V> thin = {{{0., 0., 5.}}, {{1., 0., 5.}}, {{0.5, 1e-6, 5.}}};
+  EXPECT_FALSE(flipped(thin, 4));
+  const std::vector<V> collapsed = {{{89.5709, -378.762, 5.}}, {{89.558, -378.762, 5.}},
+                                    {{89.5709, -378.762 - 1e-13, 5.}}};
+  ASSERT_EQ(CGAL::orientation(PC::internal::Polycube_kernel::Point_2(collapsed[0][0], collapsed[0][1]),
+                              PC::internal::Polycube_kernel::Point_2(collapsed[1][0], collapsed[1][1]),
+                              PC::internal::Polycube_kernel::Point_2(collapsed[2][0], collapsed[2][1])),
+            CGAL::POSITIVE)
+    << "positive by rounding";
+  EXPECT_TRUE(flipped(collapsed, 4));
+  EXPECT_TRUE(flipped(std::vector<V>(3, V{{1., 2., 3.}}), 4)) << "one point";
+}
+
 TEST(SurfaceMetrics, PlanarStretch)
 {
   // one flat square split in two triangles, stretched by (2, 1): sigma = (2, 1) everywhere,

@@ -58,7 +58,7 @@ struct Polycube_result
   Tetrahedral_mesh tets;                              ///< the input volume (after the splits)
   std::vector<std::array<double, 3> > polycube_points; ///< the PolyCube image of `tets.points`; the first `num_vertices(tm)` are the PolyCube surface
   std::size_t flipped_tetrahedra = 0;                 ///< tetrahedra not positively oriented in the PolyCube (exact predicate), after untangling
-  std::size_t flipped_triangles = 0;                  ///< surface triangles whose PolyCube normal does not point along their label (exact predicate), after untangling
+  std::size_t flipped_triangles = 0;                  ///< surface triangles whose PolyCube normal does not point along their label (exact predicate) or whose image is degenerate (doubled area below 1e-10 times its longest edge squared), after untangling
   std::size_t flipped_tetrahedra_before_untangling = 0; ///< the same count right after hard planarity
   std::size_t flipped_triangles_before_untangling = 0;  ///< the same count right after hard planarity
   double max_planarity_deviation = 0;                 ///< max over charts of the spread of the axis coordinate, relative to the bbox diagonal

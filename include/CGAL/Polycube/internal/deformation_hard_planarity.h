@@ -71,15 +71,27 @@ inline std::size_t count_inverted_tetrahedra(const Tetrahedral_mesh& tm, const s
   return n;
 }
 
+// the shape ratio below which a triangle's image counts as degenerate: its doubled area over its
+// longest edge squared (about its smallest angle, in radians, for a thin triangle). Pairs of
+// vertices landing on one corner point make images of ratio 1e-14 to 1e-11, whose orientation is
+// positive by rounding only (grayloc); thin input triangles reach 9e-6 (gearwheel).
+constexpr double degenerate_triangle_ratio = 1e-10;
+
 // whether triangle t (label l) is flipped or degenerate: the sign of its normal along the label
-// axis, exactly (2D orientation of its projection on the plane of the two other axes)
+// axis, exactly (2D orientation of its projection on the plane of the two other axes), or a
+// projection whose shape ratio is below degenerate_triangle_ratio
 inline bool is_flipped_triangle(const Tri& t, std::size_t l, const std::vector<Vec3>& p)
 {
   typedef Polycube_kernel::Point_2 P2;
   const int a = int(label_axis(l)), i = (a + 1) % 3, j = (a + 2) % 3;
   const P2 q0(p[t[0]][i], p[t[0]][j]), q1(p[t[1]][i], p[t[1]][j]), q2(p[t[2]][i], p[t[2]][j]);
   const CGAL::Orientation o = CGAL::orientation(q0, q1, q2);
-  return int(o) * label_sign(l) <= 0;
+  if(int(o) * label_sign(l) <= 0)
+    return true;
+  const double ux = q1.x() - q0.x(), uy = q1.y() - q0.y(), vx = q2.x() - q0.x(), vy = q2.y() - q0.y(),
+               wx = q2.x() - q1.x(), wy = q2.y() - q1.y();
+  const double longest2 = std::max(ux * ux + uy * uy, std::max(vx * vx + vy * vy, wx * wx + wy * wy));
+  return std::abs(ux * vy - uy * vx) <= degenerate_triangle_ratio * longest2;
 }
 
 inline std::size_t count_flipped_triangles(const std::vector<Tri>& tris, const std::vector<std::size_t>& labels,

@@ -10,6 +10,7 @@
 
 #include <CGAL/Polycube/IO/labels.h>
 #include <CGAL/Polycube/Segmentation.h>
+#include <CGAL/Polycube/axis_orientation.h>
 #include <CGAL/Polycube/boundary_optimization.h>
 #include <CGAL/Polycube/exact_polycube.h>
 #include <CGAL/Polycube/hill_climbing.h>
@@ -73,15 +74,42 @@ int run(const polycut::Options& opt)
 
   // --- load --------------------------------------------------------------------------
   progress.begin("load");
-  Mesh mesh;
+  Mesh input_mesh;
   PC::Input_report input;
-  PC::read_input_mesh(opt.input, mesh, input); // throws PC::Input_error
+  PC::read_input_mesh(opt.input, input_mesh, input); // throws PC::Input_error
   timing["load"] = progress.end("load", std::to_string(input.faces) + " faces, genus " + std::to_string(input.genus));
   for(const std::string& r : input.repairs)
     progress.warning("repaired: " + r);
   for(const std::string& w : input.warnings)
     progress.warning(w);
   report["input"] = polycut::input_section(input);
+
+  // --- orientation: the rotation in which the faces look most along the axes ---------------
+  // (PC::best_axis_orientation()); `mesh` is the input, rotated when that gains enough
+  progress.begin("orientation");
+  const PC::Axis_orientation orientation = PC::best_axis_orientation(input_mesh);
+  const bool rotated = opt.best_orientation() && orientation.gain() >= polycut::min_orientation_gain;
+  Mesh mesh = input_mesh;
+  if(rotated)
+    for(Mesh::Vertex_index v : mesh.vertices())
+    {
+      const K::Point_3& p = mesh.point(v);
+      const std::array<double, 3> q = orientation.rotate({{p.x(), p.y(), p.z()}});
+      mesh.point(v) = K::Point_3(q[0], q[1], q[2]);
+    }
+  report["orientation"] = polycut::orientation_section(orientation, opt.best_orientation() ? "best" : "input", rotated);
+  timing["orientation"] = progress.end(
+    "orientation", (rotated ? "rotated by " + std::to_string(orientation.angle) + " degrees"
+                            : std::string("input axes")) +
+                     ", misalignment " + std::to_string(orientation.input_misalignment) + " -> " +
+                     std::to_string(rotated ? orientation.misalignment : orientation.input_misalignment));
+  // the turning points on the input's surface
+  const auto in_input_axes = [&](PC::Monotonicity_analysis m) {
+    if(rotated)
+      for(PC::Turning_point& tp : m.turning_points)
+        tp.position = orientation.rotate_back(tp.position);
+    return m;
+  };
 
   std::error_code ec;
   fs::create_directories(outdir, ec);
@@ -113,6 +141,8 @@ int run(const polycut::Options& opt)
   parameters["level_splits"] = opt.level_splits ? "on" : "off";
   parameters["chart_flips"] = opt.chart_flips ? "on" : "off";
   parameters["misaligned_pieces"] = opt.misaligned_pieces ? "on" : "off";
+  parameters["orientation"] = opt.best_orientation() ? "best" : "input";
+  parameters["min_orientation_gain"] = polycut::min_orientation_gain;
   // a given labeling is not labeled again at other compactness values
   parameters["compactness_retries"] =
     polycut::Json::array(opt.labels_file.empty() ? opt.compactness_retries : std::vector<double>());
@@ -607,11 +637,11 @@ int run(const polycut::Options& opt)
     write_or_throw(PC::IO::write_labels((outdir / "initial_labels.txt").string(), initial_labels),
                    outdir / "initial_labels.txt");
   write_or_throw(PC::IO::write_labels((outdir / "labels.txt").string(), labels), outdir / "labels.txt");
-  write_or_throw(PC::IO::write_segmentation_PLY((outdir / "segmentation.ply").string(), mesh, labels),
+  write_or_throw(PC::IO::write_segmentation_PLY((outdir / "segmentation.ply").string(), input_mesh, labels),
                  outdir / "segmentation.ply");
-  write_or_throw(PC::write_turning_points_xyz((outdir / "turning_points.xyz").string(), initial_mono),
+  write_or_throw(PC::write_turning_points_xyz((outdir / "turning_points.xyz").string(), in_input_axes(initial_mono)),
                  outdir / "turning_points.xyz");
-  write_or_throw(PC::write_turning_points_xyz((outdir / "final_turning_points.xyz").string(), final_mono),
+  write_or_throw(PC::write_turning_points_xyz((outdir / "final_turning_points.xyz").string(), in_input_axes(final_mono)),
                  outdir / "final_turning_points.xyz");
   timing["write"] = progress.end("write", outdir.string());
   if(!valid || !monotone)
@@ -690,16 +720,16 @@ int run(const polycut::Options& opt)
       labels = pc.labels;
       labeling["final"] = polycut::labeling_section(seg, final_energy, labels, final_np, &final_mono);
       write_or_throw(PC::IO::write_labels((outdir / "labels.txt").string(), labels), outdir / "labels.txt");
-      write_or_throw(PC::IO::write_segmentation_PLY((outdir / "segmentation.ply").string(), mesh, labels),
+      write_or_throw(PC::IO::write_segmentation_PLY((outdir / "segmentation.ply").string(), input_mesh, labels),
                      outdir / "segmentation.ply");
-      write_or_throw(PC::write_turning_points_xyz((outdir / "final_turning_points.xyz").string(), final_mono),
+      write_or_throw(PC::write_turning_points_xyz((outdir / "final_turning_points.xyz").string(), in_input_axes(final_mono)),
                      outdir / "final_turning_points.xyz");
     }
     timing["tet_mesh"] = pc.time_tet_mesh + (kept->approximate ? kept->approximate->time_tet_mesh : 0.);
     timing["deformation"] = pc.time_deformation;
     std::vector<std::array<double, 3> > surface(pc.polycube_points.begin(),
                                                 pc.polycube_points.begin() + std::ptrdiff_t(mesh.number_of_vertices()));
-    const PC::Surface_map_metrics m = PC::compute_surface_map_metrics(mesh, surface, labels);
+    const PC::Surface_map_metrics m = PC::compute_surface_map_metrics(input_mesh, surface, labels);
     polycut::Json& mj = report["metrics"];
     mj["direction"] = "angle and area distortion: input -> polycube; L2 stretch: polycube -> input";
     mj["angle_distortion"] = m.angle_distortion;
@@ -714,7 +744,26 @@ int run(const polycut::Options& opt)
                        " surface triangles nearly degenerate in the PolyCube (not inverted, but their area shrinks more "
                        "than 10^8 times): they dominate the distortion metrics");
     write_or_throw(PC::write_polycube_off((outdir / "polycube.off").string(), mesh, pc), outdir / "polycube.off");
-    write_or_throw(PC::write_medit((outdir / "tets.mesh").string(), pc.tets), outdir / "tets.mesh");
+    // the tetrahedral mesh of the input's volume, in the input's axes: the surface points are the
+    // input's, the interior ones rotated back
+    std::vector<std::array<double, 3> > input_points;
+    if(rotated)
+    {
+      input_points.reserve(pc.tets.points.size());
+      for(Mesh::Vertex_index v : input_mesh.vertices())
+      {
+        const K::Point_3& p = input_mesh.point(v);
+        input_points.push_back({{p.x(), p.y(), p.z()}});
+      }
+      for(std::size_t i = input_points.size(); i < pc.tets.points.size(); ++i)
+        input_points.push_back(orientation.rotate_back(pc.tets.points[i]));
+      const std::size_t inverted = PC::internal::count_inverted_tetrahedra(pc.tets, input_points);
+      report["orientation"]["inverted_input_tetrahedra"] = inverted;
+      if(inverted > 0)
+        progress.warning(std::to_string(inverted) + " tetrahedra of tets.mesh are not positive once rotated back to the "
+                         "input's axes (rounding of nearly flat tetrahedra)");
+    }
+    write_or_throw(PC::write_medit((outdir / "tets.mesh").string(), pc.tets, input_points), outdir / "tets.mesh");
     write_or_throw(PC::write_medit((outdir / "polycube_tets.mesh").string(), pc.tets, pc.polycube_points),
                    outdir / "polycube_tets.mesh");
     if(candidates_tried > 1)
@@ -742,6 +791,9 @@ int run(const polycut::Options& opt)
   report.write(os);
   os << '\n';
   write_or_throw(bool(os), report_path);
+  if(rotated)
+    progress.message("the input was rotated by " + std::to_string(orientation.angle) +
+                     " degrees: labels.txt and polycube.off are in the rotated axes (report.json orientation)");
   progress.message("results in " + outdir.string() + "/ (labels.txt, segmentation.ply, report.json, ...)");
   return 0;
 }

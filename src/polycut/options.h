@@ -43,10 +43,20 @@ struct Options
   bool level_splits = true;        // stage polycube: the kept candidate's invalid charts split at a level when inverted elements remain
   bool chart_flips = true;         // stage polycube: the misaligned charts near the kept candidate's defects flipped when inverted elements remain
   bool misaligned_pieces = true;   // stage polycube: the misaligned pieces of charts near the kept candidate's defects relabeled when inverted elements remain
+  std::string orientation;         // "input" or "best"; empty: best, or input with --labels (a given labeling is in the input's axes)
   unsigned threads = 0; // 0: all cores
   bool quiet = false;
   bool verbose = false; // detailed log of the exact PolyCube stage
+
+  // whether the input is rotated to its best axis orientation (when that gains enough)
+  bool best_orientation() const { return orientation == "best" || (orientation.empty() && labels_file.empty()); }
 };
+
+// --orientation best: the smallest Axis_orientation::gain() for which the input is rotated. The
+// shared meshes that gain more are wrench 0.48, rolling_stage 0.39 and master_cylinder 0.33, CAD
+// parts given at an angle; the organic shapes gain at most 0.105 (the embedded elephant, rotated
+// by 48 degrees: its legs would no longer be upright), bimba 0.08, the others below 0.06.
+constexpr double min_orientation_gain = 0.25;
 
 enum class Parse_outcome { RUN, HELP, VERSION, ERROR };
 
@@ -58,7 +68,7 @@ inline const char* usage()
 "               [--slivers absorb|keep] [--realizability-iterations N] [--boundary-optimization on|off]\n"
 "               [--repair-realizability on|off] [--compactness-retries F,...|none]\n"
 "               [--level-splits on|off] [--chart-flips on|off] [--misaligned-pieces on|off]\n"
-"               [--stronger-untangling on|off]\n"
+"               [--stronger-untangling on|off] [--orientation input|best]\n"
 "               [--untangling-work-limit W] [--untangling-time-limit T] [--tetgen-switches S]\n"
 "               [--labels FILE] [--threads N] [--quiet] [--verbose]\n"
 "               [--help] [--version]\n"
@@ -77,6 +87,15 @@ inline const char* usage()
 "                            polycube  also the tetrahedral mesh (TetGen) and its deformation into the\n"
 "                                      exact PolyCube (section 4), with the distortion metrics; opt-in\n"
 "                                      while inverted elements can remain on real meshes (reported)\n"
+"  --orientation input|best\n"
+"                          best (default): when the rotation in which the faces look most along the\n"
+"                          axes (the area-weighted mean of |n_x| + |n_y| + |n_z| over the unit normals\n"
+"                          smallest) removes at least 25% of the input's misalignment above 1, label and\n"
+"                          deform the rotated input; labels.txt and polycube.off are then in the rotated\n"
+"                          axes (the rotation is in report.json orientation), segmentation.ply, tets.mesh\n"
+"                          and the turning points in the input's. input: the input's axes. With --labels\n"
+"                          the default is input (a given labeling is read in the input's axes); give\n"
+"                          --orientation best to read a labels.txt written in the rotated axes\n"
 "  --hill-climbing M       hill-climbing strategy of section 3.2 (default fast):\n"
 "                            fast         charts found valid in any branch are frozen in all branches\n"
 "                            restartable  also restart all branches after each freeze or chart split\n"
@@ -363,6 +382,13 @@ inline Parse_outcome parse_options(const std::vector<std::string>& args, Options
       if(v != "on" && v != "off")
       { error = "--misaligned-pieces expects on or off, got '" + v + "'"; return Parse_outcome::ERROR; }
       opt.misaligned_pieces = v == "on";
+    }
+    else if(a == "--orientation")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      if(v != "input" && v != "best")
+      { error = "--orientation expects input or best, got '" + v + "'"; return Parse_outcome::ERROR; }
+      opt.orientation = v;
     }
     else if(a == "--stronger-untangling")
     {

@@ -10,6 +10,7 @@
 
 #include <CGAL/Polycube/Labeling_energy.h>
 #include <CGAL/Polycube/Segmentation.h>
+#include <CGAL/Polycube/axis_orientation.h>
 #include <CGAL/Polycube/boundary_optimization.h>
 #include <CGAL/Polycube/chart_validity.h>
 #include <CGAL/Polycube/internal/collapsed_triangles.h>
@@ -35,6 +36,23 @@ inline Json input_section(const CGAL::Polycube::Input_report& in)
   j["bbox_diagonal"] = in.bbox_diagonal;
   j["repairs"] = Json::array(in.repairs);
   j["warnings"] = Json::array(in.warnings);
+  return j;
+}
+
+// the best axis orientation of the input and whether the input was rotated to it (`mode`: input or best)
+inline Json orientation_section(const CGAL::Polycube::Axis_orientation& o, const std::string& mode, bool rotated)
+{
+  Json j = Json::object();
+  j["mode"] = mode;
+  j["rotated"] = rotated;
+  j["input_misalignment"] = o.input_misalignment;
+  j["best_misalignment"] = o.misalignment;
+  j["gain"] = o.gain();
+  j["angle_deg"] = o.angle;
+  Json r = Json::array();
+  for(const std::array<double, 3>& row : o.rotation)
+    r.push_back(Json::array(std::vector<double>(row.begin(), row.end())));
+  j["best_rotation"] = r;
   return j;
 }
 

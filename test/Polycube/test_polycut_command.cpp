@@ -321,6 +321,19 @@ TEST(PolycutOptions, DefaultsAndValues)
   polycut::Options lf_label;
   ASSERT_EQ(polycut::parse_options({"m.off", "--labels=l.txt"}, lf_label, err), polycut::Parse_outcome::RUN) << err;
   EXPECT_EQ(lf_label.labels_file, "l.txt");
+  // the orientation: best by default, the input's with a given labeling unless best is asked for
+  EXPECT_TRUE(uw.orientation.empty());
+  EXPECT_TRUE(uw.best_orientation());
+  EXPECT_FALSE(lf_label.best_orientation());
+  polycut::Options oi;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--orientation", "input"}, oi, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_EQ(oi.orientation, "input");
+  EXPECT_FALSE(oi.best_orientation());
+  polycut::Options ob;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--labels", "l.txt", "--orientation=best"}, ob, err),
+            polycut::Parse_outcome::RUN)
+    << err;
+  EXPECT_TRUE(ob.best_orientation());
 }
 
 TEST(PolycutOptions, HelpVersionAndErrors)
@@ -342,6 +355,8 @@ TEST(PolycutOptions, HelpVersionAndErrors)
     {"a.off", "--stage", "hex"},          // not implemented yet
     {"a.off", "--stage", "all"},
     {"a.off", "--hill-climbing", "slow"}, // unknown mode
+    {"a.off", "--orientation", "pca"},    // unknown orientation
+    {"a.off", "--orientation"},
     {"a.off", "--threads", "0"},          // not positive
     {"a.off", "--threads", "two"},
     {"a.off", "--frobnicate"},            // unknown option
@@ -395,7 +410,8 @@ TEST(PolycutOptions, HelpExplainsEveryOption)
                          "--quiet", "--verbose", "--help", "--version", "--energy-weighting", "labels.txt", "report.json",
                          "--boundary-optimization", "--slivers", "--repair-realizability",
                          "--realizability-iterations", "--compactness-retries", "--untangling-work-limit", "--stronger-untangling", "--level-splits", "--chart-flips",
-                         "--misaligned-pieces", "--untangling-time-limit", "--tetgen-switches", "--labels"})
+                         "--misaligned-pieces", "--untangling-time-limit", "--tetgen-switches", "--labels",
+                         "--orientation"})
     EXPECT_NE(u.find(opt), std::string::npos) << opt;
 }
 
@@ -1005,6 +1021,72 @@ void write_int_lines(const fs::path& file, const std::vector<int>& v)
     os << x << '\n';
 }
 
+// the vertices and the triangles of an OFF file written by the helpers above or by polycut
+void read_off(const fs::path& file, std::vector<std::array<double, 3> >& points,
+              std::vector<std::array<std::size_t, 3> >& triangles)
+{
+  std::ifstream is(file);
+  std::string header;
+  std::size_t nv = 0, nf = 0, ne = 0;
+  is >> header >> nv >> nf >> ne;
+  points.assign(nv, {{0., 0., 0.}});
+  triangles.assign(nf, {{0, 0, 0}});
+  for(std::array<double, 3>& p : points)
+    is >> p[0] >> p[1] >> p[2];
+  for(std::array<std::size_t, 3>& t : triangles)
+  {
+    std::size_t n = 0;
+    is >> n >> t[0] >> t[1] >> t[2];
+  }
+  ASSERT_TRUE(bool(is)) << file;
+}
+
+// rewrites the OFF file `file` with its vertices rotated by `angle_degrees` about the axis `axis`
+// through the origin (full precision); returns the rotated vertices
+std::vector<std::array<double, 3> > rotate_off(const fs::path& file, double angle_degrees, std::array<double, 3> axis)
+{
+  std::vector<std::array<double, 3> > points;
+  std::vector<std::array<std::size_t, 3> > triangles;
+  read_off(file, points, triangles);
+  const double len = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+  for(double& x : axis)
+    x /= len;
+  const double a = angle_degrees * std::acos(-1.) / 180., c = std::cos(a), s = std::sin(a);
+  for(std::array<double, 3>& p : points)
+  {
+    const double d = axis[0] * p[0] + axis[1] * p[1] + axis[2] * p[2];
+    const std::array<double, 3> x{{axis[1] * p[2] - axis[2] * p[1], axis[2] * p[0] - axis[0] * p[2],
+                                   axis[0] * p[1] - axis[1] * p[0]}};
+    for(std::size_t i = 0; i < 3; ++i)
+      p[i] = p[i] * c + x[i] * s + axis[i] * d * (1. - c); // Rodrigues
+  }
+  std::ofstream os(file);
+  os.precision(17);
+  os << "OFF\n" << points.size() << ' ' << triangles.size() << " 0\n";
+  for(const std::array<double, 3>& p : points)
+    os << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
+  for(const std::array<std::size_t, 3>& t : triangles)
+    os << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+  return points;
+}
+
+// the first `n` vertices of a Medit .mesh file
+std::vector<std::array<double, 3> > read_medit_vertices(const fs::path& file, std::size_t n)
+{
+  std::ifstream is(file);
+  std::string word;
+  while(is >> word && word != "Vertices") {}
+  std::size_t count = 0;
+  is >> count;
+  std::vector<std::array<double, 3> > points(std::min(n, count));
+  for(std::array<double, 3>& p : points)
+  {
+    int ref = 0;
+    is >> p[0] >> p[1] >> p[2] >> ref;
+  }
+  return points;
+}
+
 // a `--labels` run of stage polycube whose step `labeling` (a labeling source) gave the kept
 // candidate: clean, with the final labels `expected`, while the given labeling's own exact PolyCube
 // (the first candidate) was not
@@ -1032,6 +1114,94 @@ void expect_step_off(const Value& rep, const std::string& section)
 }
 
 } // namespace
+
+TEST(PolycutCommand, RotatesAMisorientedInputToItsBestAxes)
+{
+  const fs::path dir = temp_dir("orientation"), mesh = dir / "box.off";
+  const std::vector<int> normal = write_box_off(mesh, {{3, 2, 2}});
+  const std::vector<std::array<double, 3> > input = rotate_off(mesh, 30., {{1., 2., 3.}});
+
+  // by default: labeled and deformed in the axes that undo the rotation
+  const fs::path out = dir / "best";
+  Command_result r = run_polycut("\"" + mesh.string() + "\" -o \"" + out.string() + "\" --stage polycube");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("orientation: rotated by 30"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("labels.txt and polycube.off are in the rotated axes"), std::string::npos) << r.output;
+  const Value rep = read_json(out / "report.json");
+  EXPECT_EQ(rep["parameters"]["orientation"].string, "best");
+  const Value& o = rep["orientation"];
+  EXPECT_EQ(o["mode"].string, "best");
+  EXPECT_TRUE(o["rotated"].b);
+  EXPECT_NEAR(o["angle_deg"].number, 30., 1e-3);
+  EXPECT_GT(o["input_misalignment"].number, 1.1);
+  EXPECT_NEAR(o["best_misalignment"].number, 1., 1e-7);
+  EXPECT_GE(o["gain"].number, rep["parameters"]["min_orientation_gain"].number);
+  ASSERT_EQ(o["best_rotation"].array.size(), 3u);
+  EXPECT_EQ(o["inverted_input_tetrahedra"].number, 0.);
+  EXPECT_TRUE(rep["timing_s"].has("orientation"));
+  // the box's own labeling, in the rotated axes, and its exact PolyCube
+  EXPECT_EQ(read_int_lines(out / "labels.txt"), normal);
+  EXPECT_EQ(rep["labeling"]["final"]["charts"].number, 6.);
+  EXPECT_EQ(rep["labeling"]["final"]["corners"].number, 8.);
+  EXPECT_EQ(rep["polycube"]["flipped_tetrahedra"].number, 0.);
+  EXPECT_EQ(rep["polycube"]["flipped_triangles"].number, 0.);
+  // polycube.off is axis-aligned: each face flat along its label's axis
+  std::vector<std::array<double, 3> > pc;
+  std::vector<std::array<std::size_t, 3> > tris;
+  read_off(out / "polycube.off", pc, tris);
+  ASSERT_EQ(pc.size(), input.size());
+  ASSERT_EQ(tris.size(), normal.size());
+  double worst = 0.;
+  for(std::size_t f = 0; f < tris.size(); ++f)
+  {
+    const std::size_t a = std::size_t(normal[f] / 2);
+    worst = std::max({worst, std::abs(pc[tris[f][0]][a] - pc[tris[f][1]][a]), std::abs(pc[tris[f][0]][a] - pc[tris[f][2]][a])});
+  }
+  EXPECT_LT(worst, 1e-9);
+  // tets.mesh and segmentation.ply in the input's axes: the surface vertices are the input's, exactly
+  EXPECT_EQ(read_medit_vertices(out / "tets.mesh", input.size()), input);
+  std::ifstream ply(out / "segmentation.ply");
+  std::string line;
+  while(std::getline(ply, line) && line != "end_header") {}
+  for(const std::array<double, 3>& p : input)
+  {
+    std::array<double, 3> q{{0., 0., 0.}};
+    ply >> q[0] >> q[1] >> q[2];
+    std::getline(ply, line);
+    EXPECT_NEAR(q[0], p[0], 1e-12);
+    EXPECT_NEAR(q[1], p[1], 1e-12);
+    EXPECT_NEAR(q[2], p[2], 1e-12);
+  }
+
+  // --orientation input: the input's axes, reported with the rotation that was not applied
+  const fs::path in_axes = dir / "input";
+  r = run_polycut("\"" + mesh.string() + "\" -o \"" + in_axes.string() + "\" --orientation input");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Value ri = read_json(in_axes / "report.json");
+  EXPECT_EQ(ri["orientation"]["mode"].string, "input");
+  EXPECT_FALSE(ri["orientation"]["rotated"].b);
+  EXPECT_NEAR(ri["orientation"]["angle_deg"].number, 30., 1e-3);
+  EXPECT_EQ(ri["parameters"]["orientation"].string, "input");
+
+  // a given labeling is read in the input's axes, unless --orientation best is given: the labels.txt
+  // of the rotated run gives its PolyCube again
+  const fs::path given = dir / "given";
+  r = run_polycut("\"" + mesh.string() + "\" -o \"" + given.string() + "\" --stage polycube --labels \"" +
+                  (out / "labels.txt").string() + "\" --orientation best");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Value rg = read_json(given / "report.json");
+  EXPECT_TRUE(rg["orientation"]["rotated"].b);
+  EXPECT_EQ(rg["polycube"]["labeling"].string, "given");
+  EXPECT_EQ(rg["polycube"]["flipped_tetrahedra"].number, 0.);
+  EXPECT_EQ(rg["polycube"]["flipped_triangles"].number, 0.);
+  const fs::path given_input = dir / "given_input";
+  r = run_polycut("\"" + mesh.string() + "\" -o \"" + given_input.string() + "\" --labels \"" +
+                  (out / "labels.txt").string() + "\"");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Value rgi = read_json(given_input / "report.json");
+  EXPECT_EQ(rgi["orientation"]["mode"].string, "input");
+  EXPECT_FALSE(rgi["orientation"]["rotated"].b);
+}
 
 TEST(PolycutCommand, GivenLabelsReplaceTheTopologicalStep)
 {

@@ -3,13 +3,17 @@
 //
 // Author(s) : CGAL Polycube team
 //
-// Tests of the segmentation analysis (Segmentation.h), of the turning points (turning_points.h)
-// and of the exact two-label chain / cycle solver (internal/two_label_chain.h).
+// Tests of the segmentation analysis (Segmentation.h), of the turning points (turning_points.h),
+// of the exact two-label chain / cycle solver (internal/two_label_chain.h) and of the best axis
+// orientation of the input (axis_orientation.h).
 
 #include "test_shapes.h"
 
 #include <CGAL/Polycube/Segmentation.h>
+#include <CGAL/Polycube/axis_orientation.h>
 #include <CGAL/Polycube/turning_points.h>
+
+#include <CGAL/Polygon_mesh_processing/compute_normal.h>
 
 #include <CGAL/Real_timer.h>
 #include <CGAL/Timer.h>
@@ -879,4 +883,89 @@ TEST(Segmentation, UpdateTiming50k)
   std::cout << "[ timing   ] " << m.number_of_faces() << " faces: update() " << t[0] << " ms wall / " << c[0]
             << " ms CPU (6 charts), " << t[1] << " ms wall / " << c[1] << " ms CPU (noisy, " << seg.number_of_charts()
             << " charts)" << std::endl;
+}
+
+// ---------------------------------------------------------------------------------------------
+// best axis orientation
+
+namespace {
+
+// the largest deviation from an axis of the rotated unit normals of `m`: 1 - max_i |(R n)_i|
+double max_axis_deviation(const Mesh& m, const PC::Axis_orientation& o)
+{
+  double worst = 0.;
+  for(Face f : m.faces())
+  {
+    const Vector n = CGAL::Polygon_mesh_processing::compute_face_normal(f, m);
+    const std::array<double, 3> r = o.rotate({{n.x(), n.y(), n.z()}});
+    worst = std::max(worst, 1. - std::max({std::abs(r[0]), std::abs(r[1]), std::abs(r[2])}));
+  }
+  return worst;
+}
+
+} // namespace
+
+TEST(AxisOrientation, AnAxisAlignedBoxKeepsItsAxes)
+{
+  const Mesh box = make_box(3, 2, 1, 2);
+  const PC::Axis_orientation o = PC::best_axis_orientation(box);
+  EXPECT_NEAR(o.input_misalignment, 1., 1e-12);
+  EXPECT_NEAR(o.misalignment, 1., 1e-12);
+  EXPECT_EQ(o.gain(), 0.);
+  EXPECT_NEAR(o.angle, 0., 1e-9);
+  for(std::size_t i = 0; i < 3; ++i)
+    for(std::size_t j = 0; j < 3; ++j)
+      EXPECT_NEAR(o.rotation[i][j], i == j ? 1. : 0., 1e-12);
+}
+
+TEST(AxisOrientation, UndoesTheRotationOfABox)
+{
+  for(double angle : {10., 30., 40.})
+  {
+    SCOPED_TRACE(angle);
+    const Mesh m = make_rotated_box(angle, 2);
+    const PC::Axis_orientation o = PC::best_axis_orientation(m);
+    EXPECT_GT(o.input_misalignment, 1.05);
+    EXPECT_NEAR(o.misalignment, 1., 1e-9);
+    EXPECT_NEAR(o.gain(), 1., 1e-8);
+    // below 45 degrees the rotation of smallest angle is the inverse of the one applied
+    EXPECT_NEAR(o.angle, angle, 1e-4);
+    EXPECT_LT(max_axis_deviation(m, o), 1e-9);
+    // a rotation: orthonormal, of determinant 1, undone by rotate_back()
+    for(std::size_t i = 0; i < 3; ++i)
+      for(std::size_t j = 0; j < 3; ++j)
+      {
+        double d = 0.;
+        for(std::size_t k = 0; k < 3; ++k)
+          d += o.rotation[i][k] * o.rotation[j][k];
+        EXPECT_NEAR(d, i == j ? 1. : 0., 1e-12);
+      }
+    const auto& r = o.rotation;
+    EXPECT_NEAR(r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1]) - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0]) +
+                  r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0]),
+                1., 1e-12);
+    const std::array<double, 3> p{{0.3, -1.2, 2.5}}, q = o.rotate_back(o.rotate(p));
+    for(std::size_t i = 0; i < 3; ++i)
+      EXPECT_NEAR(q[i], p[i], 1e-12);
+    // deterministic
+    const PC::Axis_orientation again = PC::best_axis_orientation(m);
+    EXPECT_EQ(again.rotation, o.rotation);
+    EXPECT_EQ(again.misalignment, o.misalignment);
+  }
+}
+
+TEST(AxisOrientation, ReturnsTheSmallestOfTheEquivalentRotations)
+{
+  // 60 degrees about Z is 30 degrees back from the next quarter turn
+  Mesh m = make_box(3, 2, 1, 1);
+  rotate(m, 60., Vector(0, 0, 1), Point(0, 0, 0));
+  const PC::Axis_orientation o = PC::best_axis_orientation(m);
+  EXPECT_NEAR(o.angle, 30., 1e-4);
+  EXPECT_NEAR(o.misalignment, 1., 1e-9);
+  EXPECT_NEAR(o.rotation[2][2], 1., 1e-9); // about Z
+  EXPECT_LT(max_axis_deviation(m, o), 1e-9);
+  // the vertex_point_map named parameter: the input's own points give the same orientation
+  const PC::Axis_orientation p =
+    PC::best_axis_orientation(m, CGAL::parameters::vertex_point_map(get(CGAL::vertex_point, m)));
+  EXPECT_EQ(p.rotation, o.rotation);
 }

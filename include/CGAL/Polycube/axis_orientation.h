@@ -198,7 +198,7 @@ inline Rotation3 smallest_equivalent_rotation(const Rotation3& r)
  * `Axis_orientation::gain()` to decide whether a rotation is worth applying.
  *
  * \tparam TriangleMesh a model of `FaceListGraph`
- * \tparam NamedParameters a sequence of \ref bgl_namedparameters "Named Parameters"
+ * \tparam NamedParameters a sequence of \ref Polycube_namedparameters "Named Parameters"
  *
  * \cgalNamedParamsBegin
  *   \cgalParamNBegin{vertex_point_map}

@@ -5,6 +5,7 @@
 
 #include "json.h"
 #include "options.h"
+#include "candidate_search.h"
 #include "progress.h"
 #include "report.h"
 
@@ -253,112 +254,27 @@ int run(const polycut::Options& opt)
 
   // --- boundary optimization (§3.2.2) on an approximate PolyCube, and the exact PolyCube (§4) --
   // of the labeling of the search; when that PolyCube keeps inverted elements and the search went
-  // on for realizability, also of the first valid, all-monotone labeling (where the paper's search
-  // stops). When relabelings for realizability were made in a PolyCube that keeps inverted
-  // elements, the same labeling is also solved without them (the measure of realizability is
-  // necessary, not sufficient: PC::solve_polycube_labeling()); when the best of these relabeled
-  // faces, keeps inverted elements and has fewer than the kept candidate, its final labeling is
-  // solved again. The candidate with the fewest inverted elements is kept.
-  const auto solve_labeling = [&](const PC::Polycube_labeling& l, std::vector<PC::Polycube_candidate>& made,
-                                  std::size_t solve_again_below) {
-    const std::string step =
-      "polycube (" + l.source +
-      (l.compactness != opt.compactness ? ", compactness " + std::to_string(l.compactness) : std::string()) + ")";
-    progress.begin(step);
-    const double sigma = 0.25;
-    if(opt.boundary_optimization)
-      parameters["boundary_alignment_sigma"] = sigma;
-    PC::solve_polycube_labeling(
-      mesh, l, made,
-      PC::parameters::solve_again_below(
-        solve_again_below,
-        PC::parameters::optimize_boundaries(
-          opt.boundary_optimization,
-          PC::parameters::repair_unrealizable_labeling(
-            opt.repair_realizability,
-            PC::parameters::untangling_work_limit(
-              opt.untangling_work_limit,
-              PC::parameters::untangling_time_limit(
-                opt.untangling_time_limit,
-                PC::parameters::tetgen_switches(
-                  opt.tetgen_switches,
-                  PC::parameters::boundary_alignment_sigma(sigma, parameters_at(l.compactness)).verbose(opt.verbose))))))));
-    std::string summary;
-    for(const PC::Polycube_candidate& c : made)
-    {
-      if(!c.boundary_optimization_error.empty() && !c.shared_boundary_optimization)
-        progress.warning(std::string("boundary optimization skipped: ") + c.boundary_optimization_error);
-      if(c.boundary_optimization_ran && !c.shared_boundary_optimization)
-        summary += "boundary optimization: " + std::to_string(c.boundary_optimization.faces_changed) + " faces changed; ";
-      summary += std::to_string(c.polycube.tets.tetrahedra.size()) + " tetrahedra, " +
-                 std::to_string(c.polycube.flipped_tetrahedra) + " inverted, " +
-                 std::to_string(c.polycube.flipped_triangles) + " flipped triangles" +
-                 (c.repair_realizability ? "" : " (without relabelings for realizability)") +
-                 (c.solved_again ? " (its final labeling solved again)" : "") +
-                 (c.polycube.charts_with_handles > 0
-                    ? " (" + std::to_string(c.polycube.charts_with_handles) + " charts with a handle: cannot be clean)"
-                    : std::string()) +
-                 "; ";
-    }
-    progress.end(step, summary.substr(0, summary.size() - 2));
-  };
-  std::unique_ptr<PC::Polycube_candidate> kept;
-  polycut::Json candidates = polycut::Json::array();
+  // on for realizability, also of the labeling before its chart splits and of the first valid,
+  // all-monotone labeling (where the paper's search stops); then the labelings at other compactness
+  // values, and the steps that make more labelings from the kept candidate (candidate_search.h).
+  // The candidate with the fewest inverted elements is kept.
+  polycut::Candidate_search<Mesh, decltype(parameters_at)> search(mesh, opt, progress, timing, parameters, parameters_at);
   polycut::Json compactness_retries = polycut::Json::array();
   std::size_t retries_run = 0;
-  std::size_t candidates_tried = 0;
-  bool kept_stronger_untangling = false;
-  polycut::Json level_splits = polycut::Json::object(); // the level splits' section (empty: not run)
-  polycut::Json chart_flips = polycut::Json::object();  // the chart flips' section (empty: not run)
-  polycut::Json misaligned_pieces = polycut::Json::object(); // the piece relabelings' section (empty: not run)
   if(opt.stage == polycut::Stage::POLYCUBE)
   {
-    const auto describe = [](const PC::Polycube_candidate& c) {
-      polycut::Json e = polycut::Json::object();
-      e["labeling"] = c.source;
-      e["compactness"] = c.compactness;
-      e["repair_realizability"] = c.repair_realizability;
-      e["solved_again"] = c.solved_again;
-      e["untangling_inner_iterations"] = c.untangling_inner_iterations;
-      e["untangling_stall_iterations"] = c.untangling_stall_iterations;
-      e["relabeled_faces"] = c.polycube.relabeled_faces;
-      e["realizability_moves"] = c.polycube.realizability_moves;
-      e["flipped_tetrahedra"] = c.polycube.flipped_tetrahedra;
-      e["flipped_triangles"] = c.polycube.flipped_triangles;
-      e["time_s"] = c.own_time();
-      return e;
-    };
-    // solves a labeling and keeps a candidate of it that has fewer inverted elements than the kept
-    // one; true when one was kept
-    const auto solve = [&](const std::string& source, double c, const std::vector<std::size_t>& l) {
-      bool replaced = false;
-      std::vector<PC::Polycube_candidate> made;
-      // its final labeling is solved again only when that can give the kept candidate
-      solve_labeling(PC::Polycube_labeling{source, c, l}, made, kept ? kept->inverted_elements() : std::size_t(-1));
-      for(PC::Polycube_candidate& m : made)
-      {
-        candidates.push_back(describe(m));
-        ++candidates_tried;
-        if(!kept || m.inverted_elements() < kept->inverted_elements())
-        {
-          kept.reset(new PC::Polycube_candidate(std::move(m)));
-          replaced = true;
-        }
-      }
-      return replaced;
-    };
     // the labeling of the search at compactness c, then, while inverted elements remain, the one
     // before its chart splits and the first valid, all-monotone one of that search
     const auto solve_labelings = [&](double c, const std::vector<std::size_t>& search_labels,
                                      const std::vector<std::size_t>& unsplit, const std::vector<std::size_t>& first_labels) {
-      solve("search", c, search_labels);
-      if(kept->inverted_elements() > 0 && !unsplit.empty())
-        solve("unsplit", c, unsplit);
-      if(kept->inverted_elements() > 0 && !first_labels.empty() && first_labels != unsplit)
-        solve("first_valid_monotone", c, first_labels);
+      search.solve("search", c, search_labels);
+      if(search.has_inverted_elements() && !unsplit.empty())
+        search.solve("unsplit", c, unsplit);
+      if(search.has_inverted_elements() && !first_labels.empty() && first_labels != unsplit)
+        search.solve("first_valid_monotone", c, first_labels);
     };
     if(given)
-      solve("given", opt.compactness, labels);
+      search.solve("given", opt.compactness, labels);
     else
       solve_labelings(opt.compactness, labels, unsplit_labels, first_valid_monotone_labels);
     // while inverted elements remain: the topological step again at other compactness values (not
@@ -366,7 +282,7 @@ int run(const polycut::Options& opt)
     double retry_time = 0.;
     for(double factor : given ? std::vector<double>() : opt.compactness_retries)
     {
-      if(kept->inverted_elements() == 0)
+      if(!search.has_inverted_elements())
         break;
       const double c = factor * opt.compactness;
       const std::string step = "labeling at compactness " + std::to_string(c);
@@ -399,203 +315,18 @@ int run(const polycut::Options& opt)
     }
     if(!opt.compactness_retries.empty())
       timing["compactness_retries"] = retry_time;
-    // while inverted elements remain: the charts of the kept candidate whose PolyCube face is not a
-    // valid polygon or that have a handle, split at a level of their axis (PC::split_charts_at_levels()),
-    // again from the result while that gives the kept candidate (3 rounds at most)
-    polycut::Json level_rounds = polycut::Json::array();
-    std::size_t level_rounds_run = 0;
-    double level_time = 0.;
-    // one round: the charts of the kept candidate holding `faces` split at a level, and the result
-    // solved; true when that gives the kept candidate
-    const auto level_split_round = [&](const std::vector<std::size_t>& faces, bool single) {
-      polycut::Json ls = polycut::Json::object();
-      ls["charts"] = faces.size();
-      ls["from"] = kept->source;
-      if(single)
-        ls["face"] = faces.front();
-      ++level_rounds_run;
-      const std::string step = "level splits of " + std::to_string(faces.size()) + " charts (" + kept->source + ")";
-      progress.begin(step);
-      const double c = kept->compactness;
-      const Labeling_parameters p = parameters_at(c);
-      const PC::Labeling_energy e(mesh, p);
-      const std::vector<std::size_t> from = kept->labels;
-      const PC::Level_split_result r = PC::split_charts_at_levels(mesh, e, from, faces, p);
-      ls["found"] = r.found;
-      ls["splits_tried"] = r.splits_tried;
-      ls["searches"] = r.searches;
-      if(r.found)
-      {
-        ls["quantile"] = r.quantile;
-        ls["rings"] = r.rings;
-        ls["searched"] = r.searched;
-        ls["unrealizable_score"] = r.unrealizable_score;
-      }
-      level_time += progress.end(step, r.found ? "a valid, all-monotone labeling (score " +
-                                                   std::to_string(r.unrealizable_score) + ")"
-                                               : std::string("no valid, all-monotone labeling"));
-      bool improved = false;
-      if(r.found)
-        improved = solve("level_split", c, r.labels);
-      ls["kept"] = improved;
-      level_rounds.push_back(ls);
-      return improved;
-    };
-    // the charts whose PolyCube face is not a valid polygon or that have a handle, with the number
-    // of their inverted triangles
-    const auto charts_to_split = [&]() {
-      std::vector<std::pair<std::size_t, std::size_t> > out;
-      for(const PC::Polycube_chart_defect& d : PC::polycube_chart_defects(mesh, kept->polycube))
-        if(d.polygon != "valid" || d.genus > 0)
-          out.emplace_back(d.face, d.inverted_triangles);
-      return out;
-    };
-    for(unsigned int round = 0; opt.level_splits && round < 3 && kept->inverted_elements() > 0; ++round)
-    {
-      std::vector<std::size_t> faces;
-      for(const auto& d : charts_to_split())
-        faces.push_back(d.first);
-      if(faces.empty())
-      {
-        polycut::Json ls = polycut::Json::object();
-        ls["charts"] = 0;
-        ls["from"] = kept->source;
-        ++level_rounds_run;
-        level_rounds.push_back(ls);
-        break;
-      }
-      if(!level_split_round(faces, false))
-        break;
-    }
-    // then, when several charts were split together and inverted elements remain: each of them
-    // alone (at most 3, those with the most inverted triangles first), each from the kept candidate;
-    // after a kept round, the next is taken among the charts to split of the new kept candidate
-    // (those of the old one may be split or valid now)
-    if(opt.level_splits && kept->inverted_elements() > 0)
-    {
-      const auto sorted_charts_to_split = [&]() {
-        std::vector<std::pair<std::size_t, std::size_t> > charts = charts_to_split();
-        std::stable_sort(charts.begin(), charts.end(),
-                         [](const std::pair<std::size_t, std::size_t>& x, const std::pair<std::size_t, std::size_t>& y) {
-                           return x.second > y.second;
-                         });
-        return charts;
-      };
-      std::vector<std::pair<std::size_t, std::size_t> > charts = sorted_charts_to_split();
-      const bool several = charts.size() > 1;
-      std::vector<std::size_t> tried; // the faces of the charts split alone
-      for(std::size_t k = 0; several && k < 3 && kept->inverted_elements() > 0; ++k)
-      {
-        const auto next = std::find_if(charts.begin(), charts.end(), [&](const std::pair<std::size_t, std::size_t>& d) {
-          return std::find(tried.begin(), tried.end(), d.first) == tried.end();
-        });
-        if(next == charts.end())
-          break;
-        tried.push_back(next->first);
-        if(level_split_round(std::vector<std::size_t>(1, next->first), true))
-          charts = sorted_charts_to_split();
-      }
-    }
-    if(level_rounds_run > 0)
-    {
-      level_splits["rounds"] = level_rounds;
-      timing["level_splits"] = level_time;
-    }
-    // a face of each defective chart of the kept candidate (PC::polycube_chart_defects())
-    const auto defective_chart_faces = [&]() {
-      std::vector<std::size_t> faces;
-      for(const PC::Polycube_chart_defect& d : PC::polycube_chart_defects(mesh, kept->polycube))
-        faces.push_back(d.face);
-      return faces;
-    };
-    // then, while inverted elements remain: the misaligned charts near the kept candidate's
-    // defective charts flipped to the opposite label of their axis (PC::flip_misaligned_charts()),
-    // and that labeling solved
-    if(opt.chart_flips && kept->inverted_elements() > 0)
-    {
-      const std::string step = "chart flips (" + kept->source + ")";
-      progress.begin(step);
-      const std::vector<std::size_t> faces = defective_chart_faces();
-      const double c = kept->compactness;
-      chart_flips["from"] = kept->source;
-      chart_flips["defective_charts"] = faces.size();
-      const PC::Chart_flip_result r = PC::flip_misaligned_charts(mesh, kept->labels, faces, parameters_at(c));
-      chart_flips["misaligned_charts"] = r.misaligned_charts;
-      chart_flips["flipped_charts"] = r.flipped_faces.size();
-      polycut::Json flipped = polycut::Json::array();
-      for(std::size_t k = 0; k < r.flipped_faces.size(); ++k)
-      {
-        polycut::Json fj = polycut::Json::object();
-        fj["face"] = r.flipped_faces[k];
-        fj["alignment"] = r.alignments[k];
-        flipped.push_back(fj);
-      }
-      chart_flips["flipped"] = flipped;
-      const double t = progress.end(step, std::to_string(r.flipped_faces.size()) + " of " +
-                                            std::to_string(r.misaligned_charts) + " misaligned charts flipped");
-      chart_flips["kept"] = r.found && solve("chart_flip", c, r.labels);
-      timing["chart_flips"] = t;
-    }
-    // then, while inverted elements remain: the pieces of the charts near the kept candidate's
-    // defective charts whose faces look against their label, relabeled (with a wall of another
-    // axis when they get the opposite label: PC::relabel_misaligned_pieces()), and that labeling solved
-    if(opt.misaligned_pieces && kept->inverted_elements() > 0)
-    {
-      const std::string step = "misaligned pieces (" + kept->source + ")";
-      progress.begin(step);
-      const std::vector<std::size_t> faces = defective_chart_faces();
-      const double c = kept->compactness;
-      misaligned_pieces["from"] = kept->source;
-      misaligned_pieces["defective_charts"] = faces.size();
-      const PC::Piece_relabel_result r = PC::relabel_misaligned_pieces(mesh, kept->labels, faces, parameters_at(c));
-      misaligned_pieces["misaligned_pieces"] = r.misaligned_pieces;
-      misaligned_pieces["relabeled_pieces"] = r.relabeled_faces.size();
-      polycut::Json relabeled = polycut::Json::array();
-      for(std::size_t k = 0; k < r.relabeled_faces.size(); ++k)
-      {
-        polycut::Json pj = polycut::Json::object();
-        pj["face"] = r.relabeled_faces[k];
-        pj["faces"] = r.piece_sizes[k];
-        pj["wall_faces"] = r.wall_sizes[k];
-        pj["label"] = r.piece_labels[k];
-        pj["alignment"] = r.alignments[k];
-        relabeled.push_back(pj);
-      }
-      misaligned_pieces["relabeled"] = relabeled;
-      if(r.found)
-        misaligned_pieces["turning_points"] = r.turning_points;
-      const double t = progress.end(step, std::to_string(r.relabeled_faces.size()) + " of " +
-                                            std::to_string(r.misaligned_pieces) + " misaligned pieces relabeled");
-      misaligned_pieces["kept"] = r.found && solve("misaligned_pieces", c, r.labels);
-      timing["misaligned_pieces"] = t;
-    }
-    // when every candidate keeps inverted elements: the kept one's labeling once more with a stronger
-    // untangling (the untangling is chaotic: kept only when it leaves fewer inverted elements)
-    if(opt.stronger_untangling && kept->inverted_elements() > 0)
-    {
-      const std::string step = "polycube (" + kept->source + ", stronger untangling)";
-      progress.begin(step);
-      PC::Polycube_candidate s = PC::solve_polycube_candidate_again(
-        mesh, *kept,
-        PC::parameters::number_of_untangling_inner_iterations(
-          2u * kept->untangling_inner_iterations,
-          PC::parameters::untangling_stall_iterations(
-            2u * kept->untangling_stall_iterations,
-            PC::parameters::untangling_work_limit(
-              opt.untangling_work_limit,
-              PC::parameters::untangling_time_limit(
-                opt.untangling_time_limit, PC::parameters::tetgen_switches(opt.tetgen_switches).verbose(opt.verbose))))));
-      const double t = progress.end(step, std::to_string(s.polycube.flipped_tetrahedra) + " inverted, " +
-                                            std::to_string(s.polycube.flipped_triangles) + " flipped triangles");
-      timing["stronger_untangling"] = t;
-      candidates.push_back(describe(s));
-      ++candidates_tried;
-      if(s.inverted_elements() < kept->inverted_elements())
-      {
-        kept.reset(new PC::Polycube_candidate(std::move(s)));
-        kept_stronger_untangling = true;
-      }
-    }
+    if(opt.level_splits)
+      search.split_charts_at_levels();
+    if(opt.chart_flips)
+      search.flip_misaligned_charts();
+    if(opt.misaligned_pieces)
+      search.relabel_misaligned_pieces();
+    if(opt.stronger_untangling)
+      search.untangle_stronger();
+  }
+  const PC::Polycube_candidate* const kept = search.kept(); // null below stage polycube
+  if(kept)
+  {
     labels = kept->labels;
     if(opt.boundary_optimization)
     {
@@ -659,10 +390,10 @@ int run(const polycut::Options& opt)
     j["solved_again"] = kept->solved_again;
     j["untangling_inner_iterations"] = kept->untangling_inner_iterations;
     j["untangling_stall_iterations"] = kept->untangling_stall_iterations;
-    j["candidates"] = candidates;
-    j["level_splits"] = level_splits;
-    j["chart_flips"] = chart_flips;
-    j["misaligned_pieces"] = misaligned_pieces;
+    j["candidates"] = search.candidates();
+    j["level_splits"] = search.level_splits();
+    j["chart_flips"] = search.chart_flips();
+    j["misaligned_pieces"] = search.misaligned_pieces();
     j["tetrahedra"] = pc.tets.tetrahedra.size();
     j["points"] = pc.tets.points.size();
     j["flipped_tetrahedra"] = pc.flipped_tetrahedra;
@@ -766,7 +497,7 @@ int run(const polycut::Options& opt)
     write_or_throw(PC::write_medit((outdir / "tets.mesh").string(), pc.tets, input_points), outdir / "tets.mesh");
     write_or_throw(PC::write_medit((outdir / "polycube_tets.mesh").string(), pc.tets, pc.polycube_points),
                    outdir / "polycube_tets.mesh");
-    if(candidates_tried > 1)
+    if(search.candidates_tried() > 1)
       progress.message("kept the exact PolyCube of the " +
                        std::string(kept->source == "search"                 ? "labeling of the search"
                                    : kept->source == "given"                ? "given labeling"
@@ -779,7 +510,7 @@ int run(const polycut::Options& opt)
                        (kept->compactness != opt.compactness ? " at compactness " + std::to_string(kept->compactness) : std::string()) +
                        (kept->repair_realizability ? "" : " without relabelings for realizability") +
                        (kept->solved_again ? " (its final labeling solved again)" : "") +
-                       (kept_stronger_untangling ? " with the stronger untangling" : "") +
+                       (search.kept_stronger_untangling() ? " with the stronger untangling" : "") +
                        " (fewer inverted elements)");
     for(const std::string& w : pc.warnings)
       progress.warning(w);

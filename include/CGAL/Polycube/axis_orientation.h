@@ -191,8 +191,8 @@ inline Rotation3 smallest_equivalent_rotation(const Rotation3& r)
  * of 9 × 9 × 9 points over the cube `[-tan(π/8), tan(π/8)]³` (about 6 degrees apart), each of the
  * 4 best of them (and the identity) refined by coordinate descent over rotations about the axes
  * (steps of 3 degrees halved down to 1e-9 radians). Of the 24 equivalent rotations, the one of
- * smallest angle is returned. The search is deterministic; it costs about 10⁴ evaluations of the
- * misalignment, each one pass over the faces (0.1 s for 10⁴ faces).
+ * smallest angle is returned. The search is deterministic; it costs a few thousand evaluations of
+ * the misalignment, each one pass over the faces (about 0.25 s for 25,000 faces).
  *
  * This is not in the paper (§5 names the dependence on the input orientation as a limitation); see
  * `Axis_orientation::gain()` to decide whether a rotation is worth applying.

@@ -1,8 +1,10 @@
-// Labels the faces of a closed triangle mesh with the PolyCut initial labeling (§3.1), improves it
-// by hill climbing (§3.2) into a valid labeling with monotone boundaries, and writes the labels and
-// a coloured PLY.
+// Rotates a closed triangle mesh to the axes its faces look most along when that gains enough (as
+// `polycut --orientation best` does), labels its faces with the PolyCut initial labeling (§3.1),
+// improves it by hill climbing (§3.2) into a valid labeling with monotone boundaries, and writes
+// the labels and a coloured PLY (of the rotated mesh).
 //   label_faces_example [mesh.off] [compactness]
 #include <CGAL/Polycube/IO/labels.h>
+#include <CGAL/Polycube/axis_orientation.h>
 #include <CGAL/Polycube/hill_climbing.h>
 #include <CGAL/Polycube/label_faces.h>
 #include <CGAL/Polycube/read_input_mesh.h>
@@ -10,6 +12,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <array>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -34,6 +37,22 @@ int main(int argc, char** argv)
     std::cerr << filename << ": " << e.what() << std::endl;
     return EXIT_FAILURE;
   }
+
+  // a PolyCube is made of axis-aligned faces: a part given at an angle is rotated first
+  const PC::Axis_orientation orientation = PC::best_axis_orientation(mesh);
+  std::cout << "misalignment " << orientation.input_misalignment << ", " << orientation.misalignment
+            << " after a rotation of " << orientation.angle << " degrees";
+  if(orientation.gain() >= 0.25)
+  {
+    for(Mesh::Vertex_index v : vertices(mesh))
+    {
+      const K::Point_3& p = mesh.point(v);
+      const std::array<double, 3> q = orientation.rotate({{p.x(), p.y(), p.z()}});
+      mesh.point(v) = K::Point_3(q[0], q[1], q[2]);
+    }
+    std::cout << ": rotated";
+  }
+  std::cout << "\n";
 
   auto label = mesh.add_property_map<Mesh::Face_index, std::size_t>("f:label", 0).first;
   const PC::Initial_labeling_result r = PC::label_faces(mesh, label, PC::parameters::compactness(compactness));

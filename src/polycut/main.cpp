@@ -100,10 +100,15 @@ int run(const polycut::Options& opt)
     }
   report["orientation"] = polycut::orientation_section(orientation, opt.best_orientation() ? "best" : "input", rotated);
   timing["orientation"] = progress.end(
-    "orientation", (rotated ? "rotated by " + std::to_string(orientation.angle) + " degrees"
-                            : std::string("input axes")) +
-                     ", misalignment " + std::to_string(orientation.input_misalignment) + " -> " +
-                     std::to_string(rotated ? orientation.misalignment : orientation.input_misalignment));
+    "orientation", rotated ? "rotated by " + std::to_string(orientation.angle) + " degrees, misalignment " +
+                               std::to_string(orientation.input_misalignment) + " -> " +
+                               std::to_string(orientation.misalignment)
+                           : "input axes, misalignment " + std::to_string(orientation.input_misalignment) +
+                               " (a rotation of " + std::to_string(orientation.angle) + " degrees would gain " +
+                               std::to_string(orientation.gain()) +
+                               (opt.best_orientation() ? ", below " + std::to_string(polycut::min_orientation_gain)
+                                                       : std::string("; --orientation input")) +
+                               ")");
   // the turning points on the input's surface
   const auto in_input_axes = [&](PC::Monotonicity_analysis m) {
     if(rotated)

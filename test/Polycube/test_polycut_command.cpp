@@ -1182,6 +1182,7 @@ TEST(PolycutCommand, RotatesAMisorientedInputToItsBestAxes)
   EXPECT_FALSE(ri["orientation"]["rotated"].b);
   EXPECT_NEAR(ri["orientation"]["angle_deg"].number, 30., 1e-3);
   EXPECT_EQ(ri["parameters"]["orientation"].string, "input");
+  EXPECT_NE(r.output.find("orientation: input axes"), std::string::npos) << r.output;
 
   // a given labeling is read in the input's axes, unless --orientation best is given: the labels.txt
   // of the rotated run gives its PolyCube again

@@ -427,6 +427,7 @@ int run(const polycut::Options& opt)
     j["refined_edges"] = pc.refined_edges;
     j["collapsed_edges"] = pc.collapsed_edges;
     j["refilled_cavities"] = pc.refilled_cavities;
+    j["tetrahedron_flips"] = pc.tetrahedron_flips;
     j["reembedded_charts"] = pc.reembedded_charts;
     j["unfolded_sides"] = pc.unfolded_sides;
     j["surface_self_intersects"] = pc.surface_self_intersects;

@@ -1462,6 +1462,142 @@ TEST_F(ExactPolycubeDisplacedVertex, CavitiesRefilledAroundInvertedTetrahedra)
   EXPECT_LE(tets.points.size(), r.tets.points.size()); // each cavity's new vertex replaces one of its own
 }
 
+namespace {
+
+// the facets of `t` in one tetrahedron only (its boundary), each sorted
+std::multiset<std::array<std::size_t, 3> > boundary_facets(const PC::Tetrahedral_mesh& t)
+{
+  std::map<std::array<std::size_t, 3>, int> count;
+  for(const auto& T : t.tetrahedra)
+    for(int skip = 0; skip < 4; ++skip)
+    {
+      std::array<std::size_t, 3> f;
+      std::size_t n = 0;
+      for(int k = 0; k < 4; ++k)
+        if(k != skip)
+          f[n++] = T[std::size_t(k)];
+      std::sort(f.begin(), f.end());
+      ++count[f];
+    }
+  std::multiset<std::array<std::size_t, 3> > out;
+  for(const auto& fc : count)
+    if(fc.second == 1)
+      out.insert(fc.first);
+  return out;
+}
+
+// `tets` made positive in the input by swapping two vertices where needed
+void orient_positively(PC::Tetrahedral_mesh& tets)
+{
+  for(auto& T : tets.tetrahedra)
+    if(PC::internal::is_inverted_tetrahedron(T, tets.points))
+      std::swap(T[2], T[3]);
+}
+
+// flips `tets` (PolyCube points h) and checks that the inverted tetrahedra go (to `expected_left`),
+// while the input stays positive with the same volume and boundary and the points stay
+std::size_t expect_flips(PC::Tetrahedral_mesh& tets, std::vector<V3>& h, std::size_t expected_left)
+{
+  const auto input_before = total_and_negative_volume(tets, tets.points);
+  EXPECT_EQ(input_before.second, 0u);
+  const auto boundary_before = boundary_facets(tets);
+  const std::vector<V3> points = tets.points, image = h;
+  const std::size_t flips = PC::internal::flip_inverted_tetrahedra(tets, h, {}, {});
+  EXPECT_EQ(total_and_negative_volume(tets, h).second, expected_left);
+  const auto input_after = total_and_negative_volume(tets, tets.points);
+  EXPECT_EQ(input_after.second, 0u);
+  EXPECT_NEAR(input_after.first, input_before.first, 1e-12);
+  EXPECT_EQ(boundary_facets(tets), boundary_before);
+  EXPECT_EQ(tets.points, points);
+  EXPECT_EQ(h, image); // without surface triangles nor moves
+  return flips;
+}
+
+} // namespace
+
+// two tetrahedra on a facet, the apex of the second moved inside the first in the PolyCube: the 2-3
+// flip of the facet makes three tetrahedra around the edge between the apexes, positive in both
+TEST(TetrahedronFlips, TwoThreeFlipOfTheFacetOfAnInvertedTetrahedron)
+{
+  PC::Tetrahedral_mesh tets;
+  tets.points = {{{0., 0., 0.}}, {{1., 0., 0.}}, {{0., 1., 0.}}, {{0.25, 0.25, 1.}}, {{0.25, 0.25, -1.}}};
+  tets.number_of_surface_points = 5;
+  tets.tetrahedra = {{{0, 1, 2, 3}}, {{2, 1, 0, 4}}};
+  orient_positively(tets);
+  std::vector<V3> h = tets.points;
+  h[4] = {{0.25, 0.25, 0.5}};
+  ASSERT_EQ(total_and_negative_volume(tets, h).second, 1u);
+  EXPECT_EQ(expect_flips(tets, h, 0), 1u);
+  EXPECT_EQ(tets.tetrahedra.size(), 3u);
+  for(const auto& T : tets.tetrahedra) // around the new edge (3, 4)
+    EXPECT_TRUE(std::count(T.begin(), T.end(), 3u) == 1 && std::count(T.begin(), T.end(), 4u) == 1);
+}
+
+// the same, but in the input the segment between the apexes misses the facet: the flip would invert
+// the input, so nothing is flipped
+TEST(TetrahedronFlips, NoFlipThatInvertsTheInput)
+{
+  PC::Tetrahedral_mesh tets;
+  tets.points = {{{0., 0., 0.}}, {{1., 0., 0.}}, {{0., 1., 0.}}, {{0.25, 0.25, 1.}}, {{2., 2., -1.}}};
+  tets.number_of_surface_points = 5;
+  tets.tetrahedra = {{{0, 1, 2, 3}}, {{2, 1, 0, 4}}};
+  orient_positively(tets);
+  std::vector<V3> h = tets.points;
+  h[4] = {{0.25, 0.25, 0.5}};
+  ASSERT_EQ(total_and_negative_volume(tets, h).second, 1u);
+  const auto before = tets.tetrahedra;
+  EXPECT_EQ(expect_flips(tets, h, 1), 0u);
+  EXPECT_EQ(tets.tetrahedra, before);
+}
+
+// k tetrahedra around the edge (u, w) of a bipyramid over a k-gon, u and w moved sideways past the
+// polygon in the PolyCube: the edge is removed, its ring triangulated anew (3-2, 4-4, ... flips)
+TEST(TetrahedronFlips, EdgeRemovalsOfBipyramids)
+{
+  for(std::size_t k = 3; k <= 6; ++k)
+  {
+    PC::Tetrahedral_mesh tets;
+    tets.points = {{{0., 0., 1.}}, {{0., 0., -1.}}};
+    for(std::size_t i = 0; i < k; ++i)
+    {
+      const double a = 2. * CGAL_PI * double(i) / double(k);
+      tets.points.push_back({{std::cos(a), std::sin(a), 0.}});
+    }
+    tets.number_of_surface_points = tets.points.size();
+    for(std::size_t i = 0; i < k; ++i)
+      tets.tetrahedra.push_back({{0, 1, 2 + i, 2 + (i + 1) % k}});
+    orient_positively(tets);
+    std::vector<V3> h = tets.points;
+    h[0] = {{1.5, 0., 1.}};
+    h[1] = {{1.5, 0., -1.}};
+    ASSERT_GT(total_and_negative_volume(tets, h).second, 0u) << k;
+    EXPECT_GT(expect_flips(tets, h, 0), 0u) << k;
+    EXPECT_EQ(tets.tetrahedra.size(), 2 * (k - 2)) << k;
+    for(const auto& T : tets.tetrahedra) // the edge (u, w) is gone
+      EXPECT_FALSE(std::count(T.begin(), T.end(), 0u) == 1 && std::count(T.begin(), T.end(), 1u) == 1) << k;
+  }
+}
+
+// the polygon triangulations behind the edge removals: the Catalan numbers, each of k - 2 triangles
+TEST(TetrahedronFlips, PolygonTriangulations)
+{
+  const std::size_t catalan[] = {1, 1, 2, 5, 14, 42, 132};
+  for(std::size_t k = 3; k <= 8; ++k)
+  {
+    std::vector<std::vector<std::array<std::size_t, 3> > > ts;
+    PC::internal::polygon_triangulations(0, k - 1, ts);
+    EXPECT_EQ(ts.size(), catalan[k - 2]) << k;
+    std::set<std::vector<std::array<std::size_t, 3> > > distinct;
+    for(auto t : ts)
+    {
+      EXPECT_EQ(t.size(), k - 2);
+      std::sort(t.begin(), t.end());
+      distinct.insert(t);
+    }
+    EXPECT_EQ(distinct.size(), ts.size()) << k;
+  }
+}
+
 // the larger sets of interior vertices whose cavity is filled again when no single vertex, pair or
 // triangle of them repairs it: the paths u - w - x (x not a neighbour of u), then u with its
 // interior neighbours within one and two steps, as long as they are small enough

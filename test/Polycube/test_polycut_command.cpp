@@ -535,7 +535,7 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   for(const char* k : {"tetrahedra", "flipped_tetrahedra", "flipped_triangles", "max_planarity_deviation", "iterations",
                        "relabeled_faces", "merged_charts", "invalid_chart_polygons", "straightened_boundary_vertices",
                        "enforced_side_orders", "contradictory_chart_sides", "realizability_moves", "local_moves",
-                       "unfolded_sides", "locally_relabeled_faces", "fan_relabeled_faces", "refined_edges", "collapsed_edges", "refilled_cavities", "reembedded_charts", "split_edges", "split_tetrahedra", "split_facets", "labeling", "repair_realizability", "solved_again", "candidates",
+                       "unfolded_sides", "locally_relabeled_faces", "fan_relabeled_faces", "refined_edges", "collapsed_edges", "refilled_cavities", "tetrahedron_flips", "reembedded_charts", "split_edges", "split_tetrahedra", "split_facets", "labeling", "repair_realizability", "solved_again", "candidates",
                        "charts_with_handles", "chart_defects", "level_splits", "chart_flips", "misaligned_pieces"})
     EXPECT_TRUE(rep["polycube"].has(k)) << k;
   // the labeling of the search first; the one before its chart splits and the first valid, all-monotone one only

@@ -20,6 +20,7 @@
 #include <CGAL/Polycube/internal/deformation_cavity_refill.h>
 #include <CGAL/Polycube/internal/deformation_edge_collapse.h>
 #include <CGAL/Polycube/internal/deformation_edge_split.h>
+#include <CGAL/Polycube/internal/deformation_tet_flips.h>
 #include <CGAL/Polycube/internal/deformation_local_moves.h>
 #include <CGAL/Polycube/internal/deformation_fan_relabel.h>
 #include <CGAL/Polycube/internal/deformation_unfold_sides.h>
@@ -81,6 +82,7 @@ struct Polycube_result
   std::size_t unfolded_sides = 0;                    ///< chart sides whose vertices were out of order along their PolyCube edge after the untangling, placed again by arc length
   std::size_t refined_edges = 0;                     ///< interior edges of tetrahedra inverted after the untangling split at a new vertex (midpoint in the input), each kept when fewer tetrahedra around it are inverted; counted in `tets`
   std::size_t collapsed_edges = 0;                   ///< edges of tetrahedra inverted after the edge splits collapsed into one of their ends, removing an interior vertex, each when the input stays positive and fewer tetrahedra of its star are inverted; counted in `tets`
+  std::size_t tetrahedron_flips = 0;                 ///< flips (2-3 flips of an interior facet, removals of an interior edge with a new triangulation of its ring) of tetrahedra inverted after the cavities were filled again, each with its new tetrahedra positive in the input and fewer of them inverted in the PolyCube, some followed by greedy moves of the vertices around them; the connectivity of `tets` changes, its points stay
   std::size_t refilled_cavities = 0;                 ///< cavities around tetrahedra inverted after the edge splits and collapses (the stars of a few neighbouring interior vertices: one, two, three, or an interior vertex with its interior neighbours within one or two steps) filled again by a cone from one new vertex, placed at the centre of its kernel in the input and in the PolyCube; counted in `tets`
   std::size_t reembedded_charts = 0;                  ///< charts with inverted triangles after the untangling embedded again in their PolyCube face (mean value weights on the input, boundary kept or placed by arc length), the volume untangled with the surface fixed; kept when that leaves fewer inverted elements
   std::size_t locally_relabeled_faces = 0;           ///< faces alone in their chart at a corner, inverted after the untangling, relabeled with their vertices snapped to the planes of their new charts (they count in `relabeled_faces`)
@@ -197,7 +199,14 @@ struct Polycube_result
  * and in the PolyCube at the centre of the kernel of the cavity's boundary (the point farthest
  * inside the planes of its faces, an exact linear program); this is made when the input cone is
  * positive and the PolyCube cone has fewer inverted tetrahedra than the cavity, and the greedy pass
- * runs again (`Polycube_result::refilled_cavities`).
+ * runs again (`Polycube_result::refilled_cavities`). Tetrahedra inverted after that are flipped
+ * away with their vertices kept: the 2-3 flip of one of their interior facets, or the removal of
+ * one of their interior edges with a new triangulation of its ring (3-2, 4-4, ... flips), made when
+ * the new tetrahedra are positive in the input (they then fill the same region: the input stays a
+ * valid mesh with the same surface triangles) and fewer of them are inverted in the PolyCube; else
+ * two flips that together leave fewer inverted, or, when few tetrahedra are inverted, a flip around
+ * one followed by greedy moves of the vertices around it; the greedy pass runs again
+ * (`Polycube_result::tetrahedron_flips`).
  *
  * \tparam TriangleMesh a model of `FaceListGraph`
  * \tparam NamedParameters a sequence of \ref Polycube_namedparameters "Named Parameters"
@@ -763,6 +772,20 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
         res.local_moves += internal::greedy_local_untangling(res.tets, tris, work_labels, points.size(), h);
         if(verbose)
           std::cerr << "polycube: " << res.refilled_cavities << " cavities of inverted tetrahedra filled again: "
+                    << internal::count_inverted_tetrahedra(res.tets, h) << " tetrahedra inverted" << std::endl;
+      }
+    }
+    // tetrahedra still inverted with every vertex kept (a surface triangle on its chart plane and an
+    // interior vertex a hair outside it): flipped away, in the input and in the PolyCube, when the
+    // new tetrahedra are positive in the input; then the greedy moves again
+    if(internal::count_inverted_tetrahedra(res.tets, h) > 0)
+    {
+      res.tetrahedron_flips = internal::flip_inverted_tetrahedra(res.tets, h, tris, work_labels);
+      if(res.tetrahedron_flips > 0)
+      {
+        res.local_moves += internal::greedy_local_untangling(res.tets, tris, work_labels, points.size(), h);
+        if(verbose)
+          std::cerr << "polycube: " << res.tetrahedron_flips << " flips of inverted tetrahedra: "
                     << internal::count_inverted_tetrahedra(res.tets, h) << " tetrahedra inverted" << std::endl;
       }
     }

@@ -1462,6 +1462,24 @@ TEST_F(ExactPolycubeDisplacedVertex, CavitiesRefilledAroundInvertedTetrahedra)
   EXPECT_LE(tets.points.size(), r.tets.points.size()); // each cavity's new vertex replaces one of its own
 }
 
+// the greedy moves restricted strictly to a region (every vertex but the displaced one) move no
+// vertex outside it, not even in their paired moves, and never leave more inverted elements
+TEST_F(ExactPolycubeDisplacedVertex, StrictRegionOfTheGreedyMoves)
+{
+  std::vector<char> region(h.size(), 1);
+  region[ns] = 0;
+  const std::vector<std::size_t> labels = r.labels;
+  const std::vector<V3> start = h;
+  const std::size_t inverted = before + PC::internal::count_flipped_triangles(tris, labels, h);
+  PC::internal::Greedy_local_untangler untangler(tets, tris, labels, ns, h);
+  untangler.restrict_to(&region, true);
+  untangler.single_passes(10);
+  untangler.paired_rounds(4);
+  EXPECT_EQ(h[ns], start[ns]);
+  EXPECT_LE(PC::internal::count_inverted_tetrahedra(tets, h) + PC::internal::count_flipped_triangles(tris, labels, h),
+            inverted);
+}
+
 namespace {
 
 // the facets of `t` in one tetrahedron only (its boundary), each sorted

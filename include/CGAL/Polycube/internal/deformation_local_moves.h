@@ -114,9 +114,15 @@ public:
         vertex_tris_[v].push_back(f);
   }
 
-  // only the vertices v with (*region)[v] != 0 move, and only the inverted elements with such a
-  // vertex are tried (nullptr: all of them)
-  void restrict_to(const std::vector<char>* region) { region_ = region; }
+  // only the inverted elements with a vertex v with (*region)[v] != 0 are tried, and only such
+  // vertices make single moves (nullptr: all of them); with `strict`, the paired moves also move
+  // only such vertices (without it, they can move the other vertices of the elements they try), so
+  // that only the stars of the region change
+  void restrict_to(const std::vector<char>* region, bool strict = false)
+  {
+    region_ = region;
+    strict_region_ = strict;
+  }
 
   // at most `max_passes` passes of single moves over the vertices of the inverted elements;
   // returns the number of moves kept
@@ -523,7 +529,7 @@ private:
     for(std::size_t v : vertices)
     {
       const std::array<bool, 3> free = free_axes(v);
-      if(!free[0] && !free[1] && !free[2])
+      if((!free[0] && !free[1] && !free[2]) || (strict_region_ && !in_region(v)))
         continue;
       const Vec3 old = h_[v];
       // the lines: the free axes and the gradient of E
@@ -563,6 +569,8 @@ private:
         others.erase(v);
         for(std::size_t u : others)
         {
+          if(strict_region_ && !in_region(u))
+            continue;
           const Vec3 keep = h_[u];
           if(improve(u))
             j.emplace_back(u, keep);
@@ -610,6 +618,7 @@ private:
   std::vector<std::vector<std::size_t> > vertex_tets_, vertex_tris_;
   std::size_t paired_calls_ = 0;
   const std::vector<char>* region_ = nullptr;
+  bool strict_region_ = false;
 };
 
 // Moves the points `h` of the tetrahedral mesh (the first `number_of_surface_points` are the

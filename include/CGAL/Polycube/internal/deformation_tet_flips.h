@@ -262,7 +262,13 @@ public:
         apply(first);
         local_mesh(after_mesh);
         std::vector<Vec3> g = h_;
-        greedy_local_untangling(after_mesh, local_tris, local_labels, ns, g, 10, &region);
+        {
+          // only the region moves (strictly: `after_mesh` holds the whole stars of the region only)
+          Greedy_local_untangler untangler(after_mesh, local_tris, local_labels, ns, g);
+          untangler.restrict_to(&region, true);
+          untangler.single_passes(10);
+          untangler.paired_rounds(4);
+        }
         const std::size_t after = count_region(after_mesh, local_tris, local_labels, g);
         for(std::size_t v : vertices)
           region[v] = 0;

@@ -196,7 +196,7 @@ public:
   // vertex), kept when the region then has fewer inverted elements; at most `max_first` flips are
   // tried. Returns whether one was kept (the points `h` moved then).
   bool flip_with_moves(std::size_t t, const std::vector<Tri>& tris, const std::vector<std::size_t>& labels,
-                       const std::vector<std::vector<std::size_t> >& vertex_tris, std::size_t max_first = 200)
+                       const std::vector<std::vector<std::size_t> >& vertex_tris, std::size_t max_first = 32)
   {
     const std::size_t ns = tets_.number_of_surface_points;
     std::vector<std::size_t> around;

@@ -1596,6 +1596,39 @@ TEST(TetrahedronFlips, EdgeRemovalsOfBipyramids)
   }
 }
 
+// on the exact PolyCube of a sphere (a cube): flips that keep the input positive but invert
+// tetrahedra in the PolyCube (a 2-3 flip, an edge removal) are undone by the flips of the inverted
+// tetrahedra
+TEST(TetrahedronFlips, UndoFlipsThatInvertedTetrahedraOfASpherePolycube)
+{
+  const Mesh m = make_sphere(8);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  const PC::Polycube_result r = PC::compute_exact_polycube(m, labels);
+  ASSERT_EQ(r.flipped_tetrahedra + r.flipped_triangles, 0u);
+  for(const bool edge_removal : {false, true})
+  {
+    PC::Tetrahedral_mesh tets = r.tets;
+    std::vector<V3> h = r.polycube_points;
+    // the first flip (in tetrahedron order) of the wanted kind that inverts tetrahedra
+    bool made = false;
+    {
+      PC::internal::Tet_flipper flipper(tets, h);
+      for(std::size_t t = 0; t < tets.tetrahedra.size() && !made; ++t)
+        for(const PC::internal::Tet_flip& f : flipper.flips_of(t))
+          if(flipper.gain(f) < 0 && (f.removed.size() == 2) != edge_removal)
+          {
+            flipper.apply(f);
+            made = true;
+            break;
+          }
+      flipper.compact();
+    }
+    ASSERT_TRUE(made) << edge_removal;
+    ASSERT_GT(total_and_negative_volume(tets, h).second, 0u);
+    EXPECT_GT(expect_flips(tets, h, 0), 0u) << edge_removal;
+  }
+}
+
 // the polygon triangulations behind the edge removals: the Catalan numbers, each of k - 2 triangles
 TEST(TetrahedronFlips, PolygonTriangulations)
 {

@@ -1531,6 +1531,19 @@ std::size_t expect_flips(PC::Tetrahedral_mesh& tets, std::vector<V3>& h, std::si
   return flips;
 }
 
+// two tetrahedra on the facet (0, 1, 2), apexes (0.25, 0.25, 1) and `apex` in the input, the
+// second apex inside the first tetrahedron in the PolyCube (which inverts the second)
+void two_tetrahedra_on_a_facet(const V3& apex, PC::Tetrahedral_mesh& tets, std::vector<V3>& h)
+{
+  tets.points = {{{0., 0., 0.}}, {{1., 0., 0.}}, {{0., 1., 0.}}, {{0.25, 0.25, 1.}}, apex};
+  tets.number_of_surface_points = 5;
+  tets.tetrahedra = {{{0, 1, 2, 3}}, {{2, 1, 0, 4}}};
+  orient_positively(tets);
+  h = tets.points;
+  h[4] = {{0.25, 0.25, 0.5}};
+  ASSERT_EQ(total_and_negative_volume(tets, h).second, 1u);
+}
+
 } // namespace
 
 // two tetrahedra on a facet, the apex of the second moved inside the first in the PolyCube: the 2-3
@@ -1538,13 +1551,8 @@ std::size_t expect_flips(PC::Tetrahedral_mesh& tets, std::vector<V3>& h, std::si
 TEST(TetrahedronFlips, TwoThreeFlipOfTheFacetOfAnInvertedTetrahedron)
 {
   PC::Tetrahedral_mesh tets;
-  tets.points = {{{0., 0., 0.}}, {{1., 0., 0.}}, {{0., 1., 0.}}, {{0.25, 0.25, 1.}}, {{0.25, 0.25, -1.}}};
-  tets.number_of_surface_points = 5;
-  tets.tetrahedra = {{{0, 1, 2, 3}}, {{2, 1, 0, 4}}};
-  orient_positively(tets);
-  std::vector<V3> h = tets.points;
-  h[4] = {{0.25, 0.25, 0.5}};
-  ASSERT_EQ(total_and_negative_volume(tets, h).second, 1u);
+  std::vector<V3> h;
+  two_tetrahedra_on_a_facet({{0.25, 0.25, -1.}}, tets, h);
   EXPECT_EQ(expect_flips(tets, h, 0), 1u);
   EXPECT_EQ(tets.tetrahedra.size(), 3u);
   for(const auto& T : tets.tetrahedra) // around the new edge (3, 4)
@@ -1556,13 +1564,8 @@ TEST(TetrahedronFlips, TwoThreeFlipOfTheFacetOfAnInvertedTetrahedron)
 TEST(TetrahedronFlips, NoFlipThatInvertsTheInput)
 {
   PC::Tetrahedral_mesh tets;
-  tets.points = {{{0., 0., 0.}}, {{1., 0., 0.}}, {{0., 1., 0.}}, {{0.25, 0.25, 1.}}, {{2., 2., -1.}}};
-  tets.number_of_surface_points = 5;
-  tets.tetrahedra = {{{0, 1, 2, 3}}, {{2, 1, 0, 4}}};
-  orient_positively(tets);
-  std::vector<V3> h = tets.points;
-  h[4] = {{0.25, 0.25, 0.5}};
-  ASSERT_EQ(total_and_negative_volume(tets, h).second, 1u);
+  std::vector<V3> h;
+  two_tetrahedra_on_a_facet({{2., 2., -1.}}, tets, h);
   const auto before = tets.tetrahedra;
   EXPECT_EQ(expect_flips(tets, h, 1), 0u);
   EXPECT_EQ(tets.tetrahedra, before);

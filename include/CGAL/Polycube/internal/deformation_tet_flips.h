@@ -141,13 +141,7 @@ public:
   // are tried. Returns whether the two were made.
   bool flip_pair(std::size_t t, std::size_t max_first = 2000)
   {
-    std::vector<std::size_t> around;
-    for(std::size_t v : tets_.tetrahedra[t])
-      for(std::size_t s : vertex_tets_[v])
-        if(alive_[s])
-          around.push_back(s);
-    std::sort(around.begin(), around.end());
-    around.erase(std::unique(around.begin(), around.end()), around.end());
+    const std::vector<std::size_t> around = tetrahedra_around(t);
     std::vector<std::vector<std::size_t> > seen;
     std::size_t tried = 0;
     for(std::size_t s : around)
@@ -199,13 +193,7 @@ public:
                        const std::vector<std::vector<std::size_t> >& vertex_tris, std::size_t max_first = 32)
   {
     const std::size_t ns = tets_.number_of_surface_points;
-    std::vector<std::size_t> around;
-    for(std::size_t v : tets_.tetrahedra[t])
-      for(std::size_t s : vertex_tets_[v])
-        if(alive_[s])
-          around.push_back(s);
-    std::sort(around.begin(), around.end());
-    around.erase(std::unique(around.begin(), around.end()), around.end());
+    const std::vector<std::size_t> around = tetrahedra_around(t);
     std::size_t tried = 0;
     std::vector<char> region(h_.size(), 0);
     for(std::size_t s : around)
@@ -330,6 +318,19 @@ public:
   }
 
 private:
+  // the alive tetrahedra sharing a vertex with tetrahedron t (t too), in index order
+  std::vector<std::size_t> tetrahedra_around(std::size_t t) const
+  {
+    std::vector<std::size_t> around;
+    for(std::size_t v : tets_.tetrahedra[t])
+      for(std::size_t s : vertex_tets_[v])
+        if(alive_[s])
+          around.push_back(s);
+    std::sort(around.begin(), around.end());
+    around.erase(std::unique(around.begin(), around.end()), around.end());
+    return around;
+  }
+
   static bool contains(const Tet& T, std::size_t v) { return std::find(T.begin(), T.end(), v) != T.end(); }
 
   // the alive tetrahedra holding the vertices a and b

@@ -124,6 +124,9 @@ public:
     strict_region_ = strict;
   }
 
+  // at most `n` paired moves are tried (5000 by default)
+  void set_paired_call_budget(std::size_t n) { paired_call_budget_ = n; }
+
   // at most `max_passes` passes of single moves over the vertices of the inverted elements;
   // returns the number of moves kept
   std::size_t single_passes(unsigned int max_passes)
@@ -519,7 +522,7 @@ private:
   // together; returns whether they were.
   bool paired_move(const Element& E, unsigned int depth, Journal& j)
   {
-    if(++paired_calls_ > max_paired_calls)
+    if(++paired_calls_ > paired_call_budget_)
       return false; // a deterministic bound on the work: the nested moves branch
     std::vector<std::size_t> vertices;
     if(E.second)
@@ -617,6 +620,7 @@ private:
   std::vector<Vec3>& h_;
   std::vector<std::vector<std::size_t> > vertex_tets_, vertex_tris_;
   std::size_t paired_calls_ = 0;
+  std::size_t paired_call_budget_ = max_paired_calls;
   const std::vector<char>* region_ = nullptr;
   bool strict_region_ = false;
 };

@@ -188,9 +188,11 @@ public:
   // inverted tetrahedra, followed by the greedy moves of the vertices of its tetrahedra and their
   // neighbours (the surface triangles `tris` with `labels`, `vertex_tris` those around each surface
   // vertex), kept when the region then has fewer inverted elements; at most `max_first` flips are
-  // tried. Returns whether one was kept (the points `h` moved then).
+  // tried, the moves after each with at most `paired_call_budget` paired moves. Returns whether one
+  // was kept (the points `h` moved then).
   bool flip_with_moves(std::size_t t, const std::vector<Tri>& tris, const std::vector<std::size_t>& labels,
-                       const std::vector<std::vector<std::size_t> >& vertex_tris, std::size_t max_first = 32)
+                       const std::vector<std::vector<std::size_t> >& vertex_tris, std::size_t max_first = 32,
+                       std::size_t paired_call_budget = 500)
   {
     const std::size_t ns = tets_.number_of_surface_points;
     const std::vector<std::size_t> around = tetrahedra_around(t);
@@ -201,8 +203,9 @@ public:
       {
         if(gain(first) < 0)
           continue;
-        if(++tried > max_first)
+        if(++tried > max_first || searches_left_ == 0)
           return false;
+        --searches_left_;
         // the region: the vertices of the flip and their neighbours; the flip keeps the vertices,
         // and the stars of the region (all the tetrahedra that change) are counted before and after
         std::vector<std::size_t> vertices;
@@ -254,6 +257,7 @@ public:
           // only the region moves (strictly: `after_mesh` holds the whole stars of the region only)
           Greedy_local_untangler untangler(after_mesh, local_tris, local_labels, ns, g);
           untangler.restrict_to(&region, true);
+          untangler.set_paired_call_budget(paired_call_budget);
           untangler.single_passes(10);
           untangler.paired_rounds(4);
         }
@@ -299,6 +303,9 @@ public:
   }
 
   bool alive(std::size_t t) const { return alive_[t] != 0; }
+
+  // at most n flips followed by greedy moves in all (flip_with_moves())
+  void set_search_budget(std::size_t n) { searches_left_ = n; }
 
   // drops the removed tetrahedra from `tets` (the points stay)
   void compact()
@@ -490,6 +497,7 @@ private:
   std::size_t max_ring_;
   std::vector<char> alive_;
   std::vector<std::vector<std::size_t> > vertex_tets_;
+  std::size_t searches_left_ = std::size_t(-1);
   std::vector<std::vector<std::vector<std::array<std::size_t, 3> > > > triangulations_;
 };
 
@@ -497,18 +505,21 @@ private:
 // surface triangles `tris` with `labels`) away as described above, in at most `max_passes` passes
 // over the inverted tetrahedra; edges with rings of at most `max_ring` tetrahedra are tried for
 // removal. For each inverted tetrahedron, the best of its own flips that leaves fewer inverted
-// tetrahedra; else two flips around it that together do; else, when at most
-// `max_inverted_for_moves` tetrahedra are inverted, a flip around it followed by greedy moves of
-// the vertices around the flip (the points `h` move then). Returns the number of flips made.
+// tetrahedra; else, when at most `max_inverted_for_searches` tetrahedra are inverted at the start
+// of the pass, two flips around it that together do, or else a flip around it followed by greedy
+// moves of the vertices around the flip (the points `h` move then; at most `max_searches` such
+// flips are tried in all). Returns the number of flips made.
 inline std::size_t flip_inverted_tetrahedra(Tetrahedral_mesh& tets, std::vector<Vec3>& h, const std::vector<Tri>& tris,
                                             const std::vector<std::size_t>& labels, unsigned int max_passes = 4,
-                                            std::size_t max_ring = 8, std::size_t max_inverted_for_moves = 8)
+                                            std::size_t max_ring = 8, std::size_t max_inverted_for_searches = 8,
+                                            std::size_t max_searches = 32)
 {
   std::vector<std::vector<std::size_t> > vertex_tris(tets.number_of_surface_points);
   for(std::size_t f = 0; f < tris.size(); ++f)
     for(std::size_t v : tris[f])
       vertex_tris[v].push_back(f);
   Tet_flipper flipper(tets, h, max_ring);
+  flipper.set_search_budget(max_searches);
   std::size_t flips = 0;
   for(unsigned int pass = 0; pass < max_passes; ++pass)
   {
@@ -527,9 +538,11 @@ inline std::size_t flip_inverted_tetrahedra(Tetrahedral_mesh& tets, std::vector<
         flipper.apply(f);
         ++in_pass;
       }
+      else if(inverted.size() > max_inverted_for_searches)
+        continue; // the searches below are for the last few slivers
       else if(flipper.flip_pair(t))
         in_pass += 2;
-      else if(inverted.size() <= max_inverted_for_moves && flipper.flip_with_moves(t, tris, labels, vertex_tris))
+      else if(flipper.flip_with_moves(t, tris, labels, vertex_tris))
         ++in_pass;
     }
     flips += in_pass;

@@ -203,8 +203,8 @@ struct Polycube_result
  * away with their vertices kept: the 2-3 flip of one of their interior facets, or the removal of
  * one of their interior edges with a new triangulation of its ring (3-2, 4-4, ... flips), made when
  * the new tetrahedra are positive in the input (they then fill the same region: the input stays a
- * valid mesh with the same surface triangles) and fewer of them are inverted in the PolyCube; when
- * at most 8 tetrahedra are inverted, also two flips that together leave fewer inverted, or a flip
+ * valid mesh with the same surface triangles) and fewer of them are inverted in the PolyCube; else
+ * two flips that together leave fewer inverted, or, when at most 8 tetrahedra are inverted, a flip
  * around one followed by greedy moves of the vertices around it; the greedy pass runs again
  * (`Polycube_result::tetrahedron_flips`).
  *

@@ -505,10 +505,10 @@ private:
 // surface triangles `tris` with `labels`) away as described above, in at most `max_passes` passes
 // over the inverted tetrahedra; edges with rings of at most `max_ring` tetrahedra are tried for
 // removal. For each inverted tetrahedron, the best of its own flips that leaves fewer inverted
-// tetrahedra; else, when at most `max_inverted_for_searches` tetrahedra are inverted at the start
-// of the pass, two flips around it that together do, or else a flip around it followed by greedy
-// moves of the vertices around the flip (the points `h` move then; at most `max_searches` such
-// flips are tried in all). Returns the number of flips made.
+// tetrahedra; else two flips around it that together do; else, when at most
+// `max_inverted_for_searches` tetrahedra are inverted at the start of the pass, a flip around it
+// followed by greedy moves of the vertices around the flip (the points `h` move then; at most
+// `max_searches` such flips are tried in all). Returns the number of flips made.
 inline std::size_t flip_inverted_tetrahedra(Tetrahedral_mesh& tets, std::vector<Vec3>& h, const std::vector<Tri>& tris,
                                             const std::vector<std::size_t>& labels, unsigned int max_passes = 4,
                                             std::size_t max_ring = 8, std::size_t max_inverted_for_searches = 8,
@@ -538,12 +538,10 @@ inline std::size_t flip_inverted_tetrahedra(Tetrahedral_mesh& tets, std::vector<
         flipper.apply(f);
         ++in_pass;
       }
-      else if(inverted.size() > max_inverted_for_searches)
-        continue; // the searches below are for the last few slivers
       else if(flipper.flip_pair(t))
         in_pass += 2;
-      else if(flipper.flip_with_moves(t, tris, labels, vertex_tris))
-        ++in_pass;
+      else if(inverted.size() <= max_inverted_for_searches && flipper.flip_with_moves(t, tris, labels, vertex_tris))
+        ++in_pass; // (the last few slivers only: the moves cost)
     }
     flips += in_pass;
     if(in_pass == 0)

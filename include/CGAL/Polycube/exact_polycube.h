@@ -13,18 +13,13 @@
 #include <CGAL/Polycube/Segmentation.h>
 #include <CGAL/Polycube/polycube_deformation.h>
 #include <CGAL/Polycube/turning_points.h>
+#include <CGAL/Polycube/internal/chart_handles.h>
 #include <CGAL/Polycube/internal/collapsed_triangles.h>
-#include <CGAL/Polycube/internal/deformation_chart_embedding.h>
 #include <CGAL/Polycube/internal/deformation_corner_repair.h>
 #include <CGAL/Polycube/internal/deformation_hard_planarity.h>
-#include <CGAL/Polycube/internal/deformation_cavity_refill.h>
-#include <CGAL/Polycube/internal/deformation_edge_collapse.h>
-#include <CGAL/Polycube/internal/deformation_edge_split.h>
-#include <CGAL/Polycube/internal/deformation_tet_flips.h>
-#include <CGAL/Polycube/internal/deformation_local_moves.h>
-#include <CGAL/Polycube/internal/deformation_fan_relabel.h>
-#include <CGAL/Polycube/internal/deformation_unfold_sides.h>
+#include <CGAL/Polycube/internal/deformation_last_repairs.h>
 #include <CGAL/Polycube/internal/deformation_straight_boundaries.h>
+#include <CGAL/Polycube/internal/polycube_chart_polygons.h>
 #include <CGAL/Polycube/internal/realizability_repair.h>
 #include <CGAL/Polycube/internal/segmentation_face_order.h>
 
@@ -645,150 +640,27 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
               << std::endl;
   h.swap(best_points);
   work_labels.swap(best_labels);
-  // the barrier energy can stop with single vertices on the wrong side of their star: greedy moves
-  // toward the centroid of their neighbours, kept when their star has fewer inverted elements
+  // the last repairs of the inverted elements left (internal/deformation_last_repairs.h): greedy
+  // moves, relabelings at corners and around boundary vertices, charts embedded again, then edge
+  // splits, collapses, refilled cavities and flips of the tetrahedra
   if(best_inverted > 0)
   {
-    // a side whose vertices are folded back past a corner (or out of order along its edge) inverts
-    // the triangles on both of its sides together: placed again by arc length, then the greedy
-    // moves; kept when that ends with fewer inverted elements than the greedy moves alone
-    std::vector<internal::Vec3> g = h;
-    res.local_moves = internal::greedy_local_untangling(res.tets, tris, work_labels, points.size(), h);
-    const std::size_t unfolded =
-      internal::unfold_chart_sides(internal::compute_charts(tris, work_labels), tris, points, g, 1e-9 * diag);
-    if(unfolded > 0)
-    {
-      const std::size_t moves = internal::greedy_local_untangling(res.tets, tris, work_labels, points.size(), g);
-      const std::size_t with = internal::count_inverted_tetrahedra(res.tets, g) +
-                               internal::count_flipped_triangles(tris, work_labels, g);
-      const std::size_t without = internal::count_inverted_tetrahedra(res.tets, h) +
-                                  internal::count_flipped_triangles(tris, work_labels, h);
-      if(verbose)
-        std::cerr << "polycube: " << unfolded << " chart sides placed again by arc length and " << moves
-                  << " greedy local moves: " << with << " inverted elements, against " << without << " with "
-                  << res.local_moves << " greedy local moves alone" << std::endl;
-      if(with < without)
-      {
-        h.swap(g);
-        res.unfolded_sides = unfolded;
-        res.local_moves = moves;
-      }
-    }
-    else if(verbose)
-      std::cerr << "polycube: " << res.local_moves << " greedy local moves" << std::endl;
-    // triangles alone in their chart at a corner that stay inverted (the repair rounds were cut
-    // short): relabeled, their vertices snapped to their new chart planes, greedy moves again
-    if(n_repairs > 0)
-    {
-      res.locally_relabeled_faces =
-        internal::relabel_corners_locally(res.tets, tris, work_labels, points.size(), h, no_new_defects, n_repairs);
-      if(verbose && res.locally_relabeled_faces > 0)
-        std::cerr << "polycube: " << res.locally_relabeled_faces << " faces relabeled at corners after the untangling: "
-                  << internal::count_inverted_tetrahedra(res.tets, h) + internal::count_flipped_triangles(tris, work_labels, h)
-                  << " inverted elements" << std::endl;
-    }
-    // triangles still inverted next to a chart boundary: the faces of one chart around one of
-    // their boundary vertices relabeled to the chart across it (the side moves across the vertex),
-    // snapped to their new planes, greedy moves again; kept when fewer elements are inverted
-    if(n_repairs > 0 && internal::count_flipped_triangles(tris, work_labels, h) > 0)
-    {
-      const auto t_fans = Clock::now();
-      res.fan_relabeled_faces =
-        internal::relabel_fans_locally(res.tets, tris, work_labels, points.size(), h, no_new_defects);
-      if(verbose)
-        std::cerr << "polycube: " << res.fan_relabeled_faces << " faces relabeled around boundary vertices of inverted triangles: "
-                  << internal::count_inverted_tetrahedra(res.tets, h) + internal::count_flipped_triangles(tris, work_labels, h)
-                  << " inverted elements, " << std::chrono::duration<double>(Clock::now() - t_fans).count() << " s" << std::endl;
-    }
-    // charts with inverted triangles embedded again in their PolyCube face (mean value weights),
-    // the volume untangled with the surface fixed, then the greedy moves; kept when that ends with
-    // fewer inverted elements (its untangling has a quarter of the untangling work of its own)
-    if(internal::count_flipped_triangles(tris, work_labels, h) > 0 && n_untangle > 0)
-    {
-      const internal::Foldover_free_untangler::Settings fs = untangler_settings(
+    const auto reembedding_settings = [&]() {
+      return untangler_settings(
         n_untangle, 0.25 * untangle_work,
         std::max(0., untangle_seconds - std::chrono::duration<double>(Clock::now() - t_untangle).count()));
-      internal::Chart_reembedding re =
-        internal::reembed_inverted_charts(res.tets, internal::compute_charts(tris, work_labels), tris, points, work_labels, h, diag, fs);
-      if(verbose && re.charts == 0)
-        std::cerr << "polycube: no chart embedded again (" << re.inverted_charts << " charts with inverted triangles, "
-                  << re.invalid_charts << " of them with an invalid PolyCube face)" << std::endl;
-      if(re.charts > 0)
-      {
-        const std::size_t moves = internal::greedy_local_untangling(res.tets, tris, work_labels, points.size(), re.points);
-        const std::size_t with = internal::count_inverted_tetrahedra(res.tets, re.points) +
-                                 internal::count_flipped_triangles(tris, work_labels, re.points);
-        const std::size_t without = internal::count_inverted_tetrahedra(res.tets, h) +
-                                    internal::count_flipped_triangles(tris, work_labels, h);
-        if(verbose)
-          std::cerr << "polycube: " << re.charts << " charts embedded again (" << re.moved_vertices
-                    << " surface vertices), the volume untangled and " << moves << " greedy local moves: " << with
-                    << " inverted elements, against " << without << std::endl;
-        if(with < without)
-        {
-          h.swap(re.points);
-          res.reembedded_charts = re.charts;
-          res.local_moves += moves;
-        }
-      }
-    }
-    // tetrahedra still inverted: interior edges around them split at a new free vertex, then the
-    // greedy moves again
-    for(unsigned int pass = 0; pass < 4 && internal::count_inverted_tetrahedra(res.tets, h) > 0; ++pass)
-    {
-      const std::size_t split = internal::split_edges_of_inverted_tetrahedra(res.tets, h, tris, 1);
-      if(split == 0)
-        break;
-      res.refined_edges += split;
-      res.local_moves += internal::greedy_local_untangling(res.tets, tris, work_labels, points.size(), h);
-    }
-    if(res.refined_edges > 0)
-    {
-      if(verbose)
-        std::cerr << "polycube: " << res.refined_edges << " edges of inverted tetrahedra split: "
-                  << internal::count_inverted_tetrahedra(res.tets, h) << " tetrahedra inverted" << std::endl;
-    }
-    // tetrahedra still inverted: edges from one of their interior vertices collapsed, when the
-    // input stays positive and fewer tetrahedra of the star are inverted, then the greedy moves again
-    for(unsigned int pass = 0; pass < 4 && internal::count_inverted_tetrahedra(res.tets, h) > 0; ++pass)
-    {
-      const std::size_t collapsed = internal::collapse_edges_of_inverted_tetrahedra(res.tets, h, 1);
-      if(collapsed == 0)
-        break;
-      res.collapsed_edges += collapsed;
-      res.local_moves += internal::greedy_local_untangling(res.tets, tris, work_labels, points.size(), h);
-    }
-    if(verbose && res.collapsed_edges > 0)
-      std::cerr << "polycube: " << res.collapsed_edges << " edges of inverted tetrahedra collapsed: "
-                << internal::count_inverted_tetrahedra(res.tets, h) << " tetrahedra inverted" << std::endl;
-    // tetrahedra still inverted: a few interior vertices around them removed together, and their
-    // cavity filled again by a cone from one new vertex (when it sees the cavity's boundary from
-    // inside in the input), then the greedy moves again
-    if(internal::count_inverted_tetrahedra(res.tets, h) > 0)
-    {
-      res.refilled_cavities = internal::refill_cavities_of_inverted_tetrahedra(res.tets, h);
-      if(res.refilled_cavities > 0)
-      {
-        res.local_moves += internal::greedy_local_untangling(res.tets, tris, work_labels, points.size(), h);
-        if(verbose)
-          std::cerr << "polycube: " << res.refilled_cavities << " cavities of inverted tetrahedra filled again: "
-                    << internal::count_inverted_tetrahedra(res.tets, h) << " tetrahedra inverted" << std::endl;
-      }
-    }
-    // tetrahedra still inverted with every vertex kept (a surface triangle on its chart plane and an
-    // interior vertex a hair outside it): flipped away, in the input and in the PolyCube, when the
-    // new tetrahedra are positive in the input; then the greedy moves again
-    if(internal::count_inverted_tetrahedra(res.tets, h) > 0)
-    {
-      res.tetrahedron_flips = internal::flip_inverted_tetrahedra(res.tets, h, tris, work_labels);
-      if(res.tetrahedron_flips > 0)
-      {
-        res.local_moves += internal::greedy_local_untangling(res.tets, tris, work_labels, points.size(), h);
-        if(verbose)
-          std::cerr << "polycube: " << res.tetrahedron_flips << " flips of inverted tetrahedra: "
-                    << internal::count_inverted_tetrahedra(res.tets, h) << " tetrahedra inverted" << std::endl;
-      }
-    }
+    };
+    const internal::Last_repairs last = internal::repair_last_inverted_elements(
+      res.tets, tris, points, work_labels, h, diag, n_repairs, no_new_defects, n_untangle > 0, reembedding_settings, verbose);
+    res.local_moves = last.local_moves;
+    res.unfolded_sides = last.unfolded_sides;
+    res.locally_relabeled_faces = last.locally_relabeled_faces;
+    res.fan_relabeled_faces = last.fan_relabeled_faces;
+    res.reembedded_charts = last.reembedded_charts;
+    res.refined_edges = last.refined_edges;
+    res.collapsed_edges = last.collapsed_edges;
+    res.refilled_cavities = last.refilled_cavities;
+    res.tetrahedron_flips = last.tetrahedron_flips;
   }
   for(std::size_t f = 0; f < tris.size(); ++f)
     res.relabeled_faces += work_labels[f] != labels[f] ? 1 : 0;

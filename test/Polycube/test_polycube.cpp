@@ -1633,6 +1633,56 @@ TEST(TetrahedronFlips, UndoFlipsThatInvertedTetrahedraOfASpherePolycube)
 }
 
 // the polygon triangulations behind the edge removals: the Catalan numbers, each of k - 2 triangles
+// the unit cube cut into the six tetrahedra around its diagonal (0, 7), no interior vertex, the
+// corner (1, 1, 0) moved in to (0.55, 0.45, 0.5) in the PolyCube, past the plane y = z of the
+// tetrahedron (0, 1, 3, 7), which inverts it: there is no interior vertex to move, so the star of a
+// surface vertex (the whole cube) is filled again by a cone from a new interior vertex (the cube's
+// PolyCube boundary still has a kernel); the surface triangles and points stay
+TEST(CavityRefill, StarOfASurfaceVertexFromANewVertex)
+{
+  PC::Tetrahedral_mesh tets;
+  for(std::size_t v = 0; v < 8; ++v)
+    tets.points.push_back({{double(v & 1), double((v >> 1) & 1), double((v >> 2) & 1)}});
+  tets.number_of_surface_points = 8;
+  tets.tetrahedra = {{{0, 1, 3, 7}}, {{0, 3, 2, 7}}, {{0, 2, 6, 7}}, {{0, 6, 4, 7}}, {{0, 4, 5, 7}}, {{0, 5, 1, 7}}};
+  orient_positively(tets);
+  std::vector<V3> h = tets.points;
+  h[3] = {{0.55, 0.45, 0.5}};
+  ASSERT_EQ(total_and_negative_volume(tets, h).second, 1u);
+  const auto boundary_before = boundary_facets(tets);
+  EXPECT_EQ(boundary_before.size(), 12u);
+  const std::vector<V3> surface = tets.points;
+  // the cavity of the whole cube: its boundary is the 12 surface triangles; one tetrahedron, or
+  // two that share only a vertex or an edge, are (not) one closed surface around a ball
+  PC::internal::Cavity cube, one, pinched, edge;
+  ASSERT_TRUE(PC::internal::make_cavity_of_tetrahedra({0, 1, 2, 3, 4, 5}, tets.tetrahedra, cube));
+  EXPECT_EQ(cube.cone.size(), 12u);
+  EXPECT_TRUE(PC::internal::make_cavity_of_tetrahedra({0}, tets.tetrahedra, one));
+  EXPECT_EQ(one.cone.size(), 4u);
+  EXPECT_FALSE(PC::internal::make_cavity_of_tetrahedra({0, 3}, tets.tetrahedra, edge)); // the diagonal only
+  PC::Tetrahedral_mesh apart = tets;
+  apart.points.push_back({{-1., -1., -1.}});
+  apart.points.push_back({{-1., 0., -1.}});
+  apart.points.push_back({{0., -1., -1.}});
+  apart.tetrahedra.push_back({{0, 8, 9, 10}});
+  EXPECT_FALSE(PC::internal::make_cavity_of_tetrahedra({0, 6}, apart.tetrahedra, pinched)); // vertex 0 only
+  // the repair
+  EXPECT_EQ(PC::internal::refill_cavities_of_inverted_tetrahedra(tets, h), 1u);
+  EXPECT_EQ(total_and_negative_volume(tets, h).second, 0u);
+  const auto input = total_and_negative_volume(tets, tets.points);
+  EXPECT_EQ(input.second, 0u);
+  EXPECT_NEAR(input.first, 1., 1e-12);
+  EXPECT_EQ(boundary_facets(tets), boundary_before);
+  ASSERT_EQ(tets.points.size(), 9u); // the new vertex, after the surface's
+  ASSERT_EQ(h.size(), 9u);
+  EXPECT_TRUE(std::equal(surface.begin(), surface.end(), tets.points.begin()));
+  EXPECT_EQ(tets.tetrahedra.size(), 12u); // the cone over the surface triangles
+  for(const auto& T : tets.tetrahedra)
+    EXPECT_EQ(std::count(T.begin(), T.end(), 8u), 1);
+  for(int a = 0; a < 3; ++a) // inside the cube in the input
+    EXPECT_TRUE(tets.points[8][std::size_t(a)] > 0. && tets.points[8][std::size_t(a)] < 1.);
+}
+
 TEST(TetrahedronFlips, PolygonTriangulations)
 {
   const std::size_t catalan[] = {1, 1, 2, 5, 14, 42, 132};

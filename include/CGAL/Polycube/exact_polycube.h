@@ -78,7 +78,7 @@ struct Polycube_result
   std::size_t refined_edges = 0;                     ///< interior edges of tetrahedra inverted after the untangling split at a new vertex (midpoint in the input), each kept when fewer tetrahedra around it are inverted; counted in `tets`
   std::size_t collapsed_edges = 0;                   ///< edges of tetrahedra inverted after the edge splits collapsed into one of their ends, removing an interior vertex, each when the input stays positive and fewer tetrahedra of its star are inverted; counted in `tets`
   std::size_t tetrahedron_flips = 0;                 ///< flips (2-3 flips of an interior facet, removals of an interior edge with a new triangulation of its ring) of tetrahedra inverted after the cavities were filled again, each with its new tetrahedra positive in the input and fewer of them inverted in the PolyCube, some followed by greedy moves of the vertices around them; the connectivity of `tets` changes, its points stay
-  std::size_t refilled_cavities = 0;                 ///< cavities around tetrahedra inverted after the edge splits and collapses (the stars of a few neighbouring interior vertices: one, two, three, or an interior vertex with its interior neighbours within one or two steps) filled again by a cone from one new vertex, placed at the centre of its kernel in the input and in the PolyCube; counted in `tets`
+  std::size_t refilled_cavities = 0;                 ///< cavities around tetrahedra inverted after the edge splits and collapses (the stars of a few neighbouring interior vertices: one, two, three, or an interior vertex with its interior neighbours within one or two steps) filled again by a cone from one new vertex, placed at the centre of its kernel in the input and in the PolyCube; when no such set does it, the stars of sets with a surface vertex (a surface vertex of the tetrahedron, or one of its vertices with a neighbour), whose surface triangles stay; counted in `tets`
   std::size_t reembedded_charts = 0;                  ///< charts with inverted triangles after the untangling embedded again in their PolyCube face (mean value weights on the input, boundary kept or placed by arc length), the volume untangled with the surface fixed; kept when that leaves fewer inverted elements
   std::size_t locally_relabeled_faces = 0;           ///< faces alone in their chart at a corner, inverted after the untangling, relabeled with their vertices snapped to the planes of their new charts (they count in `relabeled_faces`)
   std::size_t fan_relabeled_faces = 0;               ///< faces around a boundary vertex of an inverted triangle, relabeled after the untangling to the chart across the boundary (they count in `relabeled_faces`)
@@ -194,7 +194,11 @@ struct Polycube_result
  * and in the PolyCube at the centre of the kernel of the cavity's boundary (the point farthest
  * inside the planes of its faces, an exact linear program); this is made when the input cone is
  * positive and the PolyCube cone has fewer inverted tetrahedra than the cavity, and the greedy pass
- * runs again (`Polycube_result::refilled_cavities`). Tetrahedra inverted after that are flipped
+ * runs again (`Polycube_result::refilled_cavities`). When no such set of interior vertices does it,
+ * the stars of a surface vertex of the tetrahedron, or of one of its vertices with a neighbour when
+ * one of the two is on the surface, are tried the same way: their surface vertices and triangles
+ * stay on the cavity's boundary, and the cone's vertex is a new one when the set has no interior
+ * vertex. Tetrahedra inverted after that are flipped
  * away with their vertices kept: the 2-3 flip of one of their interior facets, or the removal of
  * one of their interior edges with a new triangulation of its ring (3-2, 4-4, ... flips), made when
  * the new tetrahedra are positive in the input (they then fill the same region: the input stays a

@@ -184,6 +184,69 @@ inline bool make_cavity(const std::vector<std::size_t>& S, const std::vector<Tet
   return euler == 2 && !faces.empty();
 }
 
+// The cavity of the tetrahedra `set` (indices into `tetrahedra`): its boundary faces are the faces
+// of one tetrahedron of the set only (the surface triangles of the mesh among them), each with the
+// orientation of its tetrahedron, completed by the apex; returns false when the boundary is not one
+// closed surface of genus 0 with a single fan of faces around each vertex. Used for the stars of
+// sets that hold surface vertices, which stay on the boundary.
+inline bool make_cavity_of_tetrahedra(const std::vector<std::size_t>& set, const std::vector<Tet>& tetrahedra,
+                                      Cavity& cavity)
+{
+  static const std::size_t order[4][3] = {{1, 2, 3}, {2, 0, 3}, {0, 1, 3}, {2, 1, 0}};
+  cavity.tetrahedra = set;
+  cavity.cone.clear();
+  std::map<Tri, int> uses;
+  for(std::size_t t : set)
+    for(std::size_t k = 0; k < 4; ++k)
+    {
+      const Tet& T = tetrahedra[t];
+      ++uses[sorted_triple(T[order[k][0]], T[order[k][1]], T[order[k][2]])];
+    }
+  std::map<std::pair<std::size_t, std::size_t>, int> directed_edges;
+  // around each boundary vertex, the next vertex of its fan after each one
+  std::map<std::size_t, std::map<std::size_t, std::size_t> > fans;
+  std::size_t faces = 0;
+  for(std::size_t t : set)
+  {
+    const Tet& T = tetrahedra[t];
+    for(std::size_t k = 0; k < 4; ++k)
+    {
+      const std::size_t b = T[order[k][0]], c = T[order[k][1]], d = T[order[k][2]];
+      if(uses[sorted_triple(b, c, d)] != 1)
+        continue;
+      Tet C = T;
+      C[k] = Cavity::apex;
+      cavity.cone.push_back(C);
+      ++faces;
+      for(const auto& e : {std::make_pair(b, c), std::make_pair(c, d), std::make_pair(d, b)})
+        if(++directed_edges[e] > 1)
+          return false;
+      if(!fans[b].emplace(c, d).second || !fans[c].emplace(d, b).second || !fans[d].emplace(b, c).second)
+        return false;
+    }
+  }
+  for(const auto& e : directed_edges)
+    if(directed_edges.count(std::make_pair(e.first.second, e.first.first)) == 0)
+      return false;
+  for(const auto& f : fans)
+  {
+    // one cycle through all the faces around the vertex
+    std::size_t v = f.second.begin()->first, steps = 0;
+    do
+    {
+      const auto next = f.second.find(v);
+      if(next == f.second.end())
+        return false;
+      v = next->second;
+      ++steps;
+    } while(v != f.second.begin()->first && steps <= f.second.size());
+    if(steps != f.second.size())
+      return false;
+  }
+  const long euler = long(fans.size()) - long(directed_edges.size() / 2) + long(faces);
+  return euler == 2 && faces > 0;
+}
+
 // The sets of interior vertices tried after the pairs and the triangles around the interior vertex
 // u (`neighbours(v)`: the interior neighbours of v, sorted): the paths u, w, x with w a neighbour
 // of u and x a neighbour of w that is neither u nor a neighbour of u (the link of u and w can hold
@@ -224,10 +287,15 @@ std::vector<std::vector<std::size_t> > larger_cavity_sets(std::size_t u, const N
 // neighbour of u; while none leaves the cavity without inverted tetrahedra, u with two such
 // neighbours that are neighbours of each other, then u with a neighbour w and a neighbour of w
 // (a path), then u with its interior neighbours within one and two steps (at most `max_ring_set`
-// vertices); at most `max_programs` linear programs per tetrahedron. The set whose cone has the
-// fewest inverted tetrahedra is taken, the smaller set on ties. The vertices of S but one are
-// removed from `tets.points` and `h` (the tetrahedra renumbered), the remaining one becomes the
-// new vertex. Returns the number of cavities re-filled.
+// vertices); at most `max_programs` linear programs per tetrahedron. While none of these does, the
+// sets S with surface vertices (whose stars hold surface triangles): each surface vertex of the
+// tetrahedron alone, then each vertex of the tetrahedron with each of its neighbours when one of
+// the two is a surface vertex (at most `max_programs` programs more). The surface vertices of S
+// stay on the boundary of their cavity (its surface triangles stay). The set whose cone has the
+// fewest inverted tetrahedra is taken, the smaller set on ties. The interior vertices of S but one
+// are removed from `tets.points` and `h` (the tetrahedra renumbered), the remaining one becomes the
+// new vertex; a set without interior vertices adds the new vertex at the end of `tets.points` and
+// `h`. Returns the number of cavities re-filled.
 inline std::size_t refill_cavities_of_inverted_tetrahedra(Tetrahedral_mesh& tets, std::vector<Vec3>& h,
                                                           unsigned int max_passes = 4, std::size_t max_programs = 400,
                                                           std::size_t max_ring_set = 12)
@@ -238,14 +306,16 @@ inline std::size_t refill_cavities_of_inverted_tetrahedra(Tetrahedral_mesh& tets
   for(std::size_t t = 0; t < tets.tetrahedra.size(); ++t)
     for(std::size_t v : tets.tetrahedra[t])
       vertex_tets[v].push_back(t);
-  auto neighbours = [&](std::size_t u) {
+  // the neighbours of u: the interior ones, or all
+  auto neighbours_of = [&](std::size_t u, bool interior_only) {
     std::set<std::size_t> out;
     for(std::size_t t : vertex_tets[u])
       for(std::size_t w : tets.tetrahedra[t])
-        if(w != u && w >= ns)
+        if(w != u && (w >= ns || !interior_only))
           out.insert(w);
     return std::vector<std::size_t>(out.begin(), out.end());
   };
+  auto neighbours = [&](std::size_t u) { return neighbours_of(u, true); };
   std::size_t refilled = 0;
   // the points of the cavities filled in the last pass: after the first pass, only the inverted
   // tetrahedra near them are tried again (the sets tried elsewhere have not changed)
@@ -286,19 +356,29 @@ inline std::size_t refill_cavities_of_inverted_tetrahedra(Tetrahedral_mesh& tets
       std::vector<std::size_t> best_set;
       Cavity best_cavity;
       Vec3 best_input{{0., 0., 0.}}, best_image{{0., 0., 0.}};
-      std::size_t programs = 0;
+      std::size_t programs = 0, surface_programs = 0;
       std::set<std::vector<std::size_t> > seen;
       auto try_set = [&](std::vector<std::size_t> S) {
         std::sort(S.begin(), S.end());
-        if(!seen.insert(S).second || programs >= max_programs)
+        const bool with_surface = S.front() < ns;
+        std::size_t& used = with_surface ? surface_programs : programs;
+        if(!seen.insert(S).second || used >= max_programs)
           return;
         Cavity cavity;
-        if(!make_cavity(S, tets.tetrahedra, vertex_tets, cavity))
+        if(with_surface)
+        {
+          std::set<std::size_t> star;
+          for(std::size_t s : S)
+            star.insert(vertex_tets[s].begin(), vertex_tets[s].end());
+          if(!make_cavity_of_tetrahedra(std::vector<std::size_t>(star.begin(), star.end()), tets.tetrahedra, cavity))
+            return;
+        }
+        else if(!make_cavity(S, tets.tetrahedra, vertex_tets, cavity))
           return;
         std::size_t before = 0;
         for(std::size_t c : cavity.tetrahedra)
           before += is_inverted_tetrahedron(tets.tetrahedra[c], h) ? 1 : 0;
-        programs += 2;
+        used += 2;
         Vec3 image, input;
         if(!cone_chebyshev_centre(cavity.cone, h, image) || !cone_chebyshev_centre(cavity.cone, tets.points, input))
           return;
@@ -356,11 +436,35 @@ inline std::size_t refill_cavities_of_inverted_tetrahedra(Tetrahedral_mesh& tets
             break;
           try_set(S);
         }
+      // then, while none does, the sets with surface vertices
+      for(std::size_t u : tets.tetrahedra[t])
+        if(u < ns && best_after != 0)
+          try_set({u});
+      for(std::size_t u : tets.tetrahedra[t])
+        for(std::size_t w : neighbours_of(u, false))
+        {
+          if(best_after == 0)
+            break;
+          if(u < ns || w < ns)
+            try_set({u, w});
+        }
       if(best_after == std::size_t(-1))
         continue;
-      // apply: the cavity's tetrahedra die, the cone's are added with the first vertex of S as the
-      // new vertex; the others of S are no longer used and are removed at the end
-      const std::size_t apex = best_set.front();
+      // apply: the cavity's tetrahedra die, the cone's are added with the first interior vertex of
+      // S as the new vertex (a new point when S has none); the others of S are no longer used and
+      // are removed at the end
+      const auto first_interior = std::find_if(best_set.begin(), best_set.end(), [ns](std::size_t v) { return v >= ns; });
+      std::size_t apex = 0;
+      if(first_interior != best_set.end())
+        apex = *first_interior;
+      else
+      {
+        apex = h.size();
+        tets.points.emplace_back();
+        h.emplace_back();
+        vertex_tets.emplace_back();
+        touched.push_back(0);
+      }
       for(std::size_t c : best_cavity.tetrahedra)
       {
         alive[c] = 0;

@@ -19,6 +19,11 @@
 // the input and the PolyCube keep a common connectivity (the volume map). A cavity is re-filled
 // when the input cone is positive and the PolyCube cone has fewer inverted tetrahedra than the
 // cavity.
+//
+// When no set of interior vertices does it, S may also hold surface vertices: the cavity is then
+// the union of the stars of S, its boundary the faces of one of its tetrahedra only, and the
+// surface triangles around the surface vertices of S are among them. The surface is unchanged; the
+// cone's vertex is a new interior point when S has no interior vertex.
 
 #ifndef CGAL_POLYCUBE_INTERNAL_DEFORMATION_CAVITY_REFILL_H
 #define CGAL_POLYCUBE_INTERNAL_DEFORMATION_CAVITY_REFILL_H

@@ -20,6 +20,7 @@
 #include <CGAL/Polycube/polycube_chart_defects.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -50,6 +51,8 @@ public:
   const Json& level_splits() const { return level_splits_; }
   const Json& chart_flips() const { return chart_flips_; }
   const Json& misaligned_pieces() const { return misaligned_pieces_; }
+  const Json& tetgen_retries() const { return tetgen_retries_; }
+  double tetgen_retries_time() const { return tetgen_retries_time_; }
 
   // Solves a labeling: the boundary optimization (§3.2.2) on an approximate PolyCube, and the exact
   // PolyCube (§4); when relabelings for realizability were made in a PolyCube that keeps inverted
@@ -60,10 +63,16 @@ public:
   // one was kept.
   bool solve(const std::string& source, double c, const std::vector<std::size_t>& l)
   {
+    return solve(source, c, l, opt_.tetgen_switches);
+  }
+  // the same on the tetrahedral mesh of the TetGen switches `tetgen_switches`
+  bool solve(const std::string& source, double c, const std::vector<std::size_t>& l, const std::string& tetgen_switches)
+  {
     namespace PC = CGAL::Polycube;
     const PC::Polycube_labeling labeling{source, c, l};
     const std::string step =
-      "polycube (" + source + (c != opt_.compactness ? ", compactness " + std::to_string(c) : std::string()) + ")";
+      "polycube (" + source + (c != opt_.compactness ? ", compactness " + std::to_string(c) : std::string()) +
+      (tetgen_switches != opt_.tetgen_switches ? ", TetGen switches " + tetgen_switches : std::string()) + ")";
     progress_.begin(step);
     const double sigma = 0.25;
     if(opt_.boundary_optimization)
@@ -83,7 +92,7 @@ public:
               PC::parameters::untangling_time_limit(
                 opt_.untangling_time_limit,
                 PC::parameters::tetgen_switches(
-                  opt_.tetgen_switches,
+                  tetgen_switches,
                   PC::parameters::boundary_alignment_sigma(sigma, parameters_at_(c)).verbose(opt_.verbose))))))));
     std::string summary;
     for(const Candidate& m : made)
@@ -249,6 +258,41 @@ public:
     });
   }
 
+  // While inverted elements remain: the kept candidate's final labeling (its relabelings included)
+  // solved again on the tetrahedral mesh of each of `opt_.tetgen_retries` in turn, kept when it has
+  // fewer inverted elements. Some inverted tetrahedra are owed to the mesh, not to the labeling:
+  // dancing_children's last two span a gap between two charts of its PolyCube whatever the
+  // labeling steps do, and are gone on the meshes of q1.4 to q1.6 (bench/RESULTS.md, twenty-seventh
+  // session). True when one ran.
+  bool retetrahedralize()
+  {
+    bool ran = false;
+    for(const std::string& switches : opt_.tetgen_retries)
+    {
+      if(!has_inverted_elements())
+        break;
+      if(switches == kept_->tetgen_switches)
+        continue;
+      const std::size_t before = tried_;
+      const auto start = std::chrono::steady_clock::now();
+      Json entry = Json::object();
+      entry["tetgen_switches"] = switches;
+      entry["from"] = kept_->source;
+      entry["from_tetgen_switches"] = kept_->tetgen_switches;
+      const std::vector<std::size_t> labels = kept_->polycube.labels;
+      const std::string source = kept_->source;
+      const double c = kept_->compactness;
+      entry["kept"] = solve(source, c, labels, switches);
+      entry["candidates"] = tried_ - before;
+      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      entry["time_s"] = t;
+      tetgen_retries_time_ += t;
+      tetgen_retries_.push_back(entry);
+      ran = true;
+    }
+    return ran;
+  }
+
   // When every candidate keeps inverted elements: the kept one's labeling once more with a stronger
   // untangling (the untangling is chaotic: kept only when it leaves fewer inverted elements).
   void untangle_stronger()
@@ -267,7 +311,7 @@ public:
           PC::parameters::untangling_work_limit(
             opt_.untangling_work_limit,
             PC::parameters::untangling_time_limit(
-              opt_.untangling_time_limit, PC::parameters::tetgen_switches(opt_.tetgen_switches).verbose(opt_.verbose))))));
+              opt_.untangling_time_limit, PC::parameters::tetgen_switches(kept_->tetgen_switches).verbose(opt_.verbose))))));
     timing_["stronger_untangling"] = progress_.end(step, std::to_string(s.polycube.flipped_tetrahedra) + " inverted, " +
                                                            std::to_string(s.polycube.flipped_triangles) +
                                                            " flipped triangles");
@@ -285,6 +329,7 @@ private:
     e["solved_again"] = c.solved_again;
     e["untangling_inner_iterations"] = c.untangling_inner_iterations;
     e["untangling_stall_iterations"] = c.untangling_stall_iterations;
+    e["tetgen_switches"] = c.tetgen_switches;
     e["relabeled_faces"] = c.polycube.relabeled_faces;
     e["realizability_moves"] = c.polycube.realizability_moves;
     e["flipped_tetrahedra"] = c.polycube.flipped_tetrahedra;
@@ -368,6 +413,8 @@ private:
   Json level_splits_ = Json::object();      // the level splits' section (empty: not run)
   Json chart_flips_ = Json::object();       // the chart flips' section (empty: not run)
   Json misaligned_pieces_ = Json::object(); // the piece relabelings' section (empty: not run)
+  Json tetgen_retries_ = Json::array();     // the solves on other tetrahedral meshes (empty: none ran)
+  double tetgen_retries_time_ = 0.;
 };
 
 } // namespace polycut

@@ -143,6 +143,7 @@ int run(const polycut::Options& opt)
   parameters["untangling_work_limit"] = opt.untangling_work_limit;
   parameters["untangling_time_limit"] = opt.untangling_time_limit;
   parameters["tetgen_switches"] = opt.tetgen_switches;
+  parameters["tetgen_retries"] = polycut::Json::array(opt.tetgen_retries);
   parameters["stronger_untangling"] = opt.stronger_untangling ? "on" : "off";
   parameters["level_splits"] = opt.level_splits ? "on" : "off";
   parameters["chart_flips"] = opt.chart_flips ? "on" : "off";
@@ -326,6 +327,8 @@ int run(const polycut::Options& opt)
       search.flip_misaligned_charts();
     if(opt.misaligned_pieces)
       search.relabel_misaligned_pieces();
+    if(search.retetrahedralize())
+      timing["tetgen_retries"] = search.tetgen_retries_time();
     if(opt.stronger_untangling)
       search.untangle_stronger();
   }
@@ -395,10 +398,12 @@ int run(const polycut::Options& opt)
     j["solved_again"] = kept->solved_again;
     j["untangling_inner_iterations"] = kept->untangling_inner_iterations;
     j["untangling_stall_iterations"] = kept->untangling_stall_iterations;
+    j["tetgen_switches"] = kept->tetgen_switches;
     j["candidates"] = search.candidates();
     j["level_splits"] = search.level_splits();
     j["chart_flips"] = search.chart_flips();
     j["misaligned_pieces"] = search.misaligned_pieces();
+    j["tetgen_retries"] = search.tetgen_retries();
     j["tetrahedra"] = pc.tets.tetrahedra.size();
     j["points"] = pc.tets.points.size();
     j["flipped_tetrahedra"] = pc.flipped_tetrahedra;
@@ -516,6 +521,9 @@ int run(const polycut::Options& opt)
                        (kept->compactness != opt.compactness ? " at compactness " + std::to_string(kept->compactness) : std::string()) +
                        (kept->repair_realizability ? "" : " without relabelings for realizability") +
                        (kept->solved_again ? " (its final labeling solved again)" : "") +
+                       (kept->tetgen_switches != opt.tetgen_switches
+                          ? " on the tetrahedral mesh of TetGen switches " + kept->tetgen_switches
+                          : std::string()) +
                        (search.kept_stronger_untangling() ? " with the stronger untangling" : "") +
                        " (fewer inverted elements)");
     for(const std::string& w : pc.warnings)

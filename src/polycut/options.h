@@ -39,6 +39,7 @@ struct Options
   double untangling_time_limit = 60.;   // stage polycube: wall-clock seconds of each untangling (compute_exact_polycube's default)
   std::string tetgen_switches = "q2.0"; // stage polycube: TetGen quality switches (compute_exact_polycube's default)
   std::vector<double> compactness_retries{2.}; // stage polycube: factors of `compactness` labeled again when inverted elements remain
+  std::vector<std::string> tetgen_retries{"q1.5"}; // stage polycube: other TetGen switches for the kept labeling when inverted elements remain
   bool stronger_untangling = true; // stage polycube: the kept labeling solved again with a stronger untangling when inverted elements remain
   bool level_splits = true;        // stage polycube: the kept candidate's invalid charts split at a level when inverted elements remain
   bool chart_flips = true;         // stage polycube: the misaligned charts near the kept candidate's defects flipped when inverted elements remain
@@ -173,6 +174,12 @@ inline const char* usage()
 "                          O[L][/M]), S (Steiner point limit, SN) and T (tolerance, TE) with plain decimal\n"
 "                          numbers; p, Y, z and Q are always on, so that the surface is kept exactly\n"
 "                          (default q2.0; a smaller q bound adds interior points)\n"
+"  --tetgen-retries S1,S2,...\n"
+"                          stage polycube: when inverted elements remain after the other steps (before\n"
+"                          the stronger untangling), solve the kept candidate's final labeling again on\n"
+"                          the tetrahedral mesh of each of these TetGen switches in turn (as\n"
+"                          --tetgen-switches), and keep it when it has fewer inverted elements; none to\n"
+"                          skip (default q1.5)\n"
 "  --labels FILE           use the labeling in FILE (one label 0..5 per input face, in input face order,\n"
 "                          as labels.txt) instead of the topological step: no graph cut, no hill\n"
 "                          climbing, no compactness retries. Stage label: its analysis (validity,\n"
@@ -215,6 +222,22 @@ inline bool parse_unsigned(const std::string& s, unsigned& out)
       return false;
   out = static_cast<unsigned>(std::stoul(s));
   return true;
+}
+// the items of a comma-separated list, none for "none" (an empty item stays, for the caller to reject)
+inline std::vector<std::string> comma_list(const std::string& v)
+{
+  std::vector<std::string> items;
+  if(v == "none")
+    return items;
+  std::size_t start = 0;
+  for(;;)
+  {
+    const std::size_t comma = v.find(',', start);
+    items.push_back(v.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if(comma == std::string::npos)
+      return items;
+    start = comma + 1;
+  }
 }
 // TetGen quality switches that keep the surface (p, Y, z and Q are set by the wrapper): each
 // of q, a, O, S, T followed by an optional decimal number and, for q and O, an optional /number
@@ -345,21 +368,23 @@ inline Parse_outcome parse_options(const std::vector<std::string>& args, Options
     {
       if(!need_value(v)) return Parse_outcome::ERROR;
       opt.compactness_retries.clear();
-      if(v != "none")
+      for(const std::string& item : detail::comma_list(v))
       {
-        std::size_t start = 0;
-        for(;;)
-        {
-          const std::size_t comma = v.find(',', start);
-          const std::string item = v.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-          double f = 0.;
-          if(!detail::parse_double(item, f) || f <= 0.)
-          { error = "--compactness-retries expects positive factors separated by commas, or none, got '" + v + "'"; return Parse_outcome::ERROR; }
-          opt.compactness_retries.push_back(f);
-          if(comma == std::string::npos)
-            break;
-          start = comma + 1;
-        }
+        double f = 0.;
+        if(!detail::parse_double(item, f) || f <= 0.)
+        { error = "--compactness-retries expects positive factors separated by commas, or none, got '" + v + "'"; return Parse_outcome::ERROR; }
+        opt.compactness_retries.push_back(f);
+      }
+    }
+    else if(a == "--tetgen-retries")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      opt.tetgen_retries.clear();
+      for(const std::string& item : detail::comma_list(v))
+      {
+        if(item.empty() || !detail::valid_tetgen_switches(item))
+        { error = "--tetgen-retries expects TetGen switches (as --tetgen-switches) separated by commas, or none, got '" + v + "'"; return Parse_outcome::ERROR; }
+        opt.tetgen_retries.push_back(item);
       }
     }
     else if(a == "--level-splits")

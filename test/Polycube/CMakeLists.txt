@@ -39,3 +39,11 @@ add_test(NAME find_package_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSRC=${PROJECT_SOURCE_DIR}/examples/find_package
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/find_package -P ${PROJECT_SOURCE_DIR}/cmake/test_find_package.cmake)
 set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+
+# The end-to-end tests of the command write into TMPDIR and must remove what they wrote.
+if(TARGET test_polycut_command)
+  add_test(NAME polycut_tests_leave_no_outputs
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:test_polycut_command>
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/no_leftover_outputs -P ${PROJECT_SOURCE_DIR}/cmake/test_no_leftover_outputs.cmake)
+  set_tests_properties(polycut_tests_leave_no_outputs PROPERTIES TIMEOUT 300)
+endif()

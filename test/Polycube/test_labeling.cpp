@@ -342,6 +342,7 @@ TEST(LabelsFile, RoundTrip)
   }
   EXPECT_FALSE(PC::IO::read_labels(file, back, error));
   EXPECT_NE(error.find("'7'"), std::string::npos);
+  std::filesystem::remove(file);
 }
 
 // ---------------------------------------------------------------------------------------------

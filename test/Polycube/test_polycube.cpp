@@ -353,6 +353,41 @@ TEST(PolycubeCandidates, CandidateSolvedAgainWithAnotherUntangling)
   EXPECT_LE(weak.polycube.max_planarity_deviation, 1e-9);
 }
 
+// a candidate records the TetGen switches of its tetrahedral mesh; solved again without an
+// approximate PolyCube, it is made on the mesh of other switches when asked, else on its own
+TEST(PolycubeCandidates, CandidateSolvedAgainOnAnotherTetrahedralMesh)
+{
+  const Mesh m = make_sphere(8);
+  const PC::Polycube_labeling l{"normal", 3., normal_labeling(m)};
+  std::vector<PC::Polycube_candidate> made;
+  ASSERT_EQ(PC::solve_polycube_labeling(m, l, made, PC::parameters::optimize_boundaries(false)), 1u);
+  const PC::Polycube_candidate& c = made[0];
+  EXPECT_EQ(c.tetgen_switches, "q2.0");
+  ASSERT_FALSE(c.approximate);
+  const PC::Polycube_candidate same = PC::solve_polycube_candidate_again(m, c);
+  EXPECT_EQ(same.tetgen_switches, "q2.0");
+  EXPECT_EQ(same.polycube.tets.tetrahedra, c.polycube.tets.tetrahedra);
+  // a smaller radius-edge bound: more interior points
+  const PC::Polycube_candidate finer =
+    PC::solve_polycube_candidate_again(m, c, PC::parameters::tetgen_switches(std::string("q1.2")));
+  EXPECT_EQ(finer.tetgen_switches, "q1.2");
+  EXPECT_GT(finer.polycube.tets.points.size(), c.polycube.tets.points.size());
+  EXPECT_EQ(finer.polycube.tets.number_of_surface_points, c.polycube.tets.number_of_surface_points);
+  EXPECT_EQ(finer.labels, c.labels);
+  expect_exact_polycube(m, finer.polycube.labels, finer.polycube);
+  // solved from that one, the finer mesh stays
+  EXPECT_EQ(PC::solve_polycube_candidate_again(m, finer).polycube.tets.points.size(), finer.polycube.tets.points.size());
+  // with a boundary optimization, the tetrahedral mesh of its approximate PolyCube is reused whatever is asked
+  std::vector<PC::Polycube_candidate> optimized;
+  ASSERT_EQ(PC::solve_polycube_labeling(m, l, optimized, PC::parameters::tetgen_switches(std::string("q1.2"))), 1u);
+  EXPECT_EQ(optimized[0].tetgen_switches, "q1.2");
+  ASSERT_TRUE(optimized[0].approximate);
+  const PC::Polycube_candidate kept_mesh =
+    PC::solve_polycube_candidate_again(m, optimized[0], PC::parameters::tetgen_switches(std::string("q2.0")));
+  EXPECT_EQ(kept_mesh.tetgen_switches, "q1.2");
+  EXPECT_EQ(kept_mesh.polycube.tets.tetrahedra, optimized[0].polycube.tets.tetrahedra);
+}
+
 // a tetrahedron that cannot be untangled (every unknown fixed) stops the untangling after
 // `stall_iterations` outer iterations at a small eps
 TEST(ExactPolycube, UntanglerStopsAfterItsStallIterations)

@@ -174,9 +174,31 @@ Command_result run_polycut(const std::string& args)
   return r;
 }
 
+// the directory of this test process's outputs: removed when the process ends, unless the
+// environment variable POLYCUT_KEEP_TEST_OUTPUT is set (to look at the outputs of a failed test)
+fs::path process_temp_dir()
+{
+  return fs::temp_directory_path() / ("polycut_test_" + std::to_string(::getpid()));
+}
+
+class Remove_process_temp_dir : public ::testing::Environment
+{
+public:
+  void TearDown() override
+  {
+    if(std::getenv("POLYCUT_KEEP_TEST_OUTPUT") != nullptr)
+      return;
+    std::error_code ec;
+    fs::remove_all(process_temp_dir(), ec);
+  }
+};
+
+::testing::Environment* const remove_process_temp_dir =
+  ::testing::AddGlobalTestEnvironment(new Remove_process_temp_dir);
+
 fs::path temp_dir(const std::string& name)
 {
-  fs::path d = fs::temp_directory_path() / ("polycut_test_" + std::to_string(::getpid())) / name;
+  fs::path d = process_temp_dir() / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -265,6 +287,13 @@ TEST(PolycutOptions, DefaultsAndValues)
   polycut::Options cr_none;
   ASSERT_EQ(polycut::parse_options({"m.off", "--compactness-retries=none"}, cr_none, err), polycut::Parse_outcome::RUN) << err;
   EXPECT_TRUE(cr_none.compactness_retries.empty());
+  EXPECT_EQ(ri12.tetgen_retries, std::vector<std::string>({"q1.5"})); // the default
+  polycut::Options tr;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--tetgen-retries", "q1.4,q1.8a0.001"}, tr, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_EQ(tr.tetgen_retries, std::vector<std::string>({"q1.4", "q1.8a0.001"}));
+  polycut::Options tr_none;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--tetgen-retries=none"}, tr_none, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_TRUE(tr_none.tetgen_retries.empty());
   polycut::Options uw;
   ASSERT_EQ(polycut::parse_options({"m.off", "--untangling-work-limit", "5e6"}, uw, err), polycut::Parse_outcome::RUN) << err;
   EXPECT_EQ(uw.untangling_work_limit, 5e6);
@@ -372,6 +401,9 @@ TEST(PolycutOptions, HelpVersionAndErrors)
     {"a.off", "--compactness-retries", "2,-1"},    // not positive
     {"a.off", "--compactness-retries", "two"},     // not a number
     {"a.off", "--compactness-retries"},            // missing value
+    {"a.off", "--tetgen-retries", "q1.5,"},        // empty switches
+    {"a.off", "--tetgen-retries", "q1.5,pY"},      // p and Y are always on
+    {"a.off", "--tetgen-retries"},                 // missing value
     {"a.off", "--untangling-work-limit", "0"},     // not positive
     {"a.off", "--untangling-time-limit", "-5"},    // not positive
     {"a.off", "--untangling-time-limit"},          // missing value
@@ -410,7 +442,7 @@ TEST(PolycutOptions, HelpExplainsEveryOption)
                          "--quiet", "--verbose", "--help", "--version", "--energy-weighting", "labels.txt", "report.json",
                          "--boundary-optimization", "--slivers", "--repair-realizability",
                          "--realizability-iterations", "--compactness-retries", "--untangling-work-limit", "--stronger-untangling", "--level-splits", "--chart-flips",
-                         "--misaligned-pieces", "--untangling-time-limit", "--tetgen-switches", "--labels",
+                         "--misaligned-pieces", "--untangling-time-limit", "--tetgen-switches", "--tetgen-retries", "--labels",
                          "--orientation"})
     EXPECT_NE(u.find(opt), std::string::npos) << opt;
 }
@@ -536,7 +568,8 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
                        "relabeled_faces", "merged_charts", "invalid_chart_polygons", "straightened_boundary_vertices",
                        "enforced_side_orders", "contradictory_chart_sides", "realizability_moves", "local_moves",
                        "unfolded_sides", "locally_relabeled_faces", "fan_relabeled_faces", "refined_edges", "collapsed_edges", "refilled_cavities", "tetrahedron_flips", "reembedded_charts", "split_edges", "split_tetrahedra", "split_facets", "labeling", "repair_realizability", "solved_again", "candidates",
-                       "charts_with_handles", "chart_defects", "level_splits", "chart_flips", "misaligned_pieces"})
+                       "charts_with_handles", "chart_defects", "level_splits", "chart_flips", "misaligned_pieces",
+                       "tetgen_switches", "tetgen_retries"})
     EXPECT_TRUE(rep["polycube"].has(k)) << k;
   // the labeling of the search first; the one before its chart splits and the first valid, all-monotone one only
   // when that leaves inverted elements
@@ -678,7 +711,45 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
     EXPECT_EQ(strong["compactness"].number, from["compactness"].number);
     EXPECT_EQ(strong["repair_realizability"].b, from["repair_realizability"].b);
     EXPECT_EQ(strong["solved_again"].b, from["solved_again"].b);
+    EXPECT_EQ(strong["tetgen_switches"].string, from["tetgen_switches"].string);
   }
+  // the retries on other tetrahedral meshes (default q1.5) run after the other steps, when every
+  // candidate before them keeps inverted elements: the kept candidate's final labeling on the mesh
+  // of q1.5; before them every candidate has the mesh of q2.0 (--tetgen-switches)
+  EXPECT_EQ(rep["parameters"]["tetgen_switches"].string, "q2.0");
+  ASSERT_EQ(rep["parameters"]["tetgen_retries"].array.size(), 1u);
+  EXPECT_EQ(rep["parameters"]["tetgen_retries"].array[0].string, "q1.5");
+  const Value& tr = rep["polycube"]["tetgen_retries"];
+  ASSERT_EQ(tr.kind, Value::ARRAY);
+  std::size_t first_retry = cands.array.size();
+  for(std::size_t i = 0; i < cands.array.size(); ++i)
+    if(cands.array[i]["tetgen_switches"].string != "q2.0")
+    {
+      EXPECT_EQ(cands.array[i]["tetgen_switches"].string, "q1.5");
+      first_retry = std::min(first_retry, i);
+    }
+  double inverted_before_retries = 1e300;
+  for(std::size_t i = 0; i < first_retry; ++i)
+    inverted_before_retries = std::min(inverted_before_retries, inverted_of(cands.array[i]));
+  EXPECT_EQ(tr.array.size(), inverted_before_retries > 0. ? 1u : 0u);
+  EXPECT_EQ(rep["timing_s"].has("tetgen_retries"), !tr.array.empty());
+  bool retry_kept = false;
+  if(!tr.array.empty())
+  {
+    const Value& t = tr.array[0];
+    EXPECT_EQ(t["tetgen_switches"].string, "q1.5");
+    EXPECT_EQ(t["from_tetgen_switches"].string, "q2.0");
+    EXPECT_EQ(double(cands.array.size() - first_retry), t["candidates"].number);
+    ASSERT_LT(first_retry, cands.array.size());
+    EXPECT_EQ(cands.array[first_retry]["labeling"].string, t["from"].string);
+    retry_kept = t["kept"].b;
+    double fewest_retry = 1e300;
+    for(std::size_t i = first_retry; i < cands.array.size(); ++i)
+      fewest_retry = std::min(fewest_retry, inverted_of(cands.array[i]));
+    EXPECT_EQ(retry_kept, fewest_retry < inverted_before_retries);
+  }
+  EXPECT_EQ(rep["polycube"]["tetgen_switches"].string,
+            strong_kept ? strong["tetgen_switches"].string : std::string(retry_kept ? "q1.5" : "q2.0"));
   EXPECT_EQ(cands.array[0]["labeling"].string, "search");
   if(cands.array[0]["flipped_tetrahedra"].number + cands.array[0]["flipped_triangles"].number == 0.)
     EXPECT_EQ(cands.array.size(), 1u); // a clean first candidate is kept without trying another
@@ -727,12 +798,14 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   for(std::size_t i = 0; i < cands.array.size(); ++i)
   {
     const Value& c = cands.array[i];
-    if(i > 0 && cands.array[i - 1]["labeling"].string == c["labeling"].string &&
-       cands.array[i - 1]["compactness"].number == c["compactness"].number)
+    const auto same_labeling = [&](const Value& d) {
+      return d["labeling"].string == c["labeling"].string && d["compactness"].number == c["compactness"].number &&
+             d["tetgen_switches"].string == c["tetgen_switches"].string;
+    };
+    if(i > 0 && same_labeling(cands.array[i - 1]))
       continue; // not the first of its labeling
     std::size_t end = i, best = i, again = 0;
-    while(end < cands.array.size() && cands.array[end]["labeling"].string == c["labeling"].string &&
-          cands.array[end]["compactness"].number == c["compactness"].number)
+    while(end < cands.array.size() && same_labeling(cands.array[end]))
       ++end;
     for(std::size_t j = i; j < end; ++j)
     {
@@ -1251,6 +1324,10 @@ TEST(PolycutCommand, GivenLabelsReplaceTheTopologicalStep)
   ASSERT_EQ(pc["chart_defects"].kind, Value::ARRAY);
   EXPECT_TRUE(pc["chart_defects"].array.empty());
   EXPECT_EQ(rep["metrics"]["flipped_triangles"].number, 0.);
+  // clean on the first mesh: no retry on another
+  EXPECT_EQ(pc["tetgen_switches"].string, "q2.0");
+  EXPECT_TRUE(pc["tetgen_retries"].array.empty());
+  EXPECT_FALSE(rep["timing_s"].has("tetgen_retries"));
 
   // stage label: the given labeling analysed, as it is (here an invalid one: one face of +X made -Y)
   std::vector<int> changed = normal;
@@ -1302,6 +1379,15 @@ TEST(PolycutCommand, GivenLabelsReplaceTheTopologicalStep)
   EXPECT_EQ(defect["polygon"].string, "no_boundary");
   EXPECT_GT(rtp["polycube"]["flipped_tetrahedra"].number + rtp["polycube"]["flipped_triangles"].number, 0.);
   EXPECT_EQ(rtp["parameters"]["level_splits"].string, "off");
+  // the given labeling is solved again on the mesh of q1.5 (the default --tetgen-retries), which
+  // cannot make it clean either
+  const Value& torus_retries = rtp["polycube"]["tetgen_retries"];
+  ASSERT_EQ(torus_retries.array.size(), 1u);
+  EXPECT_EQ(torus_retries.array[0]["from"].string, "given");
+  EXPECT_EQ(torus_retries.array[0]["tetgen_switches"].string, "q1.5");
+  EXPECT_GE(torus_retries.array[0]["candidates"].number, 1.);
+  EXPECT_TRUE(rtp["timing_s"].has("tetgen_retries"));
+  EXPECT_EQ(rtp["polycube"]["tetgen_switches"].string, torus_retries.array[0]["kept"].b ? "q1.5" : "q2.0");
   EXPECT_FALSE(rtp["polycube"]["level_splits"].has("rounds"));
   // with the level splits (the default), the chart is split at a level of x, the split searched from:
   // that labeling is kept, and its PolyCube is clean

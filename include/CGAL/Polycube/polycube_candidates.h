@@ -61,6 +61,7 @@ struct Polycube_candidate
   bool solved_again = false;          ///< the labeling is the final one (its relabelings included) of the candidate before, solved again
   unsigned int untangling_inner_iterations = 50; ///< `number_of_untangling_inner_iterations` of its exact PolyCube
   unsigned int untangling_stall_iterations = 4;  ///< `untangling_stall_iterations` of its exact PolyCube
+  std::string tetgen_switches = internal::default_tetgen_switches(); ///< `tetgen_switches` of its tetrahedral mesh
   std::vector<std::size_t> labels;    ///< the labeling given to the exact PolyCube: after the boundary optimization when it ran
   bool boundary_optimization_ran = false;   ///< the boundary optimization ran (it was asked and its approximate PolyCube could be computed)
   std::string boundary_optimization_error;  ///< why it did not run although it was asked (the exact PolyCube then meets the same problem)
@@ -95,6 +96,7 @@ inline Polycube_candidate candidate_sharing_boundary_optimization(const Polycube
   c.repair_realizability = from.repair_realizability;
   c.untangling_inner_iterations = from.untangling_inner_iterations;
   c.untangling_stall_iterations = from.untangling_stall_iterations;
+  c.tetgen_switches = from.tetgen_switches;
   c.boundary_optimization_ran = from.boundary_optimization_ran;
   c.boundary_optimization_error = from.boundary_optimization_error;
   c.boundary_optimization = from.boundary_optimization;
@@ -178,6 +180,8 @@ std::size_t solve_polycube_labeling(const TriangleMesh& tm, const Polycube_label
   c.untangling_inner_iterations =
     choose_parameter(get_parameter(np, internal_np::number_of_untangling_inner_iterations), 50u);
   c.untangling_stall_iterations = choose_parameter(get_parameter(np, internal_np::untangling_stall_iterations), 4u);
+  c.tetgen_switches =
+    choose_parameter(get_parameter(np, internal_np::tetgen_switches), std::string(internal::default_tetgen_switches()));
   c.labels = labeling.labels;
   if(optimize)
   {
@@ -261,7 +265,9 @@ std::size_t solve_polycube_labeling(const TriangleMesh& tm, const Polycube_label
  * \param tm the mesh that `from` was computed for
  * \param from a candidate of `solve_polycube_labeling()` on `tm`
  * \param np the named parameters of `compute_exact_polycube()` (`approximate_polycube` and
- *        `repair_unrealizable_labeling` are those of `from`)
+ *        `repair_unrealizable_labeling` are those of `from`; so is the tetrahedral mesh when `from`
+ *        has an approximate PolyCube, else it is made with `tetgen_switches`, by default
+ *        `from.tetgen_switches`)
  * \pre `from.labels.size() == num_faces(tm)`
  */
 template <typename TriangleMesh, typename NamedParameters = parameters::Default_named_parameters>
@@ -277,10 +283,15 @@ Polycube_candidate solve_polycube_candidate_again(const TriangleMesh& tm, const 
   c.untangling_inner_iterations =
     choose_parameter(get_parameter(np, internal_np::number_of_untangling_inner_iterations), 50u);
   c.untangling_stall_iterations = choose_parameter(get_parameter(np, internal_np::untangling_stall_iterations), 4u);
+  // the tetrahedral mesh of the approximate PolyCube is reused; without one it is made again, with
+  // the switches of `np`, by default those of `from`
+  if(!c.approximate)
+    c.tetgen_switches = choose_parameter(get_parameter(np, internal_np::tetgen_switches), from.tetgen_switches);
   c.polycube = compute_exact_polycube(
     tm, c.labels,
-    parameters::approximate_polycube(c.approximate.get(),
-                                     parameters::repair_unrealizable_labeling(c.repair_realizability, np)));
+    parameters::approximate_polycube(
+      c.approximate.get(),
+      parameters::repair_unrealizable_labeling(c.repair_realizability, parameters::tetgen_switches(c.tetgen_switches, np))));
   return c;
 }
 

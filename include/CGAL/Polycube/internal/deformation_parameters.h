@@ -48,6 +48,11 @@ CGAL_POLYCUBE_ADD_NAMED_PARAMETER(approximate_polycube_t, approximate_polycube)
 CGAL_POLYCUBE_ADD_NAMED_PARAMETER(repair_unrealizable_labeling_t, repair_unrealizable_labeling)
 
 } // namespace parameters
+
+namespace internal {
+// the default of the named parameter `tetgen_switches` (a radius-edge bound of 2)
+inline const char* default_tetgen_switches() { return "q2.0"; }
+} // namespace internal
 /// \endcond
 
 } // namespace Polycube

@@ -152,6 +152,7 @@ public:
       if(r.found)
       {
         ls["quantile"] = r.quantile;
+        ls["hole_cut"] = r.hole_cut;
         ls["rings"] = r.rings;
         ls["searched"] = r.searched;
         ls["unrealizable_score"] = r.unrealizable_score;

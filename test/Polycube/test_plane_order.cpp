@@ -960,6 +960,55 @@ TEST(ChartSplit, SplitChartsAtLevelsOfAStep)
   EXPECT_FALSE(PC::split_charts_at_levels(m, E, labels, {}).found);
 }
 
+// split_charts_at_levels() on the top annulus of the slab with a hole: the chart is flat, so no level
+// of its own axis splits it (its whole face would be a wall, and every other label is opposite to a
+// chart it touches); it is cut through its hole instead, at a level of x or y, the walls labeled
+// along that axis. The labeling returned is valid and all-monotone, changes only that chart's faces,
+// and the top's faces form charts without holes.
+TEST(ChartSplit, CutThroughTheHoleOfAnAnnulus)
+{
+  const Mesh m = make_box_with_hole(4);
+  const Surface s = polycube_surface(m);
+  const PC::internal::Chart_decomposition cd = PC::internal::compute_charts(s.tris, s.labels);
+  std::size_t top = s.labels.size();
+  for(std::size_t f = 0; f < s.labels.size() && top == s.labels.size(); ++f)
+    if(s.labels[f] == 4)
+      top = f;
+  ASSERT_LT(top, s.labels.size());
+  const PC::internal::Chart_loops before = PC::internal::chart_loops(cd, s.tris, s.pts.size());
+  ASSERT_EQ(before.loops[cd.face_chart[top]].size(), 2u) << "the top is an annulus";
+  const PC::Labeling_energy E(m, PC::parameters::compactness(3.));
+  const PC::Level_split_result r = PC::split_charts_at_levels(m, E, s.labels, {top});
+  ASSERT_TRUE(r.found);
+  EXPECT_TRUE(r.hole_cut);
+  ASSERT_EQ(r.labels.size(), s.labels.size());
+  for(std::size_t f = 0; f < s.labels.size(); ++f)
+    if(r.labels[f] != s.labels[f])
+    {
+      EXPECT_EQ(cd.face_chart[f], cd.face_chart[top]) << "face " << f;
+      EXPECT_TRUE(r.labels[f] < 4) << "a wall of x or y";
+    }
+  PC::Segmentation<Mesh> seg(m);
+  seg.update(r.labels);
+  EXPECT_TRUE(seg.is_valid());
+  PC::Monotonicity_analysis mono;
+  PC::compute_turning_points(seg, mono);
+  EXPECT_TRUE(mono.all_monotone());
+  const PC::internal::Chart_decomposition split = PC::internal::compute_charts(s.tris, r.labels);
+  const PC::internal::Chart_loops after = PC::internal::chart_loops(split, s.tris, s.pts.size());
+  std::set<std::size_t> top_charts;
+  for(std::size_t f = 0; f < s.labels.size(); ++f)
+    if(cd.face_chart[f] == cd.face_chart[top] && r.labels[f] == 4)
+      top_charts.insert(split.face_chart[f]);
+  EXPECT_GE(top_charts.size(), 2u);
+  for(std::size_t c : top_charts)
+    EXPECT_EQ(after.loops[c].size(), 1u) << "chart " << c;
+  // the bottom annulus is not touched: it was not given
+  for(std::size_t f = 0; f < s.labels.size(); ++f)
+    if(s.labels[f] == 5)
+      EXPECT_EQ(r.labels[f], 5u);
+}
+
 // in_volume_knot_remeshed: the +Z and -Z strips along the top and the bottom of the knot pass over
 // themselves, so their PolyCube faces cross themselves (sides_cross). Split at a level of z, each
 // becomes charts at two heights: the exact PolyCube of the labeling returned is clean.

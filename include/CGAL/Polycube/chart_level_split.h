@@ -20,6 +20,7 @@
 #include <CGAL/Polycube/internal/polycube_plane_order.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -40,6 +41,7 @@ struct Level_split_result
   std::vector<std::size_t> labels;    ///< that labeling (empty if not `found`)
   std::size_t charts = 0;             ///< the charts split (those of the faces given)
   double quantile = 0.;               ///< the quantile of the charts' face heights it was split at
+  bool hole_cut = false;              ///< it was a cut through the holes of charts with several loops (`quantile` is then 0)
   std::size_t rings = 0;              ///< the rings of faces its walls were widened by
   bool searched = false;              ///< it was searched from (the split alone was not valid and all-monotone)
   std::size_t splits_tried = 0;       ///< split labelings made
@@ -58,7 +60,12 @@ struct Level_split_result
  * t and above t, which become charts at two heights (as the PolyCube of a slope has a step). Each wall
  * (faces sharing an edge) takes the label of another axis than a along which its faces' area-weighted
  * normals lean most, among those not opposite to a chart it touches; the pieces of the chart left
- * with fewer than 10 faces join the walls. A split labeling that is valid and all-monotone is a
+ * with fewer than 10 faces join the walls. A chart with several boundary loops (a face with holes,
+ * such as where a tunnel passes through it, whose holes can land outside it in the PolyCube) is also
+ * cut through the centre of each of its inner loops, at a level of each of its two other axes b in
+ * turn, the walls labeled along b: its pieces then have no hole (each width too). These cuts are
+ * made only when no level split gives a labeling, and have their own `max_searches`. A split
+ * labeling that is valid and all-monotone is a
  * result as it is; from the others (fewest defects and turning points first, at most
  * `max_searches`), the search of `hill_climb()` is run (`energy`, `np`), whose valid, all-monotone
  * result is one when it differs from `labels`. The result with the lowest realizability score (then
@@ -113,9 +120,31 @@ Level_split_result split_charts_at_levels(const TriangleMesh& tm, const Labeling
   {
     std::vector<std::size_t> labels;
     double quantile;
+    bool hole_cut;
     std::size_t rings, defects;
   };
   std::vector<Split> splits;
+  // a split labeling made, with its defects, unless made before
+  const auto add_split = [&](std::vector<std::size_t>&& l, double q, bool hole_cut, std::size_t rings) {
+    if(std::any_of(splits.begin(), splits.end(), [&](const Split& s) { return s.labels == l; }))
+      return;
+    seg.update(l);
+    const Segmentation_validity& va = seg.validity();
+    Monotonicity_analysis mono;
+    compute_turning_points(seg, mono, np);
+    splits.push_back(Split{std::move(l), q, hole_cut, rings,
+                           va.opposite_adjacencies + va.charts_with_few_neighbors + va.invalid_corners +
+                             va.corner_free_loops + mono.turning_points.size()});
+  };
+  // the split `out[rings]` (or the widest made) applied to `l`
+  const auto apply = [](const std::vector<internal::Chart_split>& out, std::size_t rings, std::vector<std::size_t>& l) {
+    if(out.empty())
+      return false;
+    const internal::Chart_split& sp = out[std::min(rings, out.size() - 1)];
+    for(std::size_t i = 0; i < sp.faces.size(); ++i)
+      l[sp.faces[i]] = sp.label_of(i);
+    return true;
+  };
   for(double q : {0.5, 0.4, 0.6, 0.3, 0.7})
     for(std::size_t rings = 0; rings < 2; ++rings)
     {
@@ -126,26 +155,11 @@ Level_split_result split_charts_at_levels(const TriangleMesh& tm, const Labeling
         const std::vector<double>& h = heights[k];
         std::vector<internal::Chart_split> out;
         internal::level_splits(x, charts[k], {h[std::size_t(std::lround(q * double(h.size() - 1)))]}, out, 2);
-        if(out.empty())
-          continue;
-        const internal::Chart_split& sp = out[std::min(rings, out.size() - 1)];
-        for(std::size_t i = 0; i < sp.faces.size(); ++i)
-          l[sp.faces[i]] = sp.label_of(i);
-        any = true;
+        any = apply(out, rings, l) || any;
       }
-      if(!any || std::any_of(splits.begin(), splits.end(), [&](const Split& s) { return s.labels == l; }))
-        continue;
-      seg.update(l);
-      const Segmentation_validity& va = seg.validity();
-      Monotonicity_analysis mono;
-      compute_turning_points(seg, mono, np);
-      splits.push_back(Split{std::move(l), q, rings,
-                             va.opposite_adjacencies + va.charts_with_few_neighbors + va.invalid_corners +
-                               va.corner_free_loops + mono.turning_points.size()});
+      if(any)
+        add_split(std::move(l), q, false, rings);
     }
-  result.splits_tried = splits.size();
-  std::stable_sort(splits.begin(), splits.end(), [](const Split& p, const Split& q) { return p.defects < q.defects; });
-
   double best_energy = std::numeric_limits<double>::infinity();
   std::size_t best_score = std::size_t(-1);
   const auto consider = [&](const std::vector<std::size_t>& l, const Split& s, bool searched) {
@@ -160,27 +174,84 @@ Level_split_result split_charts_at_levels(const TriangleMesh& tm, const Labeling
       result.found = true;
       result.labels = l;
       result.quantile = s.quantile;
+      result.hole_cut = s.hole_cut;
       result.rings = s.rings;
       result.searched = searched;
       result.unrealizable_score = score;
     }
   };
   const bool absorb_slivers = choose_parameter(get_parameter(np, internal_np::absorb_sliver_charts), true);
-  for(const Split& s : splits)
-  {
-    if(s.defects == 0)
+  // the splits from `first` on, the fewest defects first: kept as they are when valid and
+  // all-monotone, else searched from (at most `max_searches` searches from them)
+  const auto evaluate = [&](std::size_t first) {
+    const std::size_t searches_before = result.searches;
+    result.splits_tried = splits.size();
+    std::stable_sort(splits.begin() + std::ptrdiff_t(first), splits.end(),
+                     [](const Split& p, const Split& q) { return p.defects < q.defects; });
+    for(std::size_t i = first; i < splits.size(); ++i)
     {
-      consider(s.labels, s, false);
-      continue;
+      const Split& s = splits[i];
+      if(s.defects == 0)
+      {
+        consider(s.labels, s, false);
+        continue;
+      }
+      if(result.searches - searches_before >= max_searches)
+        continue;
+      ++result.searches;
+      std::vector<std::size_t> l = s.labels;
+      const Hill_climbing_result r = internal::hill_climb_search(tm, energy, l, np, absorb_slivers);
+      if(r.valid && r.all_monotone)
+        consider(l, s, true);
     }
-    if(result.searches >= max_searches)
-      continue;
-    ++result.searches;
-    std::vector<std::size_t> l = s.labels;
-    const Hill_climbing_result r = internal::hill_climb_search(tm, energy, l, np, absorb_slivers);
-    if(r.valid && r.all_monotone)
-      consider(l, s, true);
-  }
+  };
+  evaluate(0);
+  if(result.found)
+    return result;
+  // when no level gives one, the cuts through the holes (the inner loops are all but the widest in
+  // the chart's plane), with a budget of searches of their own
+  const std::size_t first_cut = splits.size();
+  for(std::size_t offset = 1; offset < 3; ++offset)
+    for(std::size_t rings = 0; rings < 2; ++rings)
+    {
+      std::vector<std::size_t> l = labels;
+      bool any = false;
+      for(std::size_t chart : charts)
+      {
+        const std::vector<internal::Chart_loop>& loops = x.cl.loops[chart];
+        if(loops.size() < 2)
+          continue;
+        const std::size_t a = label_axis(x.cd.chart_label[chart]), b = (a + offset) % 3;
+        std::vector<double> extent(loops.size(), 0.), centre(loops.size(), 0.);
+        for(std::size_t i = 0; i < loops.size(); ++i)
+        {
+          std::array<double, 3> lo, hi;
+          lo.fill(std::numeric_limits<double>::infinity());
+          hi.fill(-std::numeric_limits<double>::infinity());
+          for(std::size_t v : loops[i].vertices)
+            for(std::size_t d = 0; d < 3; ++d)
+            {
+              lo[d] = std::min(lo[d], points[v][d]);
+              hi[d] = std::max(hi[d], points[v][d]);
+            }
+          for(std::size_t d = 0; d < 3; ++d)
+            if(d != a)
+              extent[i] += hi[d] - lo[d];
+          centre[i] = 0.5 * (lo[b] + hi[b]);
+        }
+        const std::size_t outer = std::size_t(std::max_element(extent.begin(), extent.end()) - extent.begin());
+        for(std::size_t i = 0; i < loops.size(); ++i)
+          if(i != outer)
+          {
+            std::vector<internal::Chart_split> out;
+            internal::level_splits(x, chart, {centre[i]}, out, 2, 10, b);
+            any = apply(out, rings, l) || any;
+          }
+      }
+      if(any)
+        add_split(std::move(l), 0., true, rings);
+    }
+  evaluate(first_cut);
   return result;
 }
 

@@ -205,10 +205,11 @@ inline void strip_candidates(const Chart_split_context& x, std::size_t chart, co
 // pieces of the chart left that have fewer than `min_piece` faces (sharing an edge) join the
 // walls; then each wall (faces sharing an edge) gets the label of another axis than the chart's along
 // which the area-weighted normals of its faces lean most, among those not opposite to the label of
-// a face of another chart that it touches (shares a vertex with). A wall with no such label drops
-// the split (its faces are cleared).
+// a face of another chart that it touches (shares a vertex with); with `wall_axis` < 3, only the
+// labels of that axis, the one the normals lean to when both are opposite to such a label. A wall
+// with no label drops the split (its faces are cleared).
 inline void label_level_walls(const Chart_split_context& x, std::size_t chart, const std::vector<std::size_t>& faces,
-                              Chart_split& split, std::size_t min_piece)
+                              Chart_split& split, std::size_t min_piece, std::size_t wall_axis = 3)
 {
   const std::size_t nf = x.tris.size();
   const std::size_t a = label_axis(x.cd.chart_label[chart]);
@@ -268,11 +269,16 @@ inline void label_level_walls(const Chart_split_context& x, std::size_t chart, c
     std::size_t best = NUMBER_OF_LABELS;
     double best_dot = -std::numeric_limits<double>::infinity();
     for(std::size_t l = 0; l < NUMBER_OF_LABELS; ++l)
-      if(label_axis(l) != a && !touched[opposite_label(l)] && dot3(n, label_direction(l)) > best_dot)
+      if(label_axis(l) != a && (wall_axis > 2 || label_axis(l) == wall_axis) && !touched[opposite_label(l)] &&
+         dot3(n, label_direction(l)) > best_dot)
       {
         best_dot = dot3(n, label_direction(l));
         best = l;
       }
+    // a cut along `wall_axis` whose wall touches both of its labels' opposites: the one its normals
+    // lean to (the labeling is then not valid, and searched from)
+    if(best == NUMBER_OF_LABELS && wall_axis < 3)
+      best = make_label(wall_axis, dot3(n, label_direction(make_label(wall_axis, 1))) >= 0. ? 1 : -1);
     if(best == NUMBER_OF_LABELS)
     {
       split.faces.clear();
@@ -294,11 +300,14 @@ inline void label_level_walls(const Chart_split_context& x, std::size_t chart, c
 // chart faces, labeled by label_level_walls() (pieces of fewer than `min_piece` faces joining it).
 // A wall faces from the part of the chart further along its label toward the other (the step of a
 // slope), as the faces' normals lean there. Appended to `out` (not twice the same).
+// With `cut_axis` < 3, another axis than a: the levels are of that axis, and the walls take its
+// labels (a cut across a chart with holes, through a hole, makes pieces without holes).
 inline void level_splits(const Chart_split_context& x, std::size_t chart, const std::vector<double>& levels,
-                         std::vector<Chart_split>& out, unsigned int max_rings = 2, std::size_t min_piece = 10)
+                         std::vector<Chart_split>& out, unsigned int max_rings = 2, std::size_t min_piece = 10,
+                         std::size_t cut_axis = 3)
 {
   const std::size_t nf = x.tris.size();
-  const std::size_t a = label_axis(x.cd.chart_label[chart]);
+  const std::size_t a = cut_axis < 3 ? cut_axis : label_axis(x.cd.chart_label[chart]);
   std::vector<std::size_t> faces;
   for(std::size_t f = 0; f < nf; ++f)
     if(x.cd.face_chart[f] == chart)
@@ -343,7 +352,7 @@ inline void level_splits(const Chart_split_context& x, std::size_t chart, const 
       for(std::size_t f : faces)
         if(in[f])
           split.faces.push_back(f);
-      label_level_walls(x, chart, faces, split, min_piece);
+      label_level_walls(x, chart, faces, split, min_piece, cut_axis);
       if(split.faces.empty())
         continue;
       split.label = split.face_labels.front();

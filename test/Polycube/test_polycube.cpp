@@ -369,7 +369,7 @@ TEST(PolycubeCandidates, CandidateSolvedAgainOnAnotherTetrahedralMesh)
   EXPECT_EQ(same.polycube.tets.tetrahedra, c.polycube.tets.tetrahedra);
   // a smaller radius-edge bound: more interior points
   const PC::Polycube_candidate finer =
-    PC::solve_polycube_candidate_again(m, c, PC::parameters::tetgen_switches(std::string("q1.2")));
+    PC::solve_polycube_candidate_again(m, c, PC::parameters::tetgen_switches("q1.2")); // a string literal too
   EXPECT_EQ(finer.tetgen_switches, "q1.2");
   EXPECT_GT(finer.polycube.tets.points.size(), c.polycube.tets.points.size());
   EXPECT_EQ(finer.polycube.tets.number_of_surface_points, c.polycube.tets.number_of_surface_points);

@@ -332,7 +332,7 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
   using parameters::choose_parameter;
   using parameters::get_parameter;
   typedef std::chrono::steady_clock Clock;
-  const std::string switches = choose_parameter(get_parameter(np, internal_np::tetgen_switches), std::string(internal::default_tetgen_switches()));
+  const std::string switches = internal::tetgen_switches_of(np, internal::default_tetgen_switches());
   const unsigned int n_def = choose_parameter(get_parameter(np, internal_np::number_of_deformation_iterations), 0u);
   const unsigned int n_soft = choose_parameter(get_parameter(np, internal_np::number_of_planarity_iterations), 5u);
   const double w_soft = choose_parameter(get_parameter(np, internal_np::soft_planarity_weight), 1.0);

@@ -180,8 +180,7 @@ std::size_t solve_polycube_labeling(const TriangleMesh& tm, const Polycube_label
   c.untangling_inner_iterations =
     choose_parameter(get_parameter(np, internal_np::number_of_untangling_inner_iterations), 50u);
   c.untangling_stall_iterations = choose_parameter(get_parameter(np, internal_np::untangling_stall_iterations), 4u);
-  c.tetgen_switches =
-    choose_parameter(get_parameter(np, internal_np::tetgen_switches), std::string(internal::default_tetgen_switches()));
+  c.tetgen_switches = internal::tetgen_switches_of(np, internal::default_tetgen_switches());
   c.labels = labeling.labels;
   if(optimize)
   {
@@ -286,7 +285,7 @@ Polycube_candidate solve_polycube_candidate_again(const TriangleMesh& tm, const 
   // the tetrahedral mesh of the approximate PolyCube is reused; without one it is made again, with
   // the switches of `np`, by default those of `from`
   if(!c.approximate)
-    c.tetgen_switches = choose_parameter(get_parameter(np, internal_np::tetgen_switches), from.tetgen_switches);
+    c.tetgen_switches = internal::tetgen_switches_of(np, from.tetgen_switches);
   c.polycube = compute_exact_polycube(
     tm, c.labels,
     parameters::approximate_polycube(

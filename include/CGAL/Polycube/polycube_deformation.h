@@ -563,7 +563,7 @@ Polycube_deformation_result compute_polycube_deformation(const TriangleMesh& tm,
   using parameters::choose_parameter;
   using parameters::get_parameter;
   typedef std::chrono::steady_clock Clock;
-  const std::string switches = choose_parameter(get_parameter(np, internal_np::tetgen_switches), std::string(internal::default_tetgen_switches()));
+  const std::string switches = internal::tetgen_switches_of(np, internal::default_tetgen_switches());
   const unsigned int iterations = choose_parameter(get_parameter(np, internal_np::number_of_deformation_iterations), 3u);
 
   Polycube_deformation_result res;

@@ -11,6 +11,9 @@
 
 #include <CGAL/Polycube/parameters.h>
 
+#include <functional>
+#include <string>
+
 namespace CGAL {
 namespace Polycube {
 
@@ -52,6 +55,24 @@ CGAL_POLYCUBE_ADD_NAMED_PARAMETER(repair_unrealizable_labeling_t, repair_unreali
 namespace internal {
 // the default of the named parameter `tetgen_switches` (a radius-edge bound of 2)
 inline const char* default_tetgen_switches() { return "q2.0"; }
+
+// the value of `tetgen_switches` as a string, whether it was given as a std::string or a string
+// literal (which the named parameters hold as a reference to a char array)
+inline std::string tetgen_switches_string(const std::string& s) { return s; }
+inline std::string tetgen_switches_string(const char* s) { return std::string(s); }
+template <class T>
+std::string tetgen_switches_string(const std::reference_wrapper<T>& r)
+{
+  return tetgen_switches_string(r.get());
+}
+
+// the `tetgen_switches` of `np`, `fallback` when it has none
+template <class NamedParameters>
+std::string tetgen_switches_of(const NamedParameters& np, const std::string& fallback)
+{
+  return tetgen_switches_string(
+    parameters::choose_parameter(parameters::get_parameter(np, internal_np::tetgen_switches), fallback));
+}
 } // namespace internal
 /// \endcond
 

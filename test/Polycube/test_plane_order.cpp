@@ -50,6 +50,21 @@ struct Surface
   std::array<PC::internal::Axis_variables, 3> av;
 };
 
+// whether `labels` is a valid, all-monotone labeling of m (Segmentation::is_valid() and
+// compute_turning_points())
+::testing::AssertionResult valid_and_all_monotone(const Mesh& m, const std::vector<std::size_t>& labels)
+{
+  PC::Segmentation<Mesh> seg(m);
+  seg.update(labels);
+  if(!seg.is_valid())
+    return ::testing::AssertionFailure() << "the labeling is not valid";
+  PC::Monotonicity_analysis mono;
+  PC::compute_turning_points(seg, mono);
+  if(!mono.all_monotone())
+    return ::testing::AssertionFailure() << mono.turning_points.size() << " turning points";
+  return ::testing::AssertionSuccess();
+}
+
 Surface polycube_surface(const Mesh& m)
 {
   Surface s;
@@ -940,12 +955,7 @@ TEST(ChartSplit, SplitChartsAtLevelsOfAStep)
   for(std::size_t f = 0; f < labels.size(); ++f)
     if(r.labels[f] != labels[f])
       EXPECT_EQ(cd.face_chart[f], cd.face_chart[top]) << "face " << f;
-  PC::Segmentation<Mesh> seg(m);
-  seg.update(r.labels);
-  EXPECT_TRUE(seg.is_valid());
-  PC::Monotonicity_analysis mono;
-  PC::compute_turning_points(seg, mono);
-  EXPECT_TRUE(mono.all_monotone());
+  EXPECT_TRUE(valid_and_all_monotone(m, r.labels));
   const PC::internal::Chart_decomposition split = PC::internal::compute_charts(s.tris, r.labels);
   EXPECT_EQ(std::count(split.chart_label.begin(), split.chart_label.end(), 4u), 2);
   const PC::Polycube_result pc = PC::compute_exact_polycube(m, r.labels);
@@ -988,12 +998,7 @@ TEST(ChartSplit, CutThroughTheHoleOfAnAnnulus)
       EXPECT_EQ(cd.face_chart[f], cd.face_chart[top]) << "face " << f;
       EXPECT_TRUE(r.labels[f] < 4) << "a wall of x or y";
     }
-  PC::Segmentation<Mesh> seg(m);
-  seg.update(r.labels);
-  EXPECT_TRUE(seg.is_valid());
-  PC::Monotonicity_analysis mono;
-  PC::compute_turning_points(seg, mono);
-  EXPECT_TRUE(mono.all_monotone());
+  EXPECT_TRUE(valid_and_all_monotone(m, r.labels));
   const PC::internal::Chart_decomposition split = PC::internal::compute_charts(s.tris, r.labels);
   const PC::internal::Chart_loops after = PC::internal::chart_loops(split, s.tris, s.pts.size());
   std::set<std::size_t> top_charts;

@@ -65,8 +65,12 @@ public:
   {
     return solve(source, c, l, opt_.tetgen_switches);
   }
-  // the same on the tetrahedral mesh of the TetGen switches `tetgen_switches`
-  bool solve(const std::string& source, double c, const std::vector<std::size_t>& l, const std::string& tetgen_switches)
+  // the same on the tetrahedral mesh of the TetGen switches `tetgen_switches`; with `solve_again_always`,
+  // the final labeling is solved again even when the first PolyCube has more inverted elements than
+  // the kept candidate (its count foretells little of the second's: bench/RESULTS.md, twenty-eighth
+  // session)
+  bool solve(const std::string& source, double c, const std::vector<std::size_t>& l, const std::string& tetgen_switches,
+             bool solve_again_always = false)
   {
     namespace PC = CGAL::Polycube;
     const PC::Polycube_labeling labeling{source, c, l};
@@ -82,7 +86,7 @@ public:
     PC::solve_polycube_labeling(
       mesh_, labeling, made,
       PC::parameters::solve_again_below(
-        kept_ ? kept_->inverted_elements() : std::size_t(-1),
+        kept_ && !solve_again_always ? kept_->inverted_elements() : std::size_t(-1),
         PC::parameters::optimize_boundaries(
           opt_.boundary_optimization,
           PC::parameters::repair_unrealizable_labeling(
@@ -259,12 +263,15 @@ public:
     });
   }
 
-  // While inverted elements remain: the kept candidate's final labeling (its relabelings included)
-  // solved again on the tetrahedral mesh of each of `opt_.tetgen_retries` in turn, kept when it has
-  // fewer inverted elements. Some inverted tetrahedra are owed to the mesh, not to the labeling:
-  // dancing_children's last two span a gap between two charts of its PolyCube whatever the
-  // labeling steps do, and are gone on the meshes of q1.4 to q1.6 (bench/RESULTS.md, twenty-seventh
-  // session). True when one ran.
+  // While inverted elements remain: the kept candidate's final labeling (its relabelings included),
+  // then those of the runners-up (the `max_runners_up` other candidates with the fewest inverted
+  // elements, distinct final labelings), solved again on the tetrahedral mesh of each of
+  // `opt_.tetgen_retries` in turn (each final labeling solved again when relabelings were made), each
+  // kept when it has fewer inverted elements than the kept candidate then. Some inverted tetrahedra are owed to the mesh, not to the labeling:
+  // dancing_children's last two span a gap between two charts of its PolyCube whatever the labeling
+  // steps do, and are gone on the meshes of q1.4 to q1.6; and the order of two labelings on one mesh
+  // need not be their order on another (in_volume_twist_remeshed: bench/RESULTS.md, twenty-seventh
+  // and twenty-eighth sessions). True when one ran.
   bool retetrahedralize()
   {
     bool ran = false;
@@ -272,24 +279,33 @@ public:
     {
       if(!has_inverted_elements())
         break;
-      if(switches == kept_->tetgen_switches)
-        continue;
-      const std::size_t before = tried_;
-      const auto start = std::chrono::steady_clock::now();
-      Json entry = Json::object();
-      entry["tetgen_switches"] = switches;
-      entry["from"] = kept_->source;
-      entry["from_tetgen_switches"] = kept_->tetgen_switches;
-      const std::vector<std::size_t> labels = kept_->polycube.labels;
-      const std::string source = kept_->source;
-      const double c = kept_->compactness;
-      entry["kept"] = solve(source, c, labels, switches);
-      entry["candidates"] = tried_ - before;
-      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      entry["time_s"] = t;
-      tetgen_retries_time_ += t;
-      tetgen_retries_.push_back(entry);
-      ran = true;
+      // taken before the solves, which change the kept candidate and the runners-up
+      std::vector<Solved_labeling> todo{Solved_labeling{kept_->source, kept_->compactness, kept_->polycube.labels,
+                                                        kept_->tetgen_switches, kept_->inverted_elements()}};
+      for(const Solved_labeling& r : runners_up_)
+        if(r.labels != kept_->polycube.labels)
+          todo.push_back(r);
+      for(std::size_t rank = 0; rank < todo.size() && has_inverted_elements(); ++rank)
+      {
+        const Solved_labeling& from = todo[rank];
+        if(switches == from.tetgen_switches)
+          continue;
+        const std::size_t before = tried_;
+        const auto start = std::chrono::steady_clock::now();
+        Json entry = Json::object();
+        entry["tetgen_switches"] = switches;
+        entry["rank"] = rank;
+        entry["from"] = from.source;
+        entry["from_tetgen_switches"] = from.tetgen_switches;
+        entry["from_inverted_elements"] = from.inverted_elements;
+        entry["kept"] = solve(from.source, from.compactness, from.labels, switches, true);
+        entry["candidates"] = tried_ - before;
+        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        entry["time_s"] = t;
+        tetgen_retries_time_ += t;
+        tetgen_retries_.push_back(entry);
+        ran = true;
+      }
     }
     return ran;
   }
@@ -367,9 +383,35 @@ private:
     candidates_.push_back(describe(m));
     ++tried_;
     if(kept_ && m.inverted_elements() >= kept_->inverted_elements())
+    {
+      remember_runner_up(m);
       return false;
+    }
+    if(kept_)
+      remember_runner_up(*kept_);
     kept_.reset(new Candidate(std::move(m)));
     return true;
+  }
+
+  // a candidate not kept (or no longer) among the runners-up, when its final labeling is new and it
+  // is among the `max_runners_up` with the fewest inverted elements (the first of equals stays)
+  void remember_runner_up(const Candidate& c)
+  {
+    const std::vector<std::size_t>& labels = c.polycube.labels;
+    const std::size_t inverted = c.inverted_elements();
+    const auto same = std::find_if(runners_up_.begin(), runners_up_.end(),
+                                   [&](const Solved_labeling& r) { return r.labels == labels; });
+    if(same != runners_up_.end())
+    {
+      if(same->inverted_elements <= inverted)
+        return;
+      runners_up_.erase(same);
+    }
+    const auto at = std::find_if(runners_up_.begin(), runners_up_.end(),
+                                 [&](const Solved_labeling& r) { return r.inverted_elements > inverted; });
+    runners_up_.insert(at, Solved_labeling{c.source, c.compactness, labels, c.tetgen_switches, inverted});
+    if(runners_up_.size() > max_runners_up)
+      runners_up_.pop_back();
   }
 
   // the charts of the kept candidate whose PolyCube face is not a valid polygon or that have a
@@ -408,6 +450,17 @@ private:
   Json& parameters_;
   ParametersAt parameters_at_;
   std::unique_ptr<Candidate> kept_;
+  // a candidate's final labeling, to be solved on another tetrahedral mesh
+  struct Solved_labeling
+  {
+    std::string source;
+    double compactness;
+    std::vector<std::size_t> labels;
+    std::string tetgen_switches;
+    std::size_t inverted_elements;
+  };
+  static constexpr std::size_t max_runners_up = 2;
+  std::vector<Solved_labeling> runners_up_; // fewest inverted elements first (retetrahedralize())
   Json candidates_ = Json::array();
   std::size_t tried_ = 0;
   bool kept_stronger_untangling_ = false;

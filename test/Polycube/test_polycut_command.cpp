@@ -580,6 +580,14 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   const Value& all_cands = rep["polycube"]["candidates"];
   ASSERT_EQ(all_cands.kind, Value::ARRAY);
   ASSERT_GE(all_cands.array.size(), 1u);
+  // the retries on other tetrahedral meshes (checked below) come after the steps, and can keep the
+  // labeling of any candidate: of a step's, too, when the step itself did not keep it
+  std::set<std::string> kept_by_retry;
+  for(const Value& t : rep["polycube"]["tetgen_retries"].array)
+    if(t["kept"].b)
+      kept_by_retry.insert(t["from"].string);
+  const bool later_kept = !kept_by_retry.empty() || rep["polycube"]["chart_flips"]["kept"].b ||
+                          rep["polycube"]["misaligned_pieces"]["kept"].b;
   // the level splits run only when every candidate before them keeps inverted elements, and give one
   // labeling to solve per round that finds a valid, all-monotone labeling (a round of the charts
   // together only after one whose labeling was kept; then, when inverted elements remain and
@@ -627,8 +635,12 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
     }
     EXPECT_LE(together, 3u);
     EXPECT_LE(alone, 3u);
-    // a level-split labeling is kept only by a round that says so
-    EXPECT_EQ(kept == "level_split", any_kept);
+    // a level-split labeling is kept only by a round that says so, or by a retry of it; a kept round's
+    // labeling stays unless a later step or retry keeps another
+    if(kept == "level_split")
+      EXPECT_TRUE(any_kept || kept_by_retry.count("level_split"));
+    if(any_kept && !later_kept)
+      EXPECT_EQ(kept, "level_split");
   }
   else
     EXPECT_NE(kept, "level_split");
@@ -646,9 +658,9 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
     for(const Value& f : cf["flipped"].array)
       EXPECT_LT(f["alignment"].number, 0.3);
     if(kept == "chart_flip")
-      EXPECT_TRUE(cf["kept"].b);
-    if(cf["kept"].b) // the misaligned pieces, later, can give the kept candidate
-      EXPECT_TRUE(kept == "chart_flip" || kept == "misaligned_pieces") << kept;
+      EXPECT_TRUE(cf["kept"].b || kept_by_retry.count("chart_flip"));
+    if(cf["kept"].b) // the misaligned pieces or a retry, later, can give the kept candidate
+      EXPECT_TRUE(kept == "chart_flip" || kept == "misaligned_pieces" || !kept_by_retry.empty()) << kept;
   }
   else
     EXPECT_NE(kept, "chart_flip");
@@ -666,7 +678,10 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
       EXPECT_LE(f["label"].number, 5.);
     }
     EXPECT_EQ(mp.has("turning_points"), mp["relabeled_pieces"].number > 0.);
-    EXPECT_EQ(kept == "misaligned_pieces", mp["kept"].b);
+    if(kept == "misaligned_pieces")
+      EXPECT_TRUE(mp["kept"].b || kept_by_retry.count("misaligned_pieces"));
+    if(mp["kept"].b && kept_by_retry.empty())
+      EXPECT_EQ(kept, "misaligned_pieces");
   }
   else
     EXPECT_NE(kept, "misaligned_pieces");
@@ -715,7 +730,8 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   }
   // the retries on other tetrahedral meshes (default q1.5) run after the other steps, when every
   // candidate before them keeps inverted elements: the kept candidate's final labeling on the mesh
-  // of q1.5; before them every candidate has the mesh of q2.0 (--tetgen-switches)
+  // of q1.5, then those of the runners-up (at most 2, fewest inverted elements first), each while
+  // inverted elements remain; before them every candidate has the mesh of q2.0 (--tetgen-switches)
   EXPECT_EQ(rep["parameters"]["tetgen_switches"].string, "q2.0");
   ASSERT_EQ(rep["parameters"]["tetgen_retries"].array.size(), 1u);
   EXPECT_EQ(rep["parameters"]["tetgen_retries"].array[0].string, "q1.5");
@@ -731,23 +747,36 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
   double inverted_before_retries = 1e300;
   for(std::size_t i = 0; i < first_retry; ++i)
     inverted_before_retries = std::min(inverted_before_retries, inverted_of(cands.array[i]));
-  EXPECT_EQ(tr.array.size(), inverted_before_retries > 0. ? 1u : 0u);
+  EXPECT_EQ(tr.array.empty(), inverted_before_retries == 0.);
+  EXPECT_LE(tr.array.size(), 3u);
   EXPECT_EQ(rep["timing_s"].has("tetgen_retries"), !tr.array.empty());
   bool retry_kept = false;
-  if(!tr.array.empty())
+  std::size_t next = first_retry; // the first candidate of each retry, in turn
+  double fewest_so_far = inverted_before_retries;
+  for(std::size_t k = 0; k < tr.array.size(); ++k)
   {
-    const Value& t = tr.array[0];
+    const Value& t = tr.array[k];
     EXPECT_EQ(t["tetgen_switches"].string, "q1.5");
     EXPECT_EQ(t["from_tetgen_switches"].string, "q2.0");
-    EXPECT_EQ(double(cands.array.size() - first_retry), t["candidates"].number);
-    ASSERT_LT(first_retry, cands.array.size());
-    EXPECT_EQ(cands.array[first_retry]["labeling"].string, t["from"].string);
-    retry_kept = t["kept"].b;
-    double fewest_retry = 1e300;
-    for(std::size_t i = first_retry; i < cands.array.size(); ++i)
-      fewest_retry = std::min(fewest_retry, inverted_of(cands.array[i]));
-    EXPECT_EQ(retry_kept, fewest_retry < inverted_before_retries);
+    EXPECT_EQ(t["rank"].number, double(k));
+    EXPECT_GT(t["from_inverted_elements"].number, 0.);
+    if(k == 0)
+      EXPECT_EQ(t["from_inverted_elements"].number, inverted_before_retries) << "the kept candidate first";
+    else
+      EXPECT_GE(t["from_inverted_elements"].number, tr.array[k - 1]["from_inverted_elements"].number);
+    EXPECT_GT(fewest_so_far, 0.) << "a retry runs only while inverted elements remain";
+    ASSERT_LT(next, cands.array.size());
+    EXPECT_EQ(cands.array[next]["labeling"].string, t["from"].string);
+    ASSERT_GE(t["candidates"].number, 1.);
+    double fewest_here = 1e300;
+    for(std::size_t i = next; i < next + std::size_t(t["candidates"].number) && i < cands.array.size(); ++i)
+      fewest_here = std::min(fewest_here, inverted_of(cands.array[i]));
+    EXPECT_EQ(t["kept"].b, fewest_here < fewest_so_far) << "retry " << k;
+    fewest_so_far = std::min(fewest_so_far, fewest_here);
+    retry_kept = retry_kept || t["kept"].b;
+    next += std::size_t(t["candidates"].number);
   }
+  EXPECT_EQ(next, tr.array.empty() ? first_retry : cands.array.size()) << "the retries' candidates come last";
   EXPECT_EQ(rep["polycube"]["tetgen_switches"].string,
             strong_kept ? strong["tetgen_switches"].string : std::string(retry_kept ? "q1.5" : "q2.0"));
   EXPECT_EQ(cands.array[0]["labeling"].string, "search");
@@ -1382,12 +1411,17 @@ TEST(PolycutCommand, GivenLabelsReplaceTheTopologicalStep)
   // the given labeling is solved again on the mesh of q1.5 (the default --tetgen-retries), which
   // cannot make it clean either
   const Value& torus_retries = rtp["polycube"]["tetgen_retries"];
-  ASSERT_EQ(torus_retries.array.size(), 1u);
-  EXPECT_EQ(torus_retries.array[0]["from"].string, "given");
-  EXPECT_EQ(torus_retries.array[0]["tetgen_switches"].string, "q1.5");
-  EXPECT_GE(torus_retries.array[0]["candidates"].number, 1.);
+  ASSERT_GE(torus_retries.array.size(), 1u);
+  bool torus_retry_kept = false;
+  for(const Value& t : torus_retries.array)
+  {
+    EXPECT_EQ(t["from"].string, "given");
+    EXPECT_EQ(t["tetgen_switches"].string, "q1.5");
+    EXPECT_GE(t["candidates"].number, 1.);
+    torus_retry_kept = torus_retry_kept || t["kept"].b;
+  }
   EXPECT_TRUE(rtp["timing_s"].has("tetgen_retries"));
-  EXPECT_EQ(rtp["polycube"]["tetgen_switches"].string, torus_retries.array[0]["kept"].b ? "q1.5" : "q2.0");
+  EXPECT_EQ(rtp["polycube"]["tetgen_switches"].string, torus_retry_kept ? "q1.5" : "q2.0");
   EXPECT_FALSE(rtp["polycube"]["level_splits"].has("rounds"));
   // with the level splits (the default), the chart is split at a level of x, the split searched from:
   // that labeling is kept, and its PolyCube is clean

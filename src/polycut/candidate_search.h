@@ -265,7 +265,7 @@ public:
 
   // While inverted elements remain: the kept candidate's final labeling (its relabelings included),
   // then those of the runners-up (the `max_runners_up` other candidates with the fewest inverted
-  // elements, distinct final labelings), solved again on the tetrahedral mesh of each of
+  // elements, distinct final labelings or compactnesses), solved again on the tetrahedral mesh of each of
   // `opt_.tetgen_retries` in turn (each final labeling solved again when relabelings were made), each
   // kept when it has fewer inverted elements than the kept candidate then. Some inverted tetrahedra are owed to the mesh, not to the labeling:
   // dancing_children's last two span a gap between two charts of its PolyCube whatever the labeling
@@ -283,7 +283,7 @@ public:
       std::vector<Solved_labeling> todo{Solved_labeling{kept_->source, kept_->compactness, kept_->polycube.labels,
                                                         kept_->tetgen_switches, kept_->inverted_elements()}};
       for(const Solved_labeling& r : runners_up_)
-        if(r.labels != kept_->polycube.labels)
+        if(r.compactness != kept_->compactness || r.labels != kept_->polycube.labels)
           todo.push_back(r);
       for(std::size_t rank = 0; rank < todo.size() && has_inverted_elements(); ++rank)
       {
@@ -393,14 +393,16 @@ private:
     return true;
   }
 
-  // a candidate not kept (or no longer) among the runners-up, when its final labeling is new and it
-  // is among the `max_runners_up` with the fewest inverted elements (the first of equals stays)
+  // a candidate not kept (or no longer) among the runners-up, when its final labeling at its
+  // compactness (which the boundary optimization of a solve depends on) is new and it is among the
+  // `max_runners_up` with the fewest inverted elements (the first of equals stays)
   void remember_runner_up(const Candidate& c)
   {
     const std::vector<std::size_t>& labels = c.polycube.labels;
     const std::size_t inverted = c.inverted_elements();
-    const auto same = std::find_if(runners_up_.begin(), runners_up_.end(),
-                                   [&](const Solved_labeling& r) { return r.labels == labels; });
+    const auto same = std::find_if(runners_up_.begin(), runners_up_.end(), [&](const Solved_labeling& r) {
+      return r.compactness == c.compactness && r.labels == labels;
+    });
     if(same != runners_up_.end())
     {
       if(same->inverted_elements <= inverted)

@@ -77,7 +77,22 @@ def clean(row):
 
 
 def verdict(row, base):
-    """(text, is_regression) of `row` against the baseline row `base` (None when absent)"""
+    """(text, is_regression) of `row` against the baseline row `base` (None when absent)
+
+    >>> run = lambda t, f: {"mesh": "m", "flipped_tetrahedra": t, "flipped_triangles": f}
+    >>> verdict(run(0, 0), run(0, 0))
+    ('same', False)
+    >>> verdict(run(1, 0), run(0, 0))
+    ('REGRESSION: clean in the baseline', True)
+    >>> verdict(run(3, 4), run(2, 4))
+    ('WORSE: 6 -> 7 inverted elements', True)
+    >>> verdict(run(0, 2), run(2, 4))
+    ('better: 6 -> 2', False)
+    >>> verdict(run(0, 0), None)
+    ('new', False)
+    >>> verdict({"mesh": "m", "error": "exit status 2"}, run(0, 0))
+    ('FAILED: exit status 2', True)
+    """
     if "error" in row:
         return "FAILED: " + row["error"], True
     if base is None or "error" in base:

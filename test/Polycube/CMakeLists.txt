@@ -47,3 +47,14 @@ if(TARGET test_polycut_command)
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/no_leftover_outputs -P ${PROJECT_SOURCE_DIR}/cmake/test_no_leftover_outputs.cmake)
   set_tests_properties(polycut_tests_leave_no_outputs PROPERTIES TIMEOUT 300)
 endif()
+# the end-to-end regression script of bench/ (its comparison with a saved summary)
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(TARGET polycut AND Python3_Interpreter_FOUND)
+  add_test(NAME polycube_regression_script
+    COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE} -DSCRIPT=${PROJECT_SOURCE_DIR}/bench/polycube_regression.py
+            -DPOLYCUT=$<TARGET_FILE:polycut> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/regression_script
+            -P ${PROJECT_SOURCE_DIR}/cmake/test_polycube_regression_script.cmake)
+  set_tests_properties(polycube_regression_script PROPERTIES TIMEOUT 300)
+elseif(TARGET polycut)
+  message(STATUS "No Python 3 interpreter: the test of bench/polycube_regression.py is not added")
+endif()

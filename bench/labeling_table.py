@@ -5,12 +5,10 @@ usage: bench/labeling_table.py POLYCUT OUTROOT MESH... [-- EXTRA POLYCUT ARGS]
 """
 import json, os, subprocess, sys, time
 
+from bench_args import split_extra_args
+
 def main():
-    args = sys.argv[1:]
-    extra = []
-    if "--" in args:
-        i = args.index("--")
-        args, extra = args[:i], args[i + 1:]
+    args, extra = split_extra_args(sys.argv[1:])
     polycut, outroot, meshes = args[0], args[1], args[2:]
     print("| mesh | faces | init charts/corners/TP | final charts | final corners | final TP | valid | monotone | iterations | hill climbing s | total s |")
     print("|---|---:|---|---:|---:|---:|---|---|---:|---:|---:|")

@@ -23,6 +23,8 @@ is not clean, when a mesh has more inverted elements than in the baseline, or wh
 """
 import concurrent.futures, json, os, subprocess, sys, time
 
+from bench_args import split_extra_args
+
 # the five meshes that are not clean (issue 6), then clean meshes of every kind that run in
 # minutes: a CAD part, a genus-1 and a genus-2 shape, a statue and a stress case
 DEFAULT_MESHES = ["in_volume_twist_remeshed", "lion_recon", "elephant", "greek_sculpture", "couplingdown",
@@ -107,11 +109,7 @@ def verdict(row, base):
 
 
 def main():
-    args = sys.argv[1:]
-    extra = []
-    if "--" in args:
-        i = args.index("--")
-        args, extra = args[:i], args[i + 1:]
+    args, extra = split_extra_args(sys.argv[1:])
     opts = {"--meshes": None, "--jobs": "2", "--mesh-dir": None, "--baseline": None, "--save": None,
             "--time-limit": "100000"}
     positional = []

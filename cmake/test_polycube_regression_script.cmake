@@ -1,5 +1,6 @@
 # ctest script: bench/polycube_regression.py (SCRIPT, run by PYTHON) on a unit box written into WORK,
-# with the polycut binary POLYCUT: its doctests (the verdicts against a baseline), a run saved as a
+# with the polycut binary POLYCUT: its doctests and those of bench_args.py (the verdicts against a
+# baseline, the extra arguments), a run saved as a
 # summary, the same run against that summary (status 0, "same"), and a failing run against it
 # (status 1, "FAILED").
 file(REMOVE_RECURSE "${WORK}")
@@ -15,10 +16,13 @@ function(run_script expected_rc expected_output)
   endif()
 endfunction()
 
-execute_process(COMMAND "${PYTHON}" -m doctest "${SCRIPT}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "the doctests failed:\n${out}\n${err}")
-endif()
+get_filename_component(bench_dir "${SCRIPT}" DIRECTORY)
+foreach(module "${SCRIPT}" "${bench_dir}/bench_args.py")
+  execute_process(COMMAND "${PYTHON}" -m doctest "${module}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "the doctests of ${module} failed:\n${out}\n${err}")
+  endif()
+endforeach()
 run_script(0 "\\| box \\| 12 \\| [0-9]+ \\| \\*\\*0 / 0\\*\\*.*clean: 1 / 1" --save "${WORK}/summary.json")
 if(NOT EXISTS "${WORK}/summary.json")
   message(FATAL_ERROR "--save wrote no summary")

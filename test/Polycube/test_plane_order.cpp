@@ -587,6 +587,57 @@ TEST(PlaneOrder, EnforcementRepairsPlanesOutOfOrder)
   EXPECT_EQ(exact, tets.points);
 }
 
+// the hole of the box with a hole, its four walls moved beyond the outer +X wall, lies outside the
+// top and bottom annuli: the side orders alone do not bring it back (the hole's walls keep their
+// own order), the hole orders enforced with them do, and every chart polygon is valid again
+TEST(PlaneOrder, EnforcementBringsHolesBackInside)
+{
+  const Mesh m = make_box_with_hole(2);
+  const Surface s = polycube_surface(m);
+  const double diag = PC::internal::bbox_diagonal(s.pts, s.pts.size());
+  PC::Tetrahedral_mesh tets = PC::tetrahedralize_surface(s.pts, s.tris, "q2.0");
+  PC::internal::prepare_tetrahedral_mesh(tets, s.tris);
+  const std::array<PC::internal::Axis_variables, 3> av = PC::internal::all_axis_variables(s.cd, s.tris, tets.points.size());
+  PC::Polycube_deformation def(tets, s.tris, s.labels);
+  def.set_rest_points(tets.points);
+  def.reset_rotations();
+  const double tol = 1e-9 * diag;
+  ASSERT_FALSE(PC::internal::has_hole_outside(s.cd, s.tris, tets.points, s.pts.size(), tol));
+  // the hole is x in [1, 2] on the input; its walls go to x = 3.5 and 4 (the box ends at x = 3)
+  std::vector<V3> h = tets.points;
+  for(std::size_t v = 0; v < h.size(); ++v)
+    if(v < s.pts.size() && s.pts[v][0] > 0.5 && s.pts[v][0] < 2.5 && s.pts[v][1] > 0.5 && s.pts[v][1] < 2.5)
+      h[v][0] = 3.5 + 0.5 * (s.pts[v][0] - 1.);
+  ASSERT_TRUE(PC::internal::has_hole_outside(s.cd, s.tris, h, s.pts.size(), tol));
+  const std::vector<std::size_t> invalid = PC::internal::invalid_chart_polygons(s.cd, s.tris, h, s.pts.size(), tol);
+  EXPECT_EQ(invalid.size(), 2u); // the two annuli
+  std::size_t contradictory = 0;
+  std::vector<V3> sides_only = h;
+  EXPECT_EQ(PC::internal::enforce_side_orders(def, s.cd, s.tris, s.pts.size(), av, {&s.pts}, diag, sides_only, contradictory), 0u);
+  EXPECT_EQ(sides_only, h);
+  const std::array<std::vector<PC::internal::Order_pair>, 3> holes = PC::internal::hole_order_pairs(s.cd, s.tris, s.pts, av);
+  EXPECT_GT(PC::internal::enforce_side_orders(def, s.cd, s.tris, s.pts.size(), av, {&s.pts}, diag, h, contradictory, true, &holes),
+            0u);
+  EXPECT_EQ(contradictory, 0u);
+  EXPECT_FALSE(PC::internal::has_hole_outside(s.cd, s.tris, h, s.pts.size(), tol));
+  EXPECT_TRUE(PC::internal::invalid_chart_polygons(s.cd, s.tris, h, s.pts.size(), tol).empty());
+  EXPECT_LT(PC::internal::max_chart_spread(s.cd, h), tol);
+  // the hole's walls are back between the outer walls (wherever those went), at least 0.1 % of
+  // the diagonal inside
+  double lo = h[0][0], hi = h[0][0];
+  for(std::size_t v = 0; v < s.pts.size(); ++v)
+  {
+    lo = std::min(lo, h[v][0]);
+    hi = std::max(hi, h[v][0]);
+  }
+  for(std::size_t v = 0; v < s.pts.size(); ++v)
+    if(s.pts[v][0] > 0.5 && s.pts[v][0] < 2.5 && s.pts[v][1] > 0.5 && s.pts[v][1] < 2.5)
+    {
+      EXPECT_GT(h[v][0], lo + 1e-3 * diag - 1e-9);
+      EXPECT_LT(h[v][0], hi - 1e-3 * diag + 1e-9);
+    }
+}
+
 // the tetrahedral mesh of compute_polycube_deformation() is reused: same PolyCube as with a TetGen
 // run of its own; the approximate PolyCube of another mesh is refused
 TEST(ExactPolycube, ReusesTheTetrahedralMeshOfAnApproximatePolycube)

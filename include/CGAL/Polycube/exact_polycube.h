@@ -125,7 +125,12 @@ struct Polycube_result
  * ordered. Sides whose orders form a cycle cannot be realized by the labeling
  * (`Polycube_result::contradictory_chart_sides`). With `enforce_side_orders`, the plane offsets
  * closest to the hard solution that satisfy the other orders are computed and the other unknowns
- * solved again with them, when that leaves fewer invalid faces. Then, as in §4 of
+ * solved again with them, when that leaves fewer invalid faces. A face whose hole lies outside it
+ * after the hard solve (its planes crossed those of its outer loop) has this done also without
+ * `enforce_side_orders`, with the orders that keep each hole inside its outer loop (the hole's
+ * lowest and highest planes along each in-plane axis inside the outer loop's, as on the input)
+ * enforced too; when that is kept, the first untangling leaves the planes where they are (one
+ * moving them takes the faces back across each other). Then, as in §4 of
  * the paper, each chart whose PolyCube face (the polygon through its corners, which are the
  * intersections of the chart planes) is simple and counterclockwise gets its boundary vertices
  * placed on the PolyCube edges by arc length on the input, and fixed; the untangling runs again
@@ -269,7 +274,9 @@ struct Polycube_result
  *   \cgalParamNBegin{enforce_side_orders}
  *     \cgalParamDescription{whether the plane orders required by the chart sides are enforced after the hard solve
  *                           (see above; measured on the shared meshes: fewer invalid PolyCube faces after the hard
- *                           solve, but about as many inverted elements in the end)}
+ *                           solve, but about as many inverted elements in the end). A face whose hole lies
+ *                           outside it after the hard solve has them enforced, with the holes' orders, also
+ *                           when `false`.}
  *     \cgalParamType{bool}
  *     \cgalParamDefault{`false`}
  *   \cgalParamNEnd
@@ -546,8 +553,12 @@ Polycube_result compute_exact_polycube(const TriangleMesh& tm, const std::vector
     if(round == 0 && !hard_labels.empty() && hard_labels == work_labels)
     {
       pu = std::move(hard);
+      // planes put in order by the enforcement of the side orders, every face a valid polygon:
+      // they stay (an untangling that moves them takes the faces back across each other), and the
+      // straight-boundary step below untangles around them
       internal::untangle_planar(pu, res.tets, wcd, tris, work_labels,
-                                untangler_settings(n_untangle, 0.5 * untangle_work, left), verbose, false);
+                                untangler_settings(n_untangle, 0.5 * untangle_work, left), verbose, false,
+                                pu.enforced_side_orders > 0);
     }
     else
       pu = internal::planar_untangled(res.tets, def, wcd, tris, points, work_labels, u, diag,

@@ -417,7 +417,8 @@ template <class Deformation>
 std::size_t enforce_side_orders(Deformation& def, const Chart_decomposition& cd, const std::vector<Tri>& tris,
                                 std::size_t number_of_surface_points, const std::array<Axis_variables, 3>& avs,
                                 const std::vector<const std::vector<Vec3>*>& references, double diag,
-                                std::vector<Vec3>& h, std::size_t& contradictory, bool apply = true)
+                                std::vector<Vec3>& h, std::size_t& contradictory, bool apply = true,
+                                const std::array<std::vector<Order_pair>, 3>* extra_orders = nullptr)
 {
   const double tol = 1e-9 * diag;
   const std::size_t invalid_before = invalid_chart_polygons(cd, tris, h, number_of_surface_points, tol).size();
@@ -460,6 +461,23 @@ std::size_t enforce_side_orders(Deformation& def, const Chart_decomposition& cd,
           o.gap = std::min(5e-3 * diag, std::max(1e-3 * diag, 0.5 * run));
           kept.push_back(o);
         }
+      if(extra_orders != nullptr && !(*extra_orders)[std::size_t(a)].empty())
+      {
+        // the extra orders (e.g. the holes inside their outer loops) with the side orders kept,
+        // except those on a cycle with them (the kept side orders alone have none)
+        const std::size_t first_extra = kept.size();
+        for(const Order_pair& e : (*extra_orders)[std::size_t(a)])
+          if(e.hi != e.lo)
+            kept.push_back(Plane_order{e.hi, e.lo, std::size_t(-1), std::min(5e-3 * diag, std::max(1e-3 * diag, 0.5 * e.gap))});
+        std::vector<char> cyclic_extra(kept.size(), 0);
+        for(std::size_t k : cyclic_plane_orders(kept, av.number_of_groups))
+          cyclic_extra[k] = k >= first_extra;
+        std::size_t n = 0;
+        for(std::size_t k = 0; k < kept.size(); ++k)
+          if(!cyclic_extra[k])
+            kept[n++] = kept[k];
+        kept.resize(n);
+      }
       std::vector<double>& za = z[std::size_t(a)];
       std::vector<double> w(av.number_of_groups, 0.);
       za.assign(av.number_of_groups, 0.);
@@ -594,9 +612,15 @@ Planar_untangled hard_planar_solve(const Tetrahedral_mesh& tets, Deformation& de
   if(!start)
   {
     const std::vector<Vec3> hard = h;
+    // a face whose hole lies outside it (the soft hole orders of `required` violated): the plane
+    // orders of the sides are enforced with the hole orders, also when not asked for
+    std::array<std::vector<Order_pair>, 3> hole_orders;
+    if(has_hole_outside(cd, tris, h, points.size(), 1e-9 * diag))
+      hole_orders = hole_order_pairs(cd, tris, points, avs);
+    const bool holes = !hole_orders[0].empty() || !hole_orders[1].empty() || !hole_orders[2].empty();
     pu.enforced_side_orders =
       enforce_side_orders(def, cd, tris, points.size(), avs, {&points, &u, &hard}, diag, h, pu.contradictory_sides,
-                          enforce_orders);
+                          enforce_orders || holes, holes ? &hole_orders : nullptr);
   }
   pu.flipped_tetrahedra_before_untangling = count_inverted_tetrahedra(tets, h);
   pu.flipped_triangles_before_untangling = count_flipped_triangles(tris, labels, h);

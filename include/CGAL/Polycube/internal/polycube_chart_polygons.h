@@ -305,6 +305,18 @@ inline std::vector<std::size_t> invalid_chart_polygons(const Chart_decomposition
   return invalid;
 }
 
+// whether the PolyCube face of some chart, through the corners at their positions in p, has a hole
+// outside its outer loop or inside another hole (Chart_polygon_status::HOLE_OUTSIDE)
+inline bool has_hole_outside(const Chart_decomposition& cd, const std::vector<Tri>& tris, const std::vector<Vec3>& p,
+                             std::size_t number_of_surface_points, double tol)
+{
+  const Chart_loops cl = chart_loops(cd, tris, number_of_surface_points);
+  for(std::size_t c = 0; c < cd.chart_label.size(); ++c)
+    if(cl.loops[c].size() > 1 && chart_polygon_status(cl, cd, c, p, tol) == Chart_polygon_status::HOLE_OUTSIDE)
+      return true;
+  return false;
+}
+
 // places the vertices of side s of `loop` (between its corners s and s + 1) on the segment between
 // the positions of its corners in p, by arc length of the side measured in `ref`; the corners keep
 // their positions. Returns the number of vertices placed.

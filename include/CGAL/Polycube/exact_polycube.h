@@ -125,12 +125,12 @@ struct Polycube_result
  * ordered. Sides whose orders form a cycle cannot be realized by the labeling
  * (`Polycube_result::contradictory_chart_sides`). With `enforce_side_orders`, the plane offsets
  * closest to the hard solution that satisfy the other orders are computed and the other unknowns
- * solved again with them, when that leaves fewer invalid faces. A face whose hole lies outside it
- * after the hard solve (its planes crossed those of its outer loop) has this done also without
- * `enforce_side_orders`, with the orders that keep each hole inside its outer loop (the hole's
- * lowest and highest planes along each in-plane axis inside the outer loop's, as on the input)
- * enforced too; when that is kept, the first untangling leaves the planes where they are (one
- * moving them takes the faces back across each other). Then, as in §4 of
+ * solved again with them, when that leaves fewer invalid faces. When a face's hole lies outside it
+ * after the hard solve (its planes crossed those of its outer loop), the orders that keep each hole
+ * inside its outer loop (the hole's lowest and highest planes along each in-plane axis inside the
+ * outer loop's, as on the input) are enforced too. When the enforcement leaves every face valid,
+ * the first untangling leaves the planes where they are (one moving them takes the faces back
+ * across each other). Then, as in §4 of
  * the paper, each chart whose PolyCube face (the polygon through its corners, which are the
  * intersections of the chart planes) is simple and counterclockwise gets its boundary vertices
  * placed on the PolyCube edges by arc length on the input, and fixed; the untangling runs again
@@ -274,9 +274,8 @@ struct Polycube_result
  *   \cgalParamNBegin{enforce_side_orders}
  *     \cgalParamDescription{whether the plane orders required by the chart sides are enforced after the hard solve
  *                           (see above; measured on the shared meshes: fewer invalid PolyCube faces after the hard
- *                           solve, but about as many inverted elements in the end). A face whose hole lies
- *                           outside it after the hard solve has them enforced, with the holes' orders, also
- *                           when `false`.}
+ *                           solve, but about as many inverted elements in the end; with the holes' orders, see
+ *                           above)}
  *     \cgalParamType{bool}
  *     \cgalParamDefault{`false`}
  *   \cgalParamNEnd

@@ -612,15 +612,15 @@ Planar_untangled hard_planar_solve(const Tetrahedral_mesh& tets, Deformation& de
   if(!start)
   {
     const std::vector<Vec3> hard = h;
-    // a face whose hole lies outside it (the soft hole orders of `required` violated): the plane
-    // orders of the sides are enforced with the hole orders, also when not asked for
+    // a face whose hole lies outside it (the soft hole orders of `required` violated): the hole
+    // orders are enforced with those of the sides
     std::array<std::vector<Order_pair>, 3> hole_orders;
-    if(has_hole_outside(cd, tris, h, points.size(), 1e-9 * diag))
+    if(enforce_orders && has_hole_outside(cd, tris, h, points.size(), 1e-9 * diag))
       hole_orders = hole_order_pairs(cd, tris, points, avs);
     const bool holes = !hole_orders[0].empty() || !hole_orders[1].empty() || !hole_orders[2].empty();
     pu.enforced_side_orders =
       enforce_side_orders(def, cd, tris, points.size(), avs, {&points, &u, &hard}, diag, h, pu.contradictory_sides,
-                          enforce_orders || holes, holes ? &hole_orders : nullptr);
+                          enforce_orders, holes ? &hole_orders : nullptr);
   }
   pu.flipped_tetrahedra_before_untangling = count_inverted_tetrahedra(tets, h);
   pu.flipped_triangles_before_untangling = count_flipped_triangles(tris, labels, h);

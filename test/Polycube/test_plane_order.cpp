@@ -29,6 +29,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <set>
 #include <string>
 #include <vector>
@@ -542,19 +543,37 @@ TEST(PlaneOrder, ProjectionOfPlaneOffsets)
   EXPECT_GT(z[3] - z[0], 0.5 + 1e-3); // the fourth order is inactive
 }
 
+// an exact PolyCube (the input itself) with its tetrahedral mesh, plane groups and a deformation at
+// rest (identity rotations), for the tests of the enforcement of plane orders
+struct Enforcement_setup
+{
+  const Surface s;
+  const double diag;
+  PC::Tetrahedral_mesh tets;
+  std::array<PC::internal::Axis_variables, 3> av;
+  std::unique_ptr<PC::Polycube_deformation> def;
+  explicit Enforcement_setup(const Mesh& m)
+    : s(polycube_surface(m)), diag(PC::internal::bbox_diagonal(s.pts, s.pts.size())),
+      tets(PC::tetrahedralize_surface(s.pts, s.tris, "q2.0"))
+  {
+    PC::internal::prepare_tetrahedral_mesh(tets, s.tris);
+    av = PC::internal::all_axis_variables(s.cd, s.tris, tets.points.size());
+    def = std::make_unique<PC::Polycube_deformation>(tets, s.tris, s.labels);
+    def->set_rest_points(tets.points);
+    def->reset_rotations();
+  }
+};
+
 // the planes of an exact L shape put out of order are put back in order by the enforcement,
 // which makes every chart polygon valid again
 TEST(PlaneOrder, EnforcementRepairsPlanesOutOfOrder)
 {
-  const Mesh m = make_l_shape(3);
-  const Surface s = polycube_surface(m);
-  const double diag = PC::internal::bbox_diagonal(s.pts, s.pts.size());
-  PC::Tetrahedral_mesh tets = PC::tetrahedralize_surface(s.pts, s.tris, "q2.0");
-  PC::internal::prepare_tetrahedral_mesh(tets, s.tris);
-  const std::array<PC::internal::Axis_variables, 3> av = PC::internal::all_axis_variables(s.cd, s.tris, tets.points.size());
-  PC::Polycube_deformation def(tets, s.tris, s.labels);
-  def.set_rest_points(tets.points);
-  def.reset_rotations();
+  const Enforcement_setup e(make_l_shape(3));
+  const Surface& s = e.s;
+  const double diag = e.diag;
+  const PC::Tetrahedral_mesh& tets = e.tets;
+  const std::array<PC::internal::Axis_variables, 3>& av = e.av;
+  PC::Polycube_deformation& def = *e.def;
   ASSERT_TRUE(PC::internal::invalid_chart_polygons(s.cd, s.tris, tets.points, s.pts.size(), 1e-9 * diag).empty());
   // swap the two extreme planes of axis 0
   const PC::internal::Axis_variables& a0 = av[0];
@@ -592,49 +611,41 @@ TEST(PlaneOrder, EnforcementRepairsPlanesOutOfOrder)
 // own order), the hole orders enforced with them do, and every chart polygon is valid again
 TEST(PlaneOrder, EnforcementBringsHolesBackInside)
 {
-  const Mesh m = make_box_with_hole(2);
-  const Surface s = polycube_surface(m);
-  const double diag = PC::internal::bbox_diagonal(s.pts, s.pts.size());
-  PC::Tetrahedral_mesh tets = PC::tetrahedralize_surface(s.pts, s.tris, "q2.0");
-  PC::internal::prepare_tetrahedral_mesh(tets, s.tris);
-  const std::array<PC::internal::Axis_variables, 3> av = PC::internal::all_axis_variables(s.cd, s.tris, tets.points.size());
-  PC::Polycube_deformation def(tets, s.tris, s.labels);
-  def.set_rest_points(tets.points);
-  def.reset_rotations();
-  const double tol = 1e-9 * diag;
-  ASSERT_FALSE(PC::internal::has_hole_outside(s.cd, s.tris, tets.points, s.pts.size(), tol));
+  const Enforcement_setup e(make_box_with_hole(2));
+  const double tol = 1e-9 * e.diag;
+  ASSERT_FALSE(PC::internal::has_hole_outside(e.s.cd, e.s.tris, e.tets.points, e.s.pts.size(), tol));
   // the hole is x in [1, 2] on the input; its walls go to x = 3.5 and 4 (the box ends at x = 3)
-  std::vector<V3> h = tets.points;
+  std::vector<V3> h = e.tets.points;
   for(std::size_t v = 0; v < h.size(); ++v)
-    if(v < s.pts.size() && s.pts[v][0] > 0.5 && s.pts[v][0] < 2.5 && s.pts[v][1] > 0.5 && s.pts[v][1] < 2.5)
-      h[v][0] = 3.5 + 0.5 * (s.pts[v][0] - 1.);
-  ASSERT_TRUE(PC::internal::has_hole_outside(s.cd, s.tris, h, s.pts.size(), tol));
-  const std::vector<std::size_t> invalid = PC::internal::invalid_chart_polygons(s.cd, s.tris, h, s.pts.size(), tol);
+    if(v < e.s.pts.size() && e.s.pts[v][0] > 0.5 && e.s.pts[v][0] < 2.5 && e.s.pts[v][1] > 0.5 && e.s.pts[v][1] < 2.5)
+      h[v][0] = 3.5 + 0.5 * (e.s.pts[v][0] - 1.);
+  ASSERT_TRUE(PC::internal::has_hole_outside(e.s.cd, e.s.tris, h, e.s.pts.size(), tol));
+  const std::vector<std::size_t> invalid = PC::internal::invalid_chart_polygons(e.s.cd, e.s.tris, h, e.s.pts.size(), tol);
   EXPECT_EQ(invalid.size(), 2u); // the two annuli
   std::size_t contradictory = 0;
   std::vector<V3> sides_only = h;
-  EXPECT_EQ(PC::internal::enforce_side_orders(def, s.cd, s.tris, s.pts.size(), av, {&s.pts}, diag, sides_only, contradictory), 0u);
+  EXPECT_EQ(PC::internal::enforce_side_orders(*e.def, e.s.cd, e.s.tris, e.s.pts.size(), e.av, {&e.s.pts}, e.diag, sides_only, contradictory), 0u);
   EXPECT_EQ(sides_only, h);
-  const std::array<std::vector<PC::internal::Order_pair>, 3> holes = PC::internal::hole_order_pairs(s.cd, s.tris, s.pts, av);
-  EXPECT_GT(PC::internal::enforce_side_orders(def, s.cd, s.tris, s.pts.size(), av, {&s.pts}, diag, h, contradictory, true, &holes),
+  const std::array<std::vector<PC::internal::Order_pair>, 3> holes = PC::internal::hole_order_pairs(e.s.cd, e.s.tris, e.s.pts, e.av);
+  EXPECT_GT(PC::internal::enforce_side_orders(*e.def, e.s.cd, e.s.tris, e.s.pts.size(), e.av, {&e.s.pts}, e.diag, h, contradictory, true, &holes),
             0u);
   EXPECT_EQ(contradictory, 0u);
-  EXPECT_FALSE(PC::internal::has_hole_outside(s.cd, s.tris, h, s.pts.size(), tol));
-  EXPECT_TRUE(PC::internal::invalid_chart_polygons(s.cd, s.tris, h, s.pts.size(), tol).empty());
-  EXPECT_LT(PC::internal::max_chart_spread(s.cd, h), tol);
+  EXPECT_FALSE(PC::internal::has_hole_outside(e.s.cd, e.s.tris, h, e.s.pts.size(), tol));
+  EXPECT_TRUE(PC::internal::invalid_chart_polygons(e.s.cd, e.s.tris, h, e.s.pts.size(), tol).empty());
+  EXPECT_LT(PC::internal::max_chart_spread(e.s.cd, h), tol);
   // the hole's walls are back between the outer walls (wherever those went), at least 0.1 % of
   // the diagonal inside
   double lo = h[0][0], hi = h[0][0];
-  for(std::size_t v = 0; v < s.pts.size(); ++v)
+  for(std::size_t v = 0; v < e.s.pts.size(); ++v)
   {
     lo = std::min(lo, h[v][0]);
     hi = std::max(hi, h[v][0]);
   }
-  for(std::size_t v = 0; v < s.pts.size(); ++v)
-    if(s.pts[v][0] > 0.5 && s.pts[v][0] < 2.5 && s.pts[v][1] > 0.5 && s.pts[v][1] < 2.5)
+  for(std::size_t v = 0; v < e.s.pts.size(); ++v)
+    if(e.s.pts[v][0] > 0.5 && e.s.pts[v][0] < 2.5 && e.s.pts[v][1] > 0.5 && e.s.pts[v][1] < 2.5)
     {
-      EXPECT_GT(h[v][0], lo + 1e-3 * diag - 1e-9);
-      EXPECT_LT(h[v][0], hi - 1e-3 * diag + 1e-9);
+      EXPECT_GT(h[v][0], lo + 1e-3 * e.diag - 1e-9);
+      EXPECT_LT(h[v][0], hi - 1e-3 * e.diag + 1e-9);
     }
 }
 

@@ -6,15 +6,24 @@ get_filename_component(POLYCUBE_SHARED_DIR_DEFAULT "${PROJECT_SOURCE_DIR}/../sha
 set(POLYCUBE_SHARED_DIR "${POLYCUBE_SHARED_DIR_DEFAULT}" CACHE PATH "Folder holding data/meshes and data/bad")
 
 # Few executables on purpose: every CGAL translation unit costs 35-60 s and ~1.5 GB to compile.
+# `polycube_add_test(name [TIMEOUT seconds] [COST cost])`: one executable, its tests discovered
+# (TIMEOUT 900 s by default; ctest -j starts the tests of the highest COST first).
 function(polycube_add_test name)
-  add_executable(${name} ${name}.cpp ${ARGN})
+  cmake_parse_arguments(PAT "" "TIMEOUT;COST" "" ${ARGN})
+  if(NOT PAT_TIMEOUT)
+    set(PAT_TIMEOUT 900)
+  endif()
+  if(NOT PAT_COST)
+    set(PAT_COST 0)
+  endif()
+  add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE Polycube GTest::gtest_main)
   # keep CGAL preconditions/assertions on in Release
   target_compile_definitions(${name} PRIVATE CGAL_DEBUG
     POLYCUBE_SHARED_DIR="${POLYCUBE_SHARED_DIR}"
     POLYCUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     POLYCUT_EXECUTABLE="$<TARGET_FILE:polycut>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${PAT_TIMEOUT} COST ${PAT_COST})
 endfunction()
 
 foreach(t test_graph_cut test_input test_segmentation test_labeling test_polycube test_polycut_command
@@ -33,6 +42,10 @@ endif()
 if(TARGET test_polycut_command)
   add_dependencies(test_polycut_command polycut)
 endif()
+# the chain of candidate PolyCubes on the embedded mesh (15-20 min on 2 cores): a longer timeout,
+# and started first so that the other tests run beside it
+polycube_add_test(test_polycut_chain TIMEOUT 2400 COST 10000)
+add_dependencies(test_polycut_chain polycut)
 
 # A project of a user's own finds the installed package with find_package(CGAL_Polycube).
 add_test(NAME find_package_consumer

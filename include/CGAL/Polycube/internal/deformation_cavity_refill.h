@@ -321,6 +321,56 @@ inline std::size_t refill_cavities_of_inverted_tetrahedra(Tetrahedral_mesh& tets
     return std::vector<std::size_t>(out.begin(), out.end());
   };
   auto neighbours = [&](std::size_t u) { return neighbours_of(u, true); };
+  // the outcome of re-filling the cavity of one set S: it depends only on the connectivity and on
+  // the positions, which change only when a cavity is re-filled, so it is computed once per set
+  // between two re-fillings (the inverted tetrahedra of a cluster share their vertices, hence their
+  // sets) and the memo is cleared at each re-filling
+  struct Cavity_trial
+  {
+    bool has_cavity = false; // a closed genus-0 boundary: two linear programs are counted
+    bool improves = false;   // both kernels non-empty, the input cone positive, fewer inverted tetrahedra
+    std::size_t after = 0;   // inverted tetrahedra of the PolyCube cone
+    Cavity cavity;
+    Vec3 input{{0., 0., 0.}}, image{{0., 0., 0.}};
+  };
+  std::map<std::vector<std::size_t>, Cavity_trial> trials;
+  auto try_cavity = [&](const std::vector<std::size_t>& S, bool with_surface) {
+    Cavity_trial trial;
+    if(with_surface)
+    {
+      std::set<std::size_t> star;
+      for(std::size_t s : S)
+        star.insert(vertex_tets[s].begin(), vertex_tets[s].end());
+      if(!make_cavity_of_tetrahedra(std::vector<std::size_t>(star.begin(), star.end()), tets.tetrahedra, trial.cavity))
+        return trial;
+    }
+    else if(!make_cavity(S, tets.tetrahedra, vertex_tets, trial.cavity))
+      return trial;
+    trial.has_cavity = true;
+    std::size_t before = 0;
+    for(std::size_t c : trial.cavity.tetrahedra)
+      before += is_inverted_tetrahedron(tets.tetrahedra[c], h) ? 1 : 0;
+    if(!cone_chebyshev_centre(trial.cavity.cone, h, trial.image) ||
+       !cone_chebyshev_centre(trial.cavity.cone, tets.points, trial.input))
+      return trial;
+    // exact checks of the cones at the rounded centres: the input must stay positive
+    for(const Tet& C : trial.cavity.cone)
+    {
+      std::array<Vec3, 4> x, y;
+      for(std::size_t k = 0; k < 4; ++k)
+      {
+        x[k] = C[k] == Cavity::apex ? trial.input : tets.points[C[k]];
+        y[k] = C[k] == Cavity::apex ? trial.image : h[C[k]];
+      }
+      const std::vector<Vec3> xv(x.begin(), x.end()), yv(y.begin(), y.end());
+      const Tet local{{0, 1, 2, 3}};
+      if(is_inverted_tetrahedron(local, xv))
+        return trial;
+      trial.after += is_inverted_tetrahedron(local, yv) ? 1 : 0;
+    }
+    trial.improves = trial.after < before;
+    return trial;
+  };
   std::size_t refilled = 0;
   // the points of the cavities filled in the last pass: after the first pass, only the inverted
   // tetrahedra near them are tried again (the sets tried elsewhere have not changed)
@@ -369,50 +419,22 @@ inline std::size_t refill_cavities_of_inverted_tetrahedra(Tetrahedral_mesh& tets
         std::size_t& used = with_surface ? surface_programs : programs;
         if(!seen.insert(S).second || used >= max_programs)
           return;
-        Cavity cavity;
-        if(with_surface)
-        {
-          std::set<std::size_t> star;
-          for(std::size_t s : S)
-            star.insert(vertex_tets[s].begin(), vertex_tets[s].end());
-          if(!make_cavity_of_tetrahedra(std::vector<std::size_t>(star.begin(), star.end()), tets.tetrahedra, cavity))
-            return;
-        }
-        else if(!make_cavity(S, tets.tetrahedra, vertex_tets, cavity))
+        auto memo = trials.find(S);
+        if(memo == trials.end())
+          memo = trials.emplace(S, try_cavity(S, with_surface)).first;
+        const Cavity_trial& trial = memo->second;
+        if(!trial.has_cavity)
           return;
-        std::size_t before = 0;
-        for(std::size_t c : cavity.tetrahedra)
-          before += is_inverted_tetrahedron(tets.tetrahedra[c], h) ? 1 : 0;
         used += 2;
-        Vec3 image, input;
-        if(!cone_chebyshev_centre(cavity.cone, h, image) || !cone_chebyshev_centre(cavity.cone, tets.points, input))
+        if(!trial.improves)
           return;
-        // exact checks of the cones at the rounded centres: the input must stay positive
-        std::vector<Vec3> r_ext = {input}, h_ext = {image};
-        std::size_t after = 0;
-        for(const Tet& C : cavity.cone)
+        if(trial.after < best_after || (trial.after == best_after && S.size() < best_set.size()))
         {
-          std::array<Vec3, 4> x, y;
-          for(std::size_t k = 0; k < 4; ++k)
-          {
-            x[k] = C[k] == Cavity::apex ? input : tets.points[C[k]];
-            y[k] = C[k] == Cavity::apex ? image : h[C[k]];
-          }
-          const std::vector<Vec3> xv(x.begin(), x.end()), yv(y.begin(), y.end());
-          const Tet local{{0, 1, 2, 3}};
-          if(is_inverted_tetrahedron(local, xv))
-            return;
-          after += is_inverted_tetrahedron(local, yv) ? 1 : 0;
-        }
-        if(after >= before)
-          return;
-        if(after < best_after || (after == best_after && S.size() < best_set.size()))
-        {
-          best_after = after;
+          best_after = trial.after;
           best_set = S;
-          best_cavity = cavity;
-          best_input = input;
-          best_image = image;
+          best_cavity = trial.cavity;
+          best_input = trial.input;
+          best_image = trial.image;
         }
       };
       for(const auto& S : sets)
@@ -492,6 +514,7 @@ inline std::size_t refill_cavities_of_inverted_tetrahedra(Tetrahedral_mesh& tets
         for(std::size_t v : C)
           vertex_tets[v].push_back(id);
       }
+      trials.clear();
       ++refilled;
       ++refilled_in_pass;
     }

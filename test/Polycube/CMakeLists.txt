@@ -42,7 +42,7 @@ endif()
 if(TARGET test_polycut_command)
   add_dependencies(test_polycut_command polycut)
 endif()
-# the chain of candidate PolyCubes on the embedded mesh (15-20 min on 2 cores): a longer timeout,
+# the chain of candidate PolyCubes on the embedded mesh (13-16 min on 2 cores): a longer timeout,
 # and started first so that the other tests run beside it
 polycube_add_test(test_polycut_chain TIMEOUT 2400 COST 10000)
 add_dependencies(test_polycut_chain polycut)

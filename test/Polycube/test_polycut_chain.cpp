@@ -2,7 +2,7 @@
 // embedded default mesh (whose first candidate keeps inverted elements, so that every step runs):
 // the report's candidates, level splits, chart flips, misaligned pieces, TetGen and compactness
 // retries and the stronger untangling against their contracts. Its own executable: the chain takes
-// 15-20 minutes on 2 cores, so it gets a longer timeout and starts first (test/Polycube/CMakeLists.txt).
+// 13-16 minutes on 2 cores, so it gets a longer timeout and starts first (test/Polycube/CMakeLists.txt).
 // No CGAL header here: this translation unit stays cheap to compile.
 
 #include "polycut_test_support.h"

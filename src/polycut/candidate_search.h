@@ -328,7 +328,10 @@ public:
           PC::parameters::untangling_work_limit(
             opt_.untangling_work_limit,
             PC::parameters::untangling_time_limit(
-              opt_.untangling_time_limit, PC::parameters::tetgen_switches(kept_->tetgen_switches).verbose(opt_.verbose))))));
+              opt_.untangling_time_limit,
+              PC::parameters::enforce_side_orders(
+                opt_.enforce_side_orders,
+                PC::parameters::tetgen_switches(kept_->tetgen_switches).verbose(opt_.verbose)))))));
     timing_["stronger_untangling"] = progress_.end(step, std::to_string(s.polycube.flipped_tetrahedra) + " inverted, " +
                                                            std::to_string(s.polycube.flipped_triangles) +
                                                            " flipped triangles");

@@ -145,6 +145,7 @@ int run(const polycut::Options& opt)
   parameters["tetgen_switches"] = opt.tetgen_switches;
   parameters["tetgen_retries"] = polycut::Json::array(opt.tetgen_retries);
   parameters["stronger_untangling"] = opt.stronger_untangling ? "on" : "off";
+  parameters["enforce_side_orders"] = opt.enforce_side_orders ? "on" : "off";
   parameters["level_splits"] = opt.level_splits ? "on" : "off";
   parameters["chart_flips"] = opt.chart_flips ? "on" : "off";
   parameters["misaligned_pieces"] = opt.misaligned_pieces ? "on" : "off";
@@ -159,10 +160,13 @@ int run(const polycut::Options& opt)
   parameters["max_corner_split_rounds"] = rounds;
   parameters["perturbation_delta"] = 0.01;
   parameters["perturbation_radius"] = 0.05;
-  // the named parameters of the topological step at compactness c
+  // the named parameters of the topological step at compactness c (with the exact stage's
+  // `enforce_side_orders`, which every solve of a labeling takes from them)
   const auto parameters_at = [&](double c) {
-    return PC::parameters::max_corner_split_rounds(
-      rounds, PC::parameters::compactness(c, PC::parameters::energy_weighting(weighting)));
+    return PC::parameters::enforce_side_orders(
+      opt.enforce_side_orders,
+      PC::parameters::max_corner_split_rounds(
+        rounds, PC::parameters::compactness(c, PC::parameters::energy_weighting(weighting))));
   };
   typedef decltype(parameters_at(1.)) Labeling_parameters;
   // the graph cut of §3.1 at compactness c: labels and the result

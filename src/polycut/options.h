@@ -41,6 +41,7 @@ struct Options
   std::vector<double> compactness_retries{2.}; // stage polycube: factors of `compactness` labeled again when inverted elements remain
   std::vector<std::string> tetgen_retries{"q1.5"}; // stage polycube: other TetGen switches for the kept labeling when inverted elements remain
   bool stronger_untangling = true; // stage polycube: the kept labeling solved again with a stronger untangling when inverted elements remain
+  bool enforce_side_orders = false; // stage polycube: the plane orders of the chart sides (and holes) enforced after each hard solve
   bool level_splits = true;        // stage polycube: the kept candidate's invalid charts split at a level when inverted elements remain
   bool chart_flips = true;         // stage polycube: the misaligned charts near the kept candidate's defects flipped when inverted elements remain
   bool misaligned_pieces = true;   // stage polycube: the misaligned pieces of charts near the kept candidate's defects relabeled when inverted elements remain
@@ -69,7 +70,8 @@ inline const char* usage()
 "               [--slivers absorb|keep] [--realizability-iterations N] [--boundary-optimization on|off]\n"
 "               [--repair-realizability on|off] [--compactness-retries F,...|none]\n"
 "               [--level-splits on|off] [--chart-flips on|off] [--misaligned-pieces on|off]\n"
-"               [--stronger-untangling on|off] [--orientation input|best]\n"
+"               [--stronger-untangling on|off] [--enforce-side-orders on|off]\n"
+"               [--orientation input|best]\n"
 "               [--untangling-work-limit W] [--untangling-time-limit T] [--tetgen-switches S]\n"
 "               [--labels FILE] [--threads N] [--quiet] [--verbose]\n"
 "               [--help] [--version]\n"
@@ -161,6 +163,11 @@ inline const char* usage()
 "                          solve its labeling once more with a stronger untangling (100 instead of 50\n"
 "                          iterations per barrier step, stopping after 8 instead of 4 steps without\n"
 "                          progress) and keep it when it has fewer inverted elements (default on)\n"
+"  --enforce-side-orders on|off\n"
+"                          stage polycube: after each hard solve, move the planes so that every chart\n"
+"                          side lies between the planes its polygon needs (and every hole inside its\n"
+"                          face) when that leaves fewer invalid PolyCube faces; the planes then stay\n"
+"                          fixed in the first untangling when every face is valid (default off)\n"
 "  --untangling-work-limit W\n"
 "                          stage polycube: a deterministic bound on the work of the untangling of each\n"
 "                          exact PolyCube, in element evaluations, W > 0 (default 1.2e8; larger: slower,\n"
@@ -422,6 +429,13 @@ inline Parse_outcome parse_options(const std::vector<std::string>& args, Options
       if(v != "on" && v != "off")
       { error = "--stronger-untangling expects on or off, got '" + v + "'"; return Parse_outcome::ERROR; }
       opt.stronger_untangling = v == "on";
+    }
+    else if(a == "--enforce-side-orders")
+    {
+      if(!need_value(v)) return Parse_outcome::ERROR;
+      if(v != "on" && v != "off")
+      { error = "--enforce-side-orders expects on or off, got '" + v + "'"; return Parse_outcome::ERROR; }
+      opt.enforce_side_orders = v == "on";
     }
     else if(a == "--untangling-work-limit")
     {

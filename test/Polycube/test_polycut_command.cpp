@@ -126,6 +126,14 @@ TEST(PolycutOptions, DefaultsAndValues)
   su_on.stronger_untangling = false;
   ASSERT_EQ(polycut::parse_options({"m.off", "--stronger-untangling=on"}, su_on, err), polycut::Parse_outcome::RUN) << err;
   EXPECT_TRUE(su_on.stronger_untangling);
+  polycut::Options es;
+  EXPECT_FALSE(es.enforce_side_orders); // the default
+  ASSERT_EQ(polycut::parse_options({"m.off", "--enforce-side-orders", "on"}, es, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_TRUE(es.enforce_side_orders);
+  polycut::Options es_off;
+  es_off.enforce_side_orders = true;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--enforce-side-orders=off"}, es_off, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_FALSE(es_off.enforce_side_orders);
   polycut::Options ls;
   EXPECT_TRUE(ls.level_splits); // the default
   ASSERT_EQ(polycut::parse_options({"m.off", "--level-splits", "off"}, ls, err), polycut::Parse_outcome::RUN) << err;
@@ -230,6 +238,8 @@ TEST(PolycutOptions, HelpVersionAndErrors)
     {"a.off", "--misaligned-pieces", "1"},         // not on/off
     {"a.off", "--stronger-untangling", "twice"},   // not on/off
     {"a.off", "--stronger-untangling"},            // missing value
+    {"a.off", "--enforce-side-orders", "yes"},     // not on/off
+    {"a.off", "--enforce-side-orders"},            // missing value
     {"a.off", "--labels"},                         // missing value
     {"a.off", "--labels", ""},                     // empty file name
     {"a.off", "--labels", "l.txt", "--stage", "graphcut"}, // a labeling replaces the topological step

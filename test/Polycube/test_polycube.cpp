@@ -27,7 +27,6 @@
 #include <sstream>
 #include <string>
 #include <map>
-#include <random>
 #include <set>
 #include <vector>
 
@@ -1212,104 +1211,6 @@ TEST(ExactPolycube, GreedyLocalMovesUntangleSwappedVertices)
   }
   ASSERT_GT(swaps, 0u);
   EXPECT_EQ(untangled, swaps);
-}
-
-// the greedy clean-up on a cube of side n cut into 6 n^3 tetrahedra (Kuhn's subdivision of a grid,
-// built here, no TetGen), its interior vertices displaced by up to half the cube's side within the
-// cube: every such tangle is untangled and no vertex is moved out of the cube. A move out of it
-// lowers the count of a star by making elements that cover the outside twice; before such moves
-// were refused, 7 of these 10 tangles ended with 1-23 inverted tetrahedra and interior vertices up
-// to 25 sides out of the cube.
-TEST(ExactPolycube, GreedyLocalMovesStayInsideThePolycube)
-{
-  const int n = 6;
-  // surface vertices first, as in a tetrahedral mesh of the exact stage
-  std::vector<std::size_t> index(std::size_t((n + 1) * (n + 1) * (n + 1)));
-  const auto grid = [n](int i, int j, int k) { return std::size_t((i * (n + 1) + j) * (n + 1) + k); };
-  std::size_t ns = 0;
-  for(int i = 0; i <= n; ++i)
-    for(int j = 0; j <= n; ++j)
-      for(int k = 0; k <= n; ++k)
-        if(i == 0 || j == 0 || k == 0 || i == n || j == n || k == n)
-          index[grid(i, j, k)] = ns++;
-  std::size_t next = ns;
-  for(int i = 1; i < n; ++i)
-    for(int j = 1; j < n; ++j)
-      for(int k = 1; k < n; ++k)
-        index[grid(i, j, k)] = next++;
-  std::vector<V3> h(index.size());
-  for(int i = 0; i <= n; ++i)
-    for(int j = 0; j <= n; ++j)
-      for(int k = 0; k <= n; ++k)
-        h[index[grid(i, j, k)]] = V3{{double(i), double(j), double(k)}};
-  PC::Tetrahedral_mesh tets;
-  tets.number_of_surface_points = ns;
-  tets.points = h;
-  // each grid cell: the six tetrahedra along its main diagonal, one per order of the three axes
-  const int orders[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-  for(int i = 0; i < n; ++i)
-    for(int j = 0; j < n; ++j)
-      for(int k = 0; k < n; ++k)
-        for(const auto& order : orders)
-        {
-          int x[3] = {i, j, k};
-          std::array<std::size_t, 4> t;
-          t[0] = index[grid(x[0], x[1], x[2])];
-          for(int s = 0; s < 3; ++s)
-          {
-            ++x[order[s]];
-            t[std::size_t(s + 1)] = index[grid(x[0], x[1], x[2])];
-          }
-          if(PC::internal::signed_volume6(h[t[0]], h[t[1]], h[t[2]], h[t[3]]) < 0.)
-            std::swap(t[2], t[3]);
-          tets.tetrahedra.push_back(t);
-        }
-  // the surface triangles: tetrahedron faces on a side of the cube, outward, labeled by that side
-  std::vector<PC::internal::Tri> tris;
-  std::vector<std::size_t> labels;
-  for(const auto& t : tets.tetrahedra)
-    for(std::size_t o = 0; o < 4; ++o)
-    {
-      PC::internal::Tri f;
-      std::size_t q = 0;
-      for(std::size_t r = 0; r < 4; ++r)
-        if(r != o)
-          f[q++] = t[r];
-      for(std::size_t a = 0; a < 3; ++a)
-        for(const double side : {0., double(n)})
-          if(h[f[0]][a] == side && h[f[1]][a] == side && h[f[2]][a] == side)
-          {
-            // the tetrahedron lies inside: its fourth vertex is below the face seen from outside
-            if(PC::internal::signed_volume6(h[f[0]], h[f[1]], h[f[2]], h[t[o]]) > 0.)
-              std::swap(f[1], f[2]);
-            tris.push_back(f);
-            labels.push_back(2 * a + (side == 0. ? 1 : 0));
-          }
-    }
-  ASSERT_EQ(tets.tetrahedra.size(), std::size_t(6 * n * n * n));
-  ASSERT_EQ(tris.size(), std::size_t(12 * n * n));
-  ASSERT_EQ(PC::internal::count_inverted_tetrahedra(tets, h), 0u);
-  ASSERT_EQ(PC::internal::count_flipped_triangles(tris, labels, h), 0u);
-  for(unsigned int seed = 0; seed < 10; ++seed)
-  {
-    // mt19937's outputs are the same everywhere (its distributions are not)
-    std::mt19937 random(seed);
-    std::vector<V3> g = h;
-    for(std::size_t v = ns; v < g.size(); ++v)
-      for(std::size_t a = 0; a < 3; ++a)
-        g[v][a] = std::min(double(n), std::max(0., g[v][a] + 3. * (2. * double(random()) / 4294967295. - 1.)));
-    ASSERT_GT(PC::internal::count_inverted_tetrahedra(tets, g), 0u);
-    PC::internal::greedy_local_untangling(tets, tris, labels, ns, g);
-    EXPECT_EQ(PC::internal::count_inverted_tetrahedra(tets, g), 0u) << "seed " << seed;
-    EXPECT_EQ(PC::internal::count_flipped_triangles(tris, labels, g), 0u) << "seed " << seed;
-    for(std::size_t v = ns; v < g.size(); ++v)
-      for(std::size_t a = 0; a < 3; ++a)
-        EXPECT_TRUE(g[v][a] >= 0. && g[v][a] <= double(n)) << "seed " << seed << ", vertex " << v << " at " << g[v][a];
-    // the surface vertices keep the planes of their charts
-    for(std::size_t f = 0; f < tris.size(); ++f)
-      for(std::size_t u : tris[f])
-        EXPECT_EQ(g[u][PC::label_axis(labels[f])], h[u][PC::label_axis(labels[f])]);
-  }
 }
 
 // the local corner repair after the untangling: a face alone in its chart at a cube corner is

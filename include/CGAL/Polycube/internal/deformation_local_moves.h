@@ -18,10 +18,6 @@
 // star are positive. When no single move helps, paired moves are tried: a vertex of an inverted
 // element goes where that element is positive, the vertices of what this inverts make their best
 // single moves, and, when few elements are left, what stays inverted gets a paired move in turn.
-// No move takes a vertex out of the bounding box of the surface (the PolyCube's): every vertex
-// of a map without inverted elements lies inside the PolyCube, and moves out of it, which lower
-// the count of a star by making elements that cover the outside twice, took interior vertices
-// of in_volume_twist up to 20 diagonals out, out of reach of every later repair.
 //
 // When the work limit of the untangling stops the repair rounds of the exact PolyCube, a triangle
 // alone in its chart at a corner can stay inverted: it cannot span the corner of its PolyCube face.
@@ -116,12 +112,6 @@ public:
     for(std::size_t f = 0; f < tris.size(); ++f)
       for(std::size_t v : tris[f])
         vertex_tris_[v].push_back(f);
-    for(std::size_t v = 0; v < number_of_surface_points; ++v)
-      for(std::size_t a = 0; a < 3; ++a)
-      {
-        box_lo_[a] = std::min(box_lo_[a], h[v][a]);
-        box_hi_[a] = std::max(box_hi_[a], h[v][a]);
-      }
   }
 
   // only the inverted elements with a vertex v with (*region)[v] != 0 are tried, and only such
@@ -371,30 +361,12 @@ private:
   // tries h[v] at `q`: `best` takes it when its star has fewer inverted elements there
   void try_position(std::size_t v, const Vec3& q, Move& best)
   {
-    if(!within_surface_box(v, q))
-      return;
     const Vec3 old = h_[v];
     h_[v] = q;
     const std::size_t after = inverted_in_star(v);
     if(after < best.inverted)
       best = Move{q, after};
     h_[v] = old;
-  }
-
-  // whether q takes no coordinate of h[v] farther out of the bounding box of the surface (the
-  // PolyCube's: its extreme planes do not move) than it is. Every vertex of a map without inverted
-  // elements lies inside the PolyCube, so a move out of it can only lower the count of its star by
-  // making elements that cover the outside twice; a vertex that takes such a move takes its
-  // neighbours after it (measured: interior vertices up to 20 diagonals out, the inverted elements
-  // left there out of reach of every later repair). A vertex that the untangling left outside may come
-  // back part of the way.
-  bool within_surface_box(std::size_t v, const Vec3& q) const
-  {
-    const auto out = [this](std::size_t a, double x) { return std::max(0., std::max(box_lo_[a] - x, x - box_hi_[a])); };
-    for(std::size_t a = 0; a < 3; ++a)
-      if(out(a, q[a]) > out(a, h_[v][a]))
-        return false;
-    return true;
   }
 
   // steps of a few lengths toward the centroid of the neighbours, within the free axes
@@ -578,8 +550,6 @@ private:
         const double t = best_parameter_on_line(star_on_line(v, d, &E, star_size), reach);
         if(t == 0.)
           continue;
-        if(!within_surface_box(v, Vec3{{old[0] + t * d[0], old[1] + t * d[1], old[2] + t * d[2]}}))
-          continue;
         const std::size_t mark = j.size();
         j.emplace_back(v, old);
         for(int a = 0; a < 3; ++a)
@@ -649,8 +619,6 @@ private:
   const std::size_t ns_;
   std::vector<Vec3>& h_;
   std::vector<std::vector<std::size_t> > vertex_tets_, vertex_tris_;
-  // the bounding box of the surface points at the start (the PolyCube's): no move leaves it
-  Vec3 box_lo_{{HUGE_VAL, HUGE_VAL, HUGE_VAL}}, box_hi_{{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL}};
   std::size_t paired_calls_ = 0;
   std::size_t paired_call_budget_ = max_paired_calls;
   const std::vector<char>* region_ = nullptr;

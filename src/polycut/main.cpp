@@ -154,6 +154,8 @@ int run(const polycut::Options& opt)
   // a given labeling is not labeled again at other compactness values
   parameters["compactness_retries"] =
     polycut::Json::array(opt.labels_file.empty() ? opt.compactness_retries : std::vector<double>());
+  parameters["axis_stretches"] =
+    polycut::Json::array(opt.labels_file.empty() ? opt.axis_stretches : std::vector<double>());
 
   // --- graph cut (§3.1) ----------------------------------------------------------------
   const std::size_t rounds = opt.stage == polycut::Stage::GRAPHCUT ? 0 : 3;
@@ -185,9 +187,10 @@ int run(const polycut::Options& opt)
   const PC::Hill_climbing_mode mode = opt.hill_climbing == "none" ? PC::Hill_climbing_mode::NONE
                                       : opt.hill_climbing == "restartable" ? PC::Hill_climbing_mode::RESTARTABLE
                                                                           : PC::Hill_climbing_mode::FAST;
-  // the hill climbing of §3.2 from the labels l, with energy e of parameters p; progress under `step`
-  const auto hill_climb = [&](const PC::Labeling_energy& e, const Labeling_parameters& p, std::vector<std::size_t>& l,
-                              const std::string& step) {
+  // the hill climbing of §3.2 on `m` (the mesh, or a copy scaled along an axis) from the labels l,
+  // with energy e of parameters p; progress under `step`
+  const auto hill_climb = [&](const Mesh& m, const PC::Labeling_energy& e, const Labeling_parameters& p,
+                              std::vector<std::size_t>& l, const std::string& step) {
     const std::function<void(const PC::Hill_climbing_progress&)> on_iteration =
       [&progress, step](const PC::Hill_climbing_progress& hp) {
         progress.update(step, "iteration " + std::to_string(hp.iteration) + ", " +
@@ -195,7 +198,7 @@ int run(const polycut::Options& opt)
                                 std::to_string(hp.turning_points) + " turning points and " +
                                 std::to_string(hp.defects) + " defects left");
       };
-    return PC::hill_climb(mesh, e, l,
+    return PC::hill_climb(m, e, l,
                           PC::parameters::hill_climbing_mode(
                             mode, PC::parameters::hill_climbing_callback(
                                     on_iteration, PC::parameters::absorb_sliver_charts(
@@ -236,7 +239,7 @@ int run(const polycut::Options& opt)
   if(!given && opt.stage != polycut::Stage::GRAPHCUT)
   {
     progress.begin("hill climbing");
-    const PC::Hill_climbing_result hc = hill_climb(energy, np, labels, "hill climbing");
+    const PC::Hill_climbing_result hc = hill_climb(mesh, energy, np, labels, "hill climbing");
     polycut::Json& h = labeling["hill_climbing"];
     h["mode"] = PC::hill_climbing_mode_name(hc.mode);
     h["iterations"] = hc.iterations;
@@ -271,6 +274,8 @@ int run(const polycut::Options& opt)
   polycut::Candidate_search<Mesh, decltype(parameters_at)> search(mesh, opt, progress, timing, parameters, parameters_at);
   polycut::Json compactness_retries = polycut::Json::array();
   std::size_t retries_run = 0;
+  polycut::Json axis_stretches = polycut::Json::array(); // the labelings of the input scaled along an axis
+  std::size_t stretches_run = 0;
   if(opt.stage == polycut::Stage::POLYCUBE)
   {
     // the labeling of the search at compactness c, then, while inverted elements remain, the one
@@ -314,7 +319,7 @@ int run(const polycut::Options& opt)
         compactness_retries.push_back(retry);
         continue;
       }
-      const PC::Hill_climbing_result hr = hill_climb(e, p, l, step);
+      const PC::Hill_climbing_result hr = hill_climb(mesh, e, p, l, step);
       retry["iterations"] = hr.iterations;
       retry["stop_reason"] = hr.stop_reason;
       const double t = progress.end(step, std::to_string(hr.iterations) + " iterations, " + hr.stop_reason);
@@ -335,6 +340,57 @@ int run(const polycut::Options& opt)
       timing["tetgen_retries"] = search.tetgen_retries_time();
     if(opt.stronger_untangling)
       search.untangle_stronger();
+    // while inverted elements remain: the topological step again on the input scaled by each factor
+    // along each axis in turn, its labeling solved on the input itself (not for a given labeling).
+    // Compressing an axis tilts the normals towards it, so the fidelity favours its labels: a tunnel
+    // winding around another one, labeled as a straight tube of the other axes (which no PolyCube
+    // map can realize), gets steps of that axis (bench/RESULTS.md, thirty-third session).
+    double stretch_time = 0.;
+    for(double factor : given ? std::vector<double>() : opt.axis_stretches)
+      for(int axis = 0; axis < 3 && search.has_inverted_elements(); ++axis)
+      {
+        const std::string name = std::string(1, "xyz"[axis]);
+        const std::string step = "labeling with " + name + " scaled by " + std::to_string(factor);
+        progress.begin(step);
+        Mesh stretched = mesh;
+        for(Mesh::Vertex_index v : stretched.vertices())
+        {
+          const K::Point_3& p = mesh.point(v);
+          std::array<double, 3> q{{p.x(), p.y(), p.z()}};
+          q[axis] *= factor;
+          stretched.point(v) = K::Point_3(q[0], q[1], q[2]);
+        }
+        const PC::Labeling_energy e(stretched, np);
+        std::vector<std::size_t> l;
+        const PC::Initial_labeling_result r = graph_cut(e, l);
+        polycut::Json entry = polycut::Json::object();
+        ++stretches_run;
+        entry["axis"] = name;
+        entry["factor"] = factor;
+        if(!r.success)
+        {
+          entry["graphcut_failed"] = r.message;
+          const double t = progress.end(step, "graph cut failed");
+          entry["time_s"] = t;
+          stretch_time += t;
+          progress.warning(step + ": graph cut failed: " + r.message);
+          axis_stretches.push_back(entry);
+          continue;
+        }
+        const PC::Hill_climbing_result hr = hill_climb(stretched, e, np, l, step);
+        entry["iterations"] = hr.iterations;
+        entry["stop_reason"] = hr.stop_reason;
+        entry["valid_and_all_monotone"] = hr.valid && hr.all_monotone;
+        const double t = progress.end(step, std::to_string(hr.iterations) + " iterations, " + hr.stop_reason);
+        entry["time_s"] = t;
+        stretch_time += t;
+        axis_stretches.push_back(entry);
+        // a labeling that the search could not make valid and all-monotone is not solved
+        if(hr.valid && hr.all_monotone)
+          search.solve("axis_stretch_" + name, opt.compactness, l);
+      }
+    if(stretches_run > 0)
+      timing["axis_stretches"] = stretch_time;
   }
   const PC::Polycube_candidate* const kept = search.kept(); // null below stage polycube
   if(kept)
@@ -369,6 +425,8 @@ int run(const polycut::Options& opt)
   const PC::Labeling_energy& final_energy = retry_energy ? *retry_energy : energy;
   if(retries_run > 0)
     labeling["compactness_retries"] = compactness_retries;
+  if(stretches_run > 0)
+    labeling["axis_stretches"] = axis_stretches;
   PC::Monotonicity_analysis final_mono;
   labeling["final"] = polycut::labeling_section(seg, final_energy, labels, final_np, &final_mono);
   const bool valid = seg.is_valid(), monotone = final_mono.all_monotone();
@@ -521,6 +579,9 @@ int run(const polycut::Options& opt)
                                    : kept->source == "level_split"          ? "labeling with charts split at a level"
                                    : kept->source == "chart_flip"           ? "labeling with misaligned charts flipped"
                                    : kept->source == "misaligned_pieces"    ? "labeling with misaligned pieces of charts relabeled"
+                                   : kept->source == "axis_stretch_x"       ? "labeling of the input scaled along x"
+                                   : kept->source == "axis_stretch_y"       ? "labeling of the input scaled along y"
+                                   : kept->source == "axis_stretch_z"       ? "labeling of the input scaled along z"
                                                                             : kept->source.c_str()) +
                        (kept->compactness != opt.compactness ? " at compactness " + std::to_string(kept->compactness) : std::string()) +
                        (kept->repair_realizability ? "" : " without relabelings for realizability") +

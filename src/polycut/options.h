@@ -39,6 +39,7 @@ struct Options
   double untangling_time_limit = 60.;   // stage polycube: wall-clock seconds of each untangling (compute_exact_polycube's default)
   std::string tetgen_switches = "q2.0"; // stage polycube: TetGen quality switches (compute_exact_polycube's default)
   std::vector<double> compactness_retries{2.}; // stage polycube: factors of `compactness` labeled again when inverted elements remain
+  std::vector<double> axis_stretches{0.6}; // stage polycube: factors of each axis in turn, the input labeled again compressed along it, when inverted elements remain at the end
   std::vector<std::string> tetgen_retries{"q1.5"}; // stage polycube: other TetGen switches for the kept labeling when inverted elements remain
   bool stronger_untangling = true; // stage polycube: the kept labeling solved again with a stronger untangling when inverted elements remain
   bool enforce_side_orders = false; // stage polycube: the plane orders of the chart sides (and holes) enforced after each hard solve
@@ -69,6 +70,7 @@ inline const char* usage()
 "               [--hill-climbing fast|restartable|none] [--energy-weighting none|area_length|scale_free]\n"
 "               [--slivers absorb|keep] [--realizability-iterations N] [--boundary-optimization on|off]\n"
 "               [--repair-realizability on|off] [--compactness-retries F,...|none]\n"
+"               [--axis-stretches F,...|none]\n"
 "               [--level-splits on|off] [--chart-flips on|off] [--misaligned-pieces on|off]\n"
 "               [--stronger-untangling on|off] [--enforce-side-orders on|off]\n"
 "               [--orientation input|best]\n"
@@ -138,6 +140,15 @@ inline const char* usage()
 "                          each factor F in turn, and solve those labelings too, until one is clean;\n"
 "                          the PolyCube with the fewest inverted elements is kept (default 2; none:\n"
 "                          only compactness C)\n"
+"  --axis-stretches F,...|none\n"
+"                          stage polycube: when the kept exact PolyCube still has inverted elements\n"
+"                          after every other step, run the graph cut and the hill climbing again on\n"
+"                          the input scaled by F along one axis (x, then y, then z), for each factor\n"
+"                          F in turn, and solve each such labeling on the input itself, until one is\n"
+"                          clean. F < 1 makes the fidelity favour that axis's labels on faces that\n"
+"                          are tilted towards it (a tunnel winding around another one gets its steps\n"
+"                          of that axis). The PolyCube with the fewest inverted elements is kept\n"
+"                          (default 0.6; none to skip)\n"
 "  --level-splits on|off  stage polycube: when every exact PolyCube so far keeps inverted elements, split\n"
 "                          the charts of the kept one whose PolyCube face is not a valid polygon or\n"
 "                          that have a handle at a level of their axis (walls between the parts below\n"
@@ -246,6 +257,20 @@ inline std::vector<std::string> comma_list(const std::string& v)
       return items;
     start = comma + 1;
   }
+}
+// positive factors separated by commas, or none (an empty list)
+inline bool parse_factors(const std::string& v, std::vector<double>& out)
+{
+  std::vector<double> factors;
+  for(const std::string& item : comma_list(v))
+  {
+    double f = 0.;
+    if(!parse_double(item, f) || f <= 0.)
+      return false;
+    factors.push_back(f);
+  }
+  out.swap(factors);
+  return true;
 }
 // TetGen quality switches that keep the surface (p, Y, z and Q are set by the wrapper): each
 // of q, a, O, S, T followed by an optional decimal number and, for q and O, an optional /number
@@ -372,17 +397,11 @@ inline Parse_outcome parse_options(const std::vector<std::string>& args, Options
       { error = "--repair-realizability expects on or off, got '" + v + "'"; return Parse_outcome::ERROR; }
       opt.repair_realizability = v == "on";
     }
-    else if(a == "--compactness-retries")
+    else if(a == "--compactness-retries" || a == "--axis-stretches")
     {
       if(!need_value(v)) return Parse_outcome::ERROR;
-      opt.compactness_retries.clear();
-      for(const std::string& item : detail::comma_list(v))
-      {
-        double f = 0.;
-        if(!detail::parse_double(item, f) || f <= 0.)
-        { error = "--compactness-retries expects positive factors separated by commas, or none, got '" + v + "'"; return Parse_outcome::ERROR; }
-        opt.compactness_retries.push_back(f);
-      }
+      if(!detail::parse_factors(v, a == "--axis-stretches" ? opt.axis_stretches : opt.compactness_retries))
+      { error = a + " expects positive factors separated by commas, or none, got '" + v + "'"; return Parse_outcome::ERROR; }
     }
     else if(a == "--tetgen-retries")
     {

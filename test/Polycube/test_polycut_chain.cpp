@@ -1,7 +1,8 @@
 // The end-to-end test of the chain of candidate PolyCubes of `polycut --stage polycube` on the
 // embedded default mesh (whose first candidate keeps inverted elements, so that every step runs):
 // the report's candidates, level splits, chart flips, misaligned pieces, TetGen and compactness
-// retries and the stronger untangling against their contracts. Its own executable: the chain takes
+// retries and the stronger untangling against their contracts (the axis stretches, which come
+// after them, are off here: their own test, on a shared mesh, follows). Its own executable: the chain takes
 // 13-16 minutes on 2 cores, so it gets a longer timeout and starts first (test/Polycube/CMakeLists.txt).
 // No CGAL header here: this translation unit stays cheap to compile.
 
@@ -10,6 +11,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <fstream>
 #include <set>
 #include <string>
 #include <vector>
@@ -19,11 +23,14 @@ using namespace polycut_test;
 TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
 {
   const fs::path out = temp_dir("polycube");
-  check_run(default_mesh, out, "--stage polycube --quiet");
+  check_run(default_mesh, out, "--stage polycube --quiet --axis-stretches none");
   for(const char* f : {"polycube.off", "tets.mesh", "polycube_tets.mesh"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const Value rep = read_json(out / "report.json");
   ASSERT_TRUE(rep.has("polycube"));
+  EXPECT_TRUE(rep["parameters"]["axis_stretches"].array.empty());
+  EXPECT_FALSE(rep["labeling"].has("axis_stretches"));
+  EXPECT_FALSE(rep["timing_s"].has("axis_stretches"));
   for(const char* k : {"tetrahedra", "flipped_tetrahedra", "flipped_triangles", "max_planarity_deviation", "iterations",
                        "relabeled_faces", "merged_charts", "invalid_chart_polygons", "straightened_boundary_vertices",
                        "enforced_side_orders", "contradictory_chart_sides", "realizability_moves", "local_moves",
@@ -389,3 +396,147 @@ TEST(PolycutCommand, PolycubeStageWritesThePolycubeAndItsMetrics)
     EXPECT_FALSE(rep["polycube"]["warnings"].array.empty());
 }
 
+
+namespace {
+
+// the points and faces of an OFF file of triangles (as polycube.off)
+void read_off(const fs::path& p, std::vector<std::array<double, 3> >& points, std::vector<std::array<std::size_t, 3> >& faces)
+{
+  std::ifstream is(p);
+  std::string head;
+  std::size_t nv = 0, nf = 0, ne = 0;
+  is >> head >> nv >> nf >> ne;
+  ASSERT_EQ(head, "OFF");
+  points.resize(nv);
+  for(std::array<double, 3>& q : points)
+    is >> q[0] >> q[1] >> q[2];
+  faces.resize(nf);
+  for(std::array<std::size_t, 3>& f : faces)
+  {
+    std::size_t k = 0;
+    is >> k >> f[0] >> f[1] >> f[2];
+    ASSERT_EQ(k, 3u);
+  }
+  ASSERT_TRUE(bool(is));
+}
+
+// the points and tetrahedra of a Medit file (as polycube_tets.mesh), 0-based
+void read_medit(const fs::path& p, std::vector<std::array<double, 3> >& points, std::vector<std::array<std::size_t, 4> >& tets)
+{
+  std::ifstream is(p);
+  std::string word;
+  while(is >> word)
+  {
+    std::size_t n = 0, ref = 0;
+    if(word == "Vertices")
+    {
+      is >> n;
+      points.resize(n);
+      for(std::array<double, 3>& q : points)
+        is >> q[0] >> q[1] >> q[2] >> ref;
+    }
+    else if(word == "Tetrahedra")
+    {
+      is >> n;
+      tets.resize(n);
+      for(std::array<std::size_t, 4>& t : tets)
+      {
+        is >> t[0] >> t[1] >> t[2] >> t[3] >> ref;
+        for(std::size_t& v : t)
+          --v;
+      }
+    }
+  }
+}
+
+} // namespace
+
+// in_volume_twist: a box with a straight tunnel along x and a second one winding once around it.
+// Its labelings by the normals give the winding tunnel only Y and Z charts, a straight tube in the
+// PolyCube, which no map of the volume can realize (the second tunnel cannot unwind around the
+// first): every candidate keeps inverted elements. Compressing x by 0.6 labels the winding
+// tunnel's steps along x (bench/RESULTS.md, thirty-third session); that labeling, solved on the
+// input, gives an exact PolyCube without inverted elements. The other steps are off to keep the test short.
+TEST(PolycutCommand, AxisStretchesLabelTheStepsOfAWindingTunnel)
+{
+  const std::string mesh = shared_dir + "/data/meshes/in_volume_twist_remeshed.off";
+  if(!fs::exists(mesh))
+    GTEST_SKIP() << mesh << " is absent (the shared data folder is not next to the project)";
+  const fs::path out = temp_dir("axis_stretches");
+  check_run(mesh, out,
+            "--stage polycube --quiet --compactness-retries none --level-splits off --chart-flips off "
+            "--misaligned-pieces off --tetgen-retries none --stronger-untangling off --untangling-time-limit 100000");
+  const Value rep = read_json(out / "report.json");
+  ASSERT_EQ(rep["parameters"]["axis_stretches"].array.size(), 1u);
+  EXPECT_EQ(rep["parameters"]["axis_stretches"].array[0].number, 0.6); // the default
+  const auto inverted_of = [](const Value& c) { return c["flipped_tetrahedra"].number + c["flipped_triangles"].number; };
+  const Value& cands = rep["polycube"]["candidates"];
+  ASSERT_GE(cands.array.size(), 2u);
+  // the labelings of the search first, all with inverted elements; then the one of x compressed
+  std::size_t first_stretch = cands.array.size();
+  for(std::size_t i = 0; i < cands.array.size(); ++i)
+  {
+    const std::string& source = cands.array[i]["labeling"].string;
+    if(source.rfind("axis_stretch_", 0) == 0)
+      first_stretch = std::min(first_stretch, i);
+    else
+    {
+      EXPECT_LT(i, first_stretch) << "the axis stretches come last";
+      EXPECT_TRUE(source == "search" || source == "unsplit" || source == "first_valid_monotone") << source;
+      EXPECT_GT(inverted_of(cands.array[i]), 0.) << "candidate " << i << " (" << source << ")";
+    }
+  }
+  ASSERT_LT(first_stretch, cands.array.size());
+  EXPECT_EQ(cands.array[first_stretch]["labeling"].string, "axis_stretch_x");
+  EXPECT_EQ(cands.array[first_stretch]["compactness"].number, 3.);
+  const Value& st = rep["labeling"]["axis_stretches"];
+  ASSERT_EQ(st.array.size(), 1u) << "x gives a clean PolyCube: y and z are not tried";
+  EXPECT_EQ(st.array[0]["axis"].string, "x");
+  EXPECT_EQ(st.array[0]["factor"].number, 0.6);
+  EXPECT_TRUE(st.array[0]["valid_and_all_monotone"].b);
+  EXPECT_GT(st.array[0]["iterations"].number, 0.);
+  EXPECT_TRUE(rep["timing_s"].has("axis_stretches"));
+  // the kept PolyCube: the stretched labeling's, clean
+  const Value& pc = rep["polycube"];
+  EXPECT_EQ(pc["labeling"].string, "axis_stretch_x");
+  EXPECT_EQ(pc["flipped_tetrahedra"].number, 0.);
+  EXPECT_EQ(pc["flipped_triangles"].number, 0.);
+  EXPECT_EQ(pc["invalid_chart_polygons"].number, 0.);
+  EXPECT_TRUE(pc["warnings"].array.empty());
+  EXPECT_TRUE(rep["labeling"]["final"]["valid"].b);
+  EXPECT_TRUE(rep["labeling"]["final"]["all_monotone"].b);
+  // independently of the library: every face of polycube.off lies in a plane of its label's axis
+  // and faces along its label; every tetrahedron of polycube_tets.mesh is positive
+  std::vector<std::array<double, 3> > points, tet_points;
+  std::vector<std::array<std::size_t, 3> > faces;
+  std::vector<std::array<std::size_t, 4> > tets;
+  read_off(out / "polycube.off", points, faces);
+  read_medit(out / "polycube_tets.mesh", tet_points, tets);
+  const std::vector<int> labels = read_int_lines(out / "labels.txt");
+  ASSERT_EQ(labels.size(), faces.size());
+  const double diag = rep["input"]["bbox_diagonal"].number;
+  std::size_t off_plane = 0, against = 0, negative = 0;
+  for(std::size_t f = 0; f < faces.size(); ++f)
+  {
+    const std::size_t axis = std::size_t(labels[f]) / 2;
+    const double sign = labels[f] % 2 == 0 ? 1. : -1.;
+    const std::array<double, 3>&a = points[faces[f][0]], &b = points[faces[f][1]], &c = points[faces[f][2]];
+    if(std::abs(a[axis] - b[axis]) > 1e-9 * diag || std::abs(a[axis] - c[axis]) > 1e-9 * diag)
+      ++off_plane;
+    const std::size_t i = (axis + 1) % 3, j = (axis + 2) % 3;
+    if(sign * ((b[i] - a[i]) * (c[j] - a[j]) - (b[j] - a[j]) * (c[i] - a[i])) <= 0.)
+      ++against;
+  }
+  for(const std::array<std::size_t, 4>& t : tets)
+  {
+    const std::array<double, 3>&a = tet_points[t[0]], &b = tet_points[t[1]], &c = tet_points[t[2]], &d = tet_points[t[3]];
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]},
+                 w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+    if(u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0]) <= 0.)
+      ++negative;
+  }
+  EXPECT_EQ(tets.size(), std::size_t(pc["tetrahedra"].number));
+  EXPECT_EQ(off_plane, 0u);
+  EXPECT_EQ(against, 0u);
+  EXPECT_EQ(negative, 0u);
+}

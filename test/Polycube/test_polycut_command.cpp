@@ -96,6 +96,14 @@ TEST(PolycutOptions, DefaultsAndValues)
   polycut::Options cr_none;
   ASSERT_EQ(polycut::parse_options({"m.off", "--compactness-retries=none"}, cr_none, err), polycut::Parse_outcome::RUN) << err;
   EXPECT_TRUE(cr_none.compactness_retries.empty());
+  EXPECT_EQ(ri12.axis_stretches, std::vector<double>({0.6})); // the default
+  polycut::Options as;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--axis-stretches", "0.5,0.75"}, as, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_EQ(as.axis_stretches, std::vector<double>({0.5, 0.75}));
+  EXPECT_EQ(as.compactness_retries, std::vector<double>({2.})); // not touched by --axis-stretches
+  polycut::Options as_none;
+  ASSERT_EQ(polycut::parse_options({"m.off", "--axis-stretches=none"}, as_none, err), polycut::Parse_outcome::RUN) << err;
+  EXPECT_TRUE(as_none.axis_stretches.empty());
   EXPECT_EQ(ri12.tetgen_retries, std::vector<std::string>({"q1.5"})); // the default
   polycut::Options tr;
   ASSERT_EQ(polycut::parse_options({"m.off", "--tetgen-retries", "q1.4,q1.8a0.001"}, tr, err), polycut::Parse_outcome::RUN) << err;
@@ -218,6 +226,10 @@ TEST(PolycutOptions, HelpVersionAndErrors)
     {"a.off", "--compactness-retries", "2,-1"},    // not positive
     {"a.off", "--compactness-retries", "two"},     // not a number
     {"a.off", "--compactness-retries"},            // missing value
+    {"a.off", "--axis-stretches", "0.6,"},         // empty factor
+    {"a.off", "--axis-stretches", "0"},            // not positive
+    {"a.off", "--axis-stretches", "half"},         // not a number
+    {"a.off", "--axis-stretches"},                 // missing value
     {"a.off", "--tetgen-retries", "q1.5,"},        // empty switches
     {"a.off", "--tetgen-retries", "q1.5,pY"},      // p and Y are always on
     {"a.off", "--tetgen-retries"},                 // missing value
@@ -260,7 +272,7 @@ TEST(PolycutOptions, HelpExplainsEveryOption)
   for(const char* opt : {"-o", "--compactness", "--stage", "graphcut", "label", "--hill-climbing", "--threads",
                          "--quiet", "--verbose", "--help", "--version", "--energy-weighting", "labels.txt", "report.json",
                          "--boundary-optimization", "--slivers", "--repair-realizability",
-                         "--realizability-iterations", "--compactness-retries", "--untangling-work-limit", "--stronger-untangling", "--level-splits", "--chart-flips",
+                         "--realizability-iterations", "--compactness-retries", "--axis-stretches", "--untangling-work-limit", "--stronger-untangling", "--level-splits", "--chart-flips",
                          "--misaligned-pieces", "--untangling-time-limit", "--tetgen-switches", "--tetgen-retries", "--labels",
                          "--orientation"})
     EXPECT_NE(u.find(opt), std::string::npos) << opt;
@@ -697,11 +709,13 @@ TEST(PolycutCommand, GivenLabelsReplaceTheTopologicalStep)
   const Value rep = read_json(out / "report.json");
   EXPECT_EQ(rep["parameters"]["labels"].string, labels_file.string());
   EXPECT_TRUE(rep["parameters"]["compactness_retries"].array.empty());
+  EXPECT_TRUE(rep["parameters"]["axis_stretches"].array.empty());
   const Value& lab = rep["labeling"];
   EXPECT_EQ(lab["source"].string, "file");
   EXPECT_FALSE(lab.has("graphcut"));
   EXPECT_FALSE(lab.has("hill_climbing"));
   EXPECT_FALSE(lab.has("compactness_retries"));
+  EXPECT_FALSE(lab.has("axis_stretches"));
   EXPECT_EQ(lab["initial"]["charts"].number, 6.);
   EXPECT_EQ(lab["final"]["charts"].number, 6.);
   EXPECT_EQ(lab["final"]["corners"].number, 8.);

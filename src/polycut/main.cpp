@@ -205,6 +205,33 @@ int run(const polycut::Options& opt)
                                                     opt.absorb_slivers, PC::parameters::max_realizability_iterations(
                                                                           std::size_t(opt.realizability_iterations), p)))));
   };
+  // the topological step again (graph cut and hill climbing) on `m` (the mesh, or a copy scaled
+  // along an axis) with parameters p, for the retries of the candidate chain: its report entry gets
+  // the iterations and the stop reason (or why the graph cut failed) and the time, added to `time`;
+  // false when the graph cut failed
+  const auto label_again = [&](const Mesh& m, const Labeling_parameters& p, const std::string& step,
+                               std::vector<std::size_t>& l, PC::Hill_climbing_result& hr, polycut::Json& entry,
+                               double& time) {
+    progress.begin(step);
+    const PC::Labeling_energy e(m, p);
+    const PC::Initial_labeling_result r = graph_cut(e, l);
+    if(!r.success)
+    {
+      entry["graphcut_failed"] = r.message;
+      const double t = progress.end(step, "graph cut failed");
+      entry["time_s"] = t;
+      time += t;
+      progress.warning(step + ": graph cut failed: " + r.message);
+      return false;
+    }
+    hr = hill_climb(m, e, p, l, step);
+    entry["iterations"] = hr.iterations;
+    entry["stop_reason"] = hr.stop_reason;
+    const double t = progress.end(step, std::to_string(hr.iterations) + " iterations, " + hr.stop_reason);
+    entry["time_s"] = t;
+    time += t;
+    return true;
+  };
   const bool given = !opt.labels_file.empty();
   if(given)
   {
@@ -300,33 +327,16 @@ int run(const polycut::Options& opt)
       if(!search.has_inverted_elements())
         break;
       const double c = factor * opt.compactness;
-      const std::string step = "labeling at compactness " + std::to_string(c);
-      progress.begin(step);
-      const Labeling_parameters p = parameters_at(c);
-      const PC::Labeling_energy e(mesh, p);
-      std::vector<std::size_t> l;
-      const PC::Initial_labeling_result r = graph_cut(e, l);
       polycut::Json retry = polycut::Json::object();
       retry["compactness"] = c;
       ++retries_run;
-      if(!r.success)
-      {
-        retry["graphcut_failed"] = r.message;
-        const double t = progress.end(step, "graph cut failed");
-        retry["time_s"] = t;
-        retry_time += t;
-        progress.warning(step + ": graph cut failed: " + r.message);
-        compactness_retries.push_back(retry);
-        continue;
-      }
-      const PC::Hill_climbing_result hr = hill_climb(mesh, e, p, l, step);
-      retry["iterations"] = hr.iterations;
-      retry["stop_reason"] = hr.stop_reason;
-      const double t = progress.end(step, std::to_string(hr.iterations) + " iterations, " + hr.stop_reason);
-      retry["time_s"] = t;
-      retry_time += t;
+      std::vector<std::size_t> l;
+      PC::Hill_climbing_result hr;
+      const bool labeled =
+        label_again(mesh, parameters_at(c), "labeling at compactness " + std::to_string(c), l, hr, retry, retry_time);
       compactness_retries.push_back(retry);
-      solve_labelings(c, l, hr.unsplit_labels, hr.first_valid_monotone_labels);
+      if(labeled)
+        solve_labelings(c, l, hr.unsplit_labels, hr.first_valid_monotone_labels);
     }
     if(!opt.compactness_retries.empty())
       timing["compactness_retries"] = retry_time;
@@ -350,8 +360,6 @@ int run(const polycut::Options& opt)
       for(int axis = 0; axis < 3 && search.has_inverted_elements(); ++axis)
       {
         const std::string name = std::string(1, "xyz"[axis]);
-        const std::string step = "labeling with " + name + " scaled by " + std::to_string(factor);
-        progress.begin(step);
         Mesh stretched = mesh;
         for(Mesh::Vertex_index v : stretched.vertices())
         {
@@ -360,33 +368,18 @@ int run(const polycut::Options& opt)
           q[axis] *= factor;
           stretched.point(v) = K::Point_3(q[0], q[1], q[2]);
         }
-        const PC::Labeling_energy e(stretched, np);
-        std::vector<std::size_t> l;
-        const PC::Initial_labeling_result r = graph_cut(e, l);
         polycut::Json entry = polycut::Json::object();
         ++stretches_run;
         entry["axis"] = name;
         entry["factor"] = factor;
-        if(!r.success)
-        {
-          entry["graphcut_failed"] = r.message;
-          const double t = progress.end(step, "graph cut failed");
-          entry["time_s"] = t;
-          stretch_time += t;
-          progress.warning(step + ": graph cut failed: " + r.message);
-          axis_stretches.push_back(entry);
-          continue;
-        }
-        const PC::Hill_climbing_result hr = hill_climb(stretched, e, np, l, step);
-        entry["iterations"] = hr.iterations;
-        entry["stop_reason"] = hr.stop_reason;
-        entry["valid_and_all_monotone"] = hr.valid && hr.all_monotone;
-        const double t = progress.end(step, std::to_string(hr.iterations) + " iterations, " + hr.stop_reason);
-        entry["time_s"] = t;
-        stretch_time += t;
+        std::vector<std::size_t> l;
+        PC::Hill_climbing_result hr;
+        const bool labeled = label_again(stretched, np, "labeling with " + name + " scaled by " + std::to_string(factor),
+                                         l, hr, entry, stretch_time);
+        entry["valid_and_all_monotone"] = labeled && hr.valid && hr.all_monotone;
         axis_stretches.push_back(entry);
         // a labeling that the search could not make valid and all-monotone is not solved
-        if(hr.valid && hr.all_monotone)
+        if(labeled && hr.valid && hr.all_monotone)
           search.solve("axis_stretch_" + name, opt.compactness, l);
       }
     if(stretches_run > 0)

@@ -39,7 +39,7 @@ struct Options
   double untangling_time_limit = 60.;   // stage polycube: wall-clock seconds of each untangling (compute_exact_polycube's default)
   std::string tetgen_switches = "q2.0"; // stage polycube: TetGen quality switches (compute_exact_polycube's default)
   std::vector<double> compactness_retries{2.}; // stage polycube: factors of `compactness` labeled again when inverted elements remain
-  std::vector<double> axis_stretches{0.6}; // stage polycube: factors of each axis in turn, the input labeled again compressed along it, when inverted elements remain at the end
+  std::vector<double> axis_stretches{0.6, 0.8}; // stage polycube: factors of each axis in turn, the input labeled again compressed along it, when inverted elements remain at the end
   std::vector<std::string> tetgen_retries{"q1.5"}; // stage polycube: other TetGen switches for the kept labeling when inverted elements remain
   bool stronger_untangling = true; // stage polycube: the kept labeling solved again with a stronger untangling when inverted elements remain
   bool enforce_side_orders = false; // stage polycube: the plane orders of the chart sides (and holes) enforced after each hard solve
@@ -147,8 +147,9 @@ inline const char* usage()
 "                          F in turn, and solve each such labeling on the input itself, until one is\n"
 "                          clean. F < 1 makes the fidelity favour that axis's labels on faces that\n"
 "                          are tilted towards it (a tunnel winding around another one gets its steps\n"
-"                          of that axis). The PolyCube with the fewest inverted elements is kept\n"
-"                          (default 0.6; none to skip)\n"
+"                          of that axis; lion_recon's thin parts get charts of the right sides with\n"
+"                          y scaled by 0.8). The PolyCube with the fewest inverted elements is kept\n"
+"                          (default 0.6,0.8; none to skip)\n"
 "  --level-splits on|off  stage polycube: when every exact PolyCube so far keeps inverted elements, split\n"
 "                          the charts of the kept one whose PolyCube face is not a valid polygon or\n"
 "                          that have a handle at a level of their axis (walls between the parts below\n"

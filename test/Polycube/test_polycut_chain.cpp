@@ -449,64 +449,11 @@ void read_medit(const fs::path& p, std::vector<std::array<double, 3> >& points, 
   }
 }
 
-} // namespace
 
-// in_volume_twist: a box with a straight tunnel along x and a second one winding once around it.
-// Its labelings by the normals give the winding tunnel only Y and Z charts, a straight tube in the
-// PolyCube, which no map of the volume can realize (the second tunnel cannot unwind around the
-// first): every candidate keeps inverted elements. Compressing x by 0.6 labels the winding
-// tunnel's steps along x (bench/RESULTS.md, thirty-third session); that labeling, solved on the
-// input, gives an exact PolyCube without inverted elements. The other steps are off to keep the test short.
-TEST(PolycutCommand, AxisStretchesLabelTheStepsOfAWindingTunnel)
+// independently of the library: every face of out/polycube.off lies in a plane of its label's axis
+// and faces along its label; every tetrahedron of out/polycube_tets.mesh is positive
+void expect_exact_polycube_without_inverted_elements(const fs::path& out, const Value& rep)
 {
-  const std::string mesh = shared_dir + "/data/meshes/in_volume_twist_remeshed.off";
-  if(!fs::exists(mesh))
-    GTEST_SKIP() << mesh << " is absent (the shared data folder is not next to the project)";
-  const fs::path out = temp_dir("axis_stretches");
-  check_run(mesh, out,
-            "--stage polycube --quiet --compactness-retries none --level-splits off --chart-flips off "
-            "--misaligned-pieces off --tetgen-retries none --stronger-untangling off --untangling-time-limit 100000");
-  const Value rep = read_json(out / "report.json");
-  ASSERT_EQ(rep["parameters"]["axis_stretches"].array.size(), 1u);
-  EXPECT_EQ(rep["parameters"]["axis_stretches"].array[0].number, 0.6); // the default
-  const auto inverted_of = [](const Value& c) { return c["flipped_tetrahedra"].number + c["flipped_triangles"].number; };
-  const Value& cands = rep["polycube"]["candidates"];
-  ASSERT_GE(cands.array.size(), 2u);
-  // the labelings of the search first, all with inverted elements; then the one of x compressed
-  std::size_t first_stretch = cands.array.size();
-  for(std::size_t i = 0; i < cands.array.size(); ++i)
-  {
-    const std::string& source = cands.array[i]["labeling"].string;
-    if(source.rfind("axis_stretch_", 0) == 0)
-      first_stretch = std::min(first_stretch, i);
-    else
-    {
-      EXPECT_LT(i, first_stretch) << "the axis stretches come last";
-      EXPECT_TRUE(source == "search" || source == "unsplit" || source == "first_valid_monotone") << source;
-      EXPECT_GT(inverted_of(cands.array[i]), 0.) << "candidate " << i << " (" << source << ")";
-    }
-  }
-  ASSERT_LT(first_stretch, cands.array.size());
-  EXPECT_EQ(cands.array[first_stretch]["labeling"].string, "axis_stretch_x");
-  EXPECT_EQ(cands.array[first_stretch]["compactness"].number, 3.);
-  const Value& st = rep["labeling"]["axis_stretches"];
-  ASSERT_EQ(st.array.size(), 1u) << "x gives a clean PolyCube: y and z are not tried";
-  EXPECT_EQ(st.array[0]["axis"].string, "x");
-  EXPECT_EQ(st.array[0]["factor"].number, 0.6);
-  EXPECT_TRUE(st.array[0]["valid_and_all_monotone"].b);
-  EXPECT_GT(st.array[0]["iterations"].number, 0.);
-  EXPECT_TRUE(rep["timing_s"].has("axis_stretches"));
-  // the kept PolyCube: the stretched labeling's, clean
-  const Value& pc = rep["polycube"];
-  EXPECT_EQ(pc["labeling"].string, "axis_stretch_x");
-  EXPECT_EQ(pc["flipped_tetrahedra"].number, 0.);
-  EXPECT_EQ(pc["flipped_triangles"].number, 0.);
-  EXPECT_EQ(pc["invalid_chart_polygons"].number, 0.);
-  EXPECT_TRUE(pc["warnings"].array.empty());
-  EXPECT_TRUE(rep["labeling"]["final"]["valid"].b);
-  EXPECT_TRUE(rep["labeling"]["final"]["all_monotone"].b);
-  // independently of the library: every face of polycube.off lies in a plane of its label's axis
-  // and faces along its label; every tetrahedron of polycube_tets.mesh is positive
   std::vector<std::array<double, 3> > points, tet_points;
   std::vector<std::array<std::size_t, 3> > faces;
   std::vector<std::array<std::size_t, 4> > tets;
@@ -535,8 +482,117 @@ TEST(PolycutCommand, AxisStretchesLabelTheStepsOfAWindingTunnel)
     if(u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0]) <= 0.)
       ++negative;
   }
-  EXPECT_EQ(tets.size(), std::size_t(pc["tetrahedra"].number));
+  EXPECT_EQ(tets.size(), std::size_t(rep["polycube"]["tetrahedra"].number));
   EXPECT_EQ(off_plane, 0u);
   EXPECT_EQ(against, 0u);
   EXPECT_EQ(negative, 0u);
+}
+
+} // namespace
+
+// in_volume_twist: a box with a straight tunnel along x and a second one winding once around it.
+// Its labelings by the normals give the winding tunnel only Y and Z charts, a straight tube in the
+// PolyCube, which no map of the volume can realize (the second tunnel cannot unwind around the
+// first): every candidate keeps inverted elements. Compressing x by 0.6 labels the winding
+// tunnel's steps along x (bench/RESULTS.md, thirty-third session); that labeling, solved on the
+// input, gives an exact PolyCube without inverted elements. The other steps are off to keep the test short.
+TEST(PolycutCommand, AxisStretchesLabelTheStepsOfAWindingTunnel)
+{
+  const std::string mesh = shared_dir + "/data/meshes/in_volume_twist_remeshed.off";
+  if(!fs::exists(mesh))
+    GTEST_SKIP() << mesh << " is absent (the shared data folder is not next to the project)";
+  const fs::path out = temp_dir("axis_stretches");
+  check_run(mesh, out,
+            "--stage polycube --quiet --compactness-retries none --level-splits off --chart-flips off "
+            "--misaligned-pieces off --tetgen-retries none --stronger-untangling off --untangling-time-limit 100000");
+  const Value rep = read_json(out / "report.json");
+  ASSERT_EQ(rep["parameters"]["axis_stretches"].array.size(), 2u); // the default 0.6,0.8
+  EXPECT_EQ(rep["parameters"]["axis_stretches"].array[0].number, 0.6);
+  EXPECT_EQ(rep["parameters"]["axis_stretches"].array[1].number, 0.8);
+  const auto inverted_of = [](const Value& c) { return c["flipped_tetrahedra"].number + c["flipped_triangles"].number; };
+  const Value& cands = rep["polycube"]["candidates"];
+  ASSERT_GE(cands.array.size(), 2u);
+  // the labelings of the search first, all with inverted elements; then the one of x compressed
+  std::size_t first_stretch = cands.array.size();
+  for(std::size_t i = 0; i < cands.array.size(); ++i)
+  {
+    const std::string& source = cands.array[i]["labeling"].string;
+    if(source.rfind("axis_stretch_", 0) == 0)
+      first_stretch = std::min(first_stretch, i);
+    else
+    {
+      EXPECT_LT(i, first_stretch) << "the axis stretches come last";
+      EXPECT_TRUE(source == "search" || source == "unsplit" || source == "first_valid_monotone") << source;
+      EXPECT_GT(inverted_of(cands.array[i]), 0.) << "candidate " << i << " (" << source << ")";
+    }
+  }
+  ASSERT_LT(first_stretch, cands.array.size());
+  EXPECT_EQ(cands.array[first_stretch]["labeling"].string, "axis_stretch_x");
+  EXPECT_EQ(cands.array[first_stretch]["compactness"].number, 3.);
+  const Value& st = rep["labeling"]["axis_stretches"];
+  ASSERT_EQ(st.array.size(), 1u) << "x by 0.6 gives a clean PolyCube: y, z and 0.8 are not tried";
+  EXPECT_EQ(st.array[0]["axis"].string, "x");
+  EXPECT_EQ(st.array[0]["factor"].number, 0.6);
+  EXPECT_TRUE(st.array[0]["valid_and_all_monotone"].b);
+  EXPECT_GT(st.array[0]["iterations"].number, 0.);
+  EXPECT_TRUE(rep["timing_s"].has("axis_stretches"));
+  // the kept PolyCube: the stretched labeling's, clean
+  const Value& pc = rep["polycube"];
+  EXPECT_EQ(pc["labeling"].string, "axis_stretch_x");
+  EXPECT_EQ(pc["flipped_tetrahedra"].number, 0.);
+  EXPECT_EQ(pc["flipped_triangles"].number, 0.);
+  EXPECT_EQ(pc["invalid_chart_polygons"].number, 0.);
+  EXPECT_TRUE(pc["warnings"].array.empty());
+  EXPECT_TRUE(rep["labeling"]["final"]["valid"].b);
+  EXPECT_TRUE(rep["labeling"]["final"]["all_monotone"].b);
+  expect_exact_polycube_without_inverted_elements(out, rep);
+}
+
+// lion_recon: its labelings by the normals keep inverted elements in every candidate of the chain
+// (10 / 17 at best, bench/RESULTS.md). With y scaled by 0.8 the topological step gives a labeling
+// whose exact PolyCube, solved on the input itself (as the axis stretches do, here given back with
+// --labels to keep the test short), has no inverted element once its final labeling is solved
+// again (bench/RESULTS.md, thirty-fourth session).
+TEST(PolycutCommand, LionReconLabeledWithYScaledByPointEightIsClean)
+{
+  const std::string mesh = shared_dir + "/data/meshes/lion_recon.off";
+  if(!fs::exists(mesh))
+    GTEST_SKIP() << mesh << " is absent (the shared data folder is not next to the project)";
+  std::vector<std::array<double, 3> > points;
+  std::vector<std::array<std::size_t, 3> > faces;
+  read_off(mesh, points, faces);
+  const fs::path scaled = temp_dir("lion_y08") / "lion_recon_y08.off";
+  {
+    std::ofstream os(scaled);
+    os.precision(17);
+    os << "OFF\n" << points.size() << ' ' << faces.size() << " 0\n";
+    for(const std::array<double, 3>& q : points)
+      os << q[0] << ' ' << q[1] * 0.8 << ' ' << q[2] << '\n';
+    for(const std::array<std::size_t, 3>& f : faces)
+      os << "3 " << f[0] << ' ' << f[1] << ' ' << f[2] << '\n';
+    ASSERT_TRUE(bool(os));
+  }
+  // the labeling of the scaled copy, in its own axes (as the axis stretches label it)
+  const fs::path lab = temp_dir("lion_y08_label");
+  check_run(scaled.string(), lab, "--stage label --quiet --orientation input");
+  const Value lrep = read_json(lab / "report.json");
+  ASSERT_TRUE(lrep["labeling"]["final"]["valid"].b);
+  ASSERT_TRUE(lrep["labeling"]["final"]["all_monotone"].b);
+  EXPECT_EQ(lrep["labeling"]["final"]["contradictory_chart_sides"].number, 0.);
+  // solved on the input
+  const fs::path out = temp_dir("lion_y08_polycube");
+  const Command_result r = run_polycut("\"" + mesh + "\" -o \"" + out.string() + "\" --stage polycube --quiet --labels \"" +
+                                       (lab / "labels.txt").string() +
+                                       "\" --tetgen-retries none --stronger-untangling off --untangling-time-limit 100000");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Value rep = read_json(out / "report.json");
+  const Value& pc = rep["polycube"];
+  EXPECT_EQ(pc["labeling"].string, "given");
+  EXPECT_TRUE(pc["solved_again"].b);
+  EXPECT_EQ(pc["flipped_tetrahedra"].number, 0.);
+  EXPECT_EQ(pc["flipped_triangles"].number, 0.);
+  EXPECT_EQ(pc["invalid_chart_polygons"].number, 0.);
+  for(const Value& w : pc["warnings"].array) // the untangling's work limit and the relabeled faces may be reported
+    EXPECT_EQ(w.string.find("inverted"), std::string::npos) << w.string;
+  expect_exact_polycube_without_inverted_elements(out, rep);
 }

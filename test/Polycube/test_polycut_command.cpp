@@ -96,7 +96,7 @@ TEST(PolycutOptions, DefaultsAndValues)
   polycut::Options cr_none;
   ASSERT_EQ(polycut::parse_options({"m.off", "--compactness-retries=none"}, cr_none, err), polycut::Parse_outcome::RUN) << err;
   EXPECT_TRUE(cr_none.compactness_retries.empty());
-  EXPECT_EQ(ri12.axis_stretches, std::vector<double>({0.6})); // the default
+  EXPECT_EQ(ri12.axis_stretches, std::vector<double>({0.6, 0.8})); // the default
   polycut::Options as;
   ASSERT_EQ(polycut::parse_options({"m.off", "--axis-stretches", "0.5,0.75"}, as, err), polycut::Parse_outcome::RUN) << err;
   EXPECT_EQ(as.axis_stretches, std::vector<double>({0.5, 0.75}));

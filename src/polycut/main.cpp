@@ -378,9 +378,12 @@ int run(const polycut::Options& opt)
                                          l, hr, entry, stretch_time);
         entry["valid_and_all_monotone"] = labeled && hr.valid && hr.all_monotone;
         axis_stretches.push_back(entry);
-        // a labeling that the search could not make valid and all-monotone is not solved
+        // a labeling that the search could not make valid and all-monotone is not solved; its
+        // final labeling is solved again even when its first PolyCube has more inverted elements
+        // than the kept one (lion_recon with y scaled by 0.8: 1 / 1, then 0 / 0; bench/RESULTS.md,
+        // thirty-fourth session), as in the TetGen retries
         if(labeled && hr.valid && hr.all_monotone)
-          search.solve("axis_stretch_" + name, opt.compactness, l);
+          search.solve("axis_stretch_" + name, opt.compactness, l, opt.tetgen_switches, true);
       }
     if(stretches_run > 0)
       timing["axis_stretches"] = stretch_time;

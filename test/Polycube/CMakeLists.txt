@@ -68,6 +68,12 @@ if(TARGET polycut AND Python3_Interpreter_FOUND)
             -DPOLYCUT=$<TARGET_FILE:polycut> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/regression_script
             -P ${PROJECT_SOURCE_DIR}/cmake/test_polycube_regression_script.cmake)
   set_tests_properties(polycube_regression_script PROPERTIES TIMEOUT 300)
+  # the speed benchmark of the exact PolyCube (its verdict against the target)
+  add_test(NAME polycube_timing_script
+    COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE} -DSCRIPT=${PROJECT_SOURCE_DIR}/bench/polycube_timing.py
+            -DPOLYCUT=$<TARGET_FILE:polycut> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/timing_script
+            -P ${PROJECT_SOURCE_DIR}/cmake/test_polycube_timing_script.cmake)
+  set_tests_properties(polycube_timing_script PROPERTIES TIMEOUT 300)
 elseif(TARGET polycut)
-  message(STATUS "No Python 3 interpreter: the test of bench/polycube_regression.py is not added")
+  message(STATUS "No Python 3 interpreter: the tests of bench/polycube_regression.py and bench/polycube_timing.py are not added")
 endif()

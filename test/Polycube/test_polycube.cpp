@@ -18,10 +18,16 @@
 
 #include <gtest/gtest.h>
 
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/global_control.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <random>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -864,6 +870,98 @@ TEST(ExactPolycube, InvertedTetrahedraAreCountedAndUntangled)
       EXPECT_EQ(p[u][a], q[u][a]); // chart planes untouched
     }
 }
+
+// the untangler's terms of two tetrahedra at once are those of one at a time, bit for bit, for
+// positive, inverted and flat elements and for large and tiny eps
+TEST(ExactPolycube, PairedUntanglingTermsAreTheScalarTermsBitForBit)
+{
+#ifndef CGAL_POLYCUBE_FOLDOVER_PAIRS
+  GTEST_SKIP() << "this compiler has no vector extensions: the untangler computes one term at a time";
+#else
+  namespace I = PC::internal;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> uni(-1., 1.);
+  std::vector<double> x(64);
+  auto random_tet = [&](bool flat) {
+    I::Foldover_free_tetrahedron t;
+    for(std::size_t e = 0; e < 12; ++e)
+      t.x[e] = std::uint32_t(rng() % x.size());
+    if(flat) // corners 1 and 2 on one point: det J = 0
+      for(int a = 0; a < 3; ++a)
+        t.x[std::size_t(6 + a)] = t.x[std::size_t(3 + a)];
+    for(double& m : t.minv)
+      m = uni(rng);
+    t.weight = 0.5 + 0.5 * uni(rng);
+    return t;
+  };
+  auto same_bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; };
+  std::size_t inverted = 0, positive = 0;
+  for(int trial = 0; trial < 2000; ++trial)
+  {
+    for(double& v : x)
+      v = uni(rng);
+    const I::Foldover_free_tetrahedron t0 = random_tet(trial % 17 == 0), t1 = random_tet(trial % 23 == 0);
+    for(double eps : {1., 1e-3, 1e-12})
+    {
+      double g0[12], g1[12], h0[12], h1[12], f[2];
+      const double f0 = I::foldover_term(t0, x.data(), eps, 0.5, g0), f1 = I::foldover_term(t1, x.data(), eps, 0.5, g1);
+      I::foldover_terms(t0, t1, x.data(), eps, 0.5, h0, h1, f);
+      ASSERT_TRUE(same_bits(f[0], f0)) << f[0] << " " << f0;
+      ASSERT_TRUE(same_bits(f[1], f1)) << f[1] << " " << f1;
+      for(int e = 0; e < 12; ++e)
+      {
+        ASSERT_TRUE(same_bits(h0[e], g0[e])) << trial << " " << e;
+        ASSERT_TRUE(same_bits(h1[e], g1[e])) << trial << " " << e;
+      }
+      // without the gradient, the same terms
+      I::foldover_terms(t0, t1, x.data(), eps, 0.5, nullptr, nullptr, f);
+      ASSERT_TRUE(same_bits(f[0], f0) && same_bits(f[1], f1));
+    }
+    const double d = I::foldover_det(t0, x.data());
+    inverted += d < 0. ? 1 : 0;
+    positive += d > 0. ? 1 : 0;
+  }
+  EXPECT_GT(inverted, 100u); // both branches of chi were compared
+  EXPECT_GT(positive, 100u);
+#endif
+}
+
+// the Morton order of the untangler's elements: the corners of a cube, x the fastest bit; ties
+// keep their order
+TEST(ExactPolycube, MortonOrderOfTheUntanglerElements)
+{
+  std::vector<PC::internal::Vec3> c;
+  for(int i = 7; i >= 0; --i)
+    c.push_back({{double(i & 1), double((i >> 1) & 1), double((i >> 2) & 1)}});
+  c.push_back({{0., 0., 0.}}); // the same key as c[7]
+  const std::vector<std::size_t> o = PC::internal::morton_order(c);
+  const std::vector<std::size_t> expected = {7, 8, 6, 5, 4, 3, 2, 1, 0};
+  EXPECT_EQ(o, expected);
+  EXPECT_TRUE(PC::internal::morton_order({}).empty());
+}
+
+#ifdef CGAL_LINKED_WITH_TBB
+// the exact PolyCube (hard solves per axis in parallel, untangling energy and gradient in
+// parallel) does not depend on the number of threads
+TEST(ExactPolycube, SameResultWhateverTheThreads)
+{
+  const Mesh m = make_sphere(20);
+  const std::vector<std::size_t> labels = normal_labeling(m);
+  const PC::Polycube_result a = PC::compute_exact_polycube(m, labels);
+  ASSERT_GT(a.flipped_tetrahedra_before_untangling + a.flipped_triangles_before_untangling, 0u)
+    << "the untangling does not run on this input: the test needs another";
+  ASSERT_GT(a.tets.tetrahedra.size(), 4096u) << "too small for the parallel paths";
+  PC::Polycube_result b;
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    b = PC::compute_exact_polycube(m, labels);
+  }
+  EXPECT_EQ(a.polycube_points, b.polycube_points);
+  EXPECT_EQ(a.labels, b.labels);
+  EXPECT_EQ(a.flipped_tetrahedra, b.flipped_tetrahedra);
+  EXPECT_EQ(a.untangling_moves, b.untangling_moves);
+}
+#endif
 
 // elements that the chart planes force flat are recognized (and left out of the energy)
 TEST(ExactPolycube, UntanglerRecognizesElementsForcedFlat)

@@ -22,12 +22,19 @@
 // stalls. Elements whose shape is fixed flat by the chart planes (all their points share one
 // unknown of an axis, or of one of the two in-plane axes for a triangle) cannot be untangled: they
 // are left out of the energy and counted.
+//
+// The element terms are in deformation_foldover_free_terms.h and the minimization in
+// lbfgs_minimizer.h. The elements are stored along a Morton curve, which keeps the memory accesses
+// local, but the energy and every gradient entry are summed in their logical order (that of the
+// input), so that the result depends neither on the stored order nor on the number of threads.
 
 #ifndef CGAL_POLYCUBE_INTERNAL_DEFORMATION_FOLDOVER_FREE_H
 #define CGAL_POLYCUBE_INTERNAL_DEFORMATION_FOLDOVER_FREE_H
 
 #include <CGAL/Polycube/label.h>
+#include <CGAL/Polycube/internal/deformation_foldover_free_terms.h>
 #include <CGAL/Polycube/internal/deformation_tet_mesh.h>
+#include <CGAL/Polycube/internal/lbfgs_minimizer.h>
 
 #include <algorithm>
 #include <array>
@@ -37,7 +44,9 @@
 #include <cstdint>
 #include <deque>
 #include <limits>
+#include <numeric>
 #include <ostream>
+#include <stdexcept>
 #include <vector>
 
 #ifdef CGAL_LINKED_WITH_TBB
@@ -128,8 +137,16 @@ public:
                           const Reduced_coordinates& rc, const Settings& s)
     : rc_(rc), s_(s)
   {
+    if(rc_.size >= std::size_t(std::numeric_limits<std::uint32_t>::max()) ||
+       tm.points.size() >= std::size_t(std::numeric_limits<std::uint32_t>::max()))
+      throw std::length_error("the untangling has too many unknowns for 32-bit indices");
     const std::vector<Vec3>& r = tm.points;
     double total_volume = 0., total_area = 0.;
+    // the elements in the order of the input (their logical order: the sums of the energy and
+    // of each gradient entry follow it), with their reference centroids
+    std::vector<Foldover_free_tetrahedron> tets;
+    std::vector<std::array<std::uint32_t, 4> > tet_vertices;
+    std::vector<Vec3> tet_centroids;
     for(const Tet& T : tm.tetrahedra)
     {
       if(fixed_flat_tetrahedron(T))
@@ -142,22 +159,31 @@ public:
       if(!(det > 0.))
         continue; // a degenerate input element has no reference shape (TetGen does not produce them)
       // inverse of the 3x3 matrix with columns e1, e2, e3: rows are the cross products / det
-      Element el;
-      el.v = {{T[0], T[1], T[2], T[3]}};
+      Foldover_free_tetrahedron el;
       const Vec3 r0 = cross3(e2, e3), r1 = cross3(e3, e1), r2 = cross3(e1, e2);
       for(int c = 0; c < 3; ++c)
       {
-        el.minv[0 * 3 + c] = r0[c] / det;
-        el.minv[1 * 3 + c] = r1[c] / det;
-        el.minv[2 * 3 + c] = r2[c] / det;
+        el.minv[std::size_t(0 * 3 + c)] = r0[c] / det;
+        el.minv[std::size_t(1 * 3 + c)] = r1[c] / det;
+        el.minv[std::size_t(2 * 3 + c)] = r2[c] / det;
       }
       el.weight = det / 6.;
       total_volume += el.weight;
       for(int k = 0; k < 4; ++k)
         for(int a = 0; a < 3; ++a)
-          el.x[k][a] = rc_.index(T[std::size_t(k)], a);
-      tets_.push_back(el);
+          el.x[std::size_t(3 * k + a)] = std::uint32_t(rc_.index(T[std::size_t(k)], a));
+      tets.push_back(el);
+      tet_vertices.push_back({{std::uint32_t(T[0]), std::uint32_t(T[1]), std::uint32_t(T[2]), std::uint32_t(T[3])}});
+      Vec3 g{{0., 0., 0.}};
+      for(int k = 0; k < 4; ++k)
+        for(int a = 0; a < 3; ++a)
+          g[a] += 0.25 * r[T[std::size_t(k)]][a];
+      tet_centroids.push_back(g);
     }
+    std::vector<Foldover_free_triangle> triangles;
+    std::vector<std::array<std::uint32_t, 3> > tri_vertices;
+    std::vector<std::size_t> tri_faces;
+    std::vector<Vec3> tri_centroids;
     for(std::size_t f = 0; f < tris.size(); ++f)
     {
       const Tri& t = tris[f];
@@ -184,9 +210,7 @@ public:
       // reference edge matrix [[l1, dot(e2,u)], [0, dot(e2,w)]] (columns are the edges)
       const double m00 = l1, m01 = dot3(e2, u), m10 = 0., m11 = dot3(e2, w);
       const double det = m00 * m11 - m01 * m10;
-      Element el;
-      el.v = {{t[0], t[1], t[2], 0}};
-      el.face = f;
+      Foldover_free_triangle el;
       el.minv[0] = m11 / det;
       el.minv[1] = -m01 / det;
       el.minv[2] = -m10 / det;
@@ -195,15 +219,62 @@ public:
       total_area += el.weight;
       for(int k = 0; k < 3; ++k)
       {
-        el.x[k][0] = rc_.index(t[std::size_t(k)], i);
-        el.x[k][1] = rc_.index(t[std::size_t(k)], j);
+        el.x[std::size_t(2 * k + 0)] = std::uint32_t(rc_.index(t[std::size_t(k)], i));
+        el.x[std::size_t(2 * k + 1)] = std::uint32_t(rc_.index(t[std::size_t(k)], j));
       }
-      tris_.push_back(el);
+      triangles.push_back(el);
+      tri_vertices.push_back({{std::uint32_t(t[0]), std::uint32_t(t[1]), std::uint32_t(t[2])}});
+      tri_faces.push_back(f);
+      Vec3 g{{0., 0., 0.}};
+      for(int k = 0; k < 3; ++k)
+        for(int c = 0; c < 3; ++c)
+          g[c] += r[t[std::size_t(k)]][c] / 3.;
+      tri_centroids.push_back(g);
     }
-    for(Element& el : tets_)
+    for(Foldover_free_tetrahedron& el : tets)
       el.weight /= total_volume > 0. ? total_volume : 1.;
-    for(Element& el : tris_)
+    for(Foldover_free_triangle& el : triangles)
       el.weight *= s_.triangle_weight / (total_area > 0. ? total_area : 1.);
+    // stored along a Morton curve; tet_logical_[k] is the stored index of the k-th tetrahedron
+    // in the logical order
+    const std::vector<std::size_t> to = morton_order(tet_centroids), fo = morton_order(tri_centroids);
+    tet_logical_.assign(to.size(), 0);
+    for(std::size_t m = 0; m < to.size(); ++m)
+    {
+      tets_.push_back(tets[to[m]]);
+      tet_vertices_.push_back(tet_vertices[to[m]]);
+      tet_rank_.push_back(to[m]);
+      tet_logical_[to[m]] = m;
+    }
+    tri_logical_.assign(fo.size(), 0);
+    for(std::size_t m = 0; m < fo.size(); ++m)
+    {
+      tris_.push_back(triangles[fo[m]]);
+      tri_vertices_.push_back(tri_vertices[fo[m]]);
+      tri_faces_.push_back(tri_faces[fo[m]]);
+      tri_rank_.push_back(fo[m]);
+      tri_logical_[fo[m]] = m;
+    }
+    if(12 * tets_.size() + 6 * tris_.size() >= std::size_t(std::numeric_limits<std::uint32_t>::max()))
+      throw std::length_error("the untangling has too many elements for 32-bit indices");
+    // the elements refer to local copies of the unknowns, numbered in the order they first appear
+    // in the stored elements: an element's unknowns then lie near those of its neighbours in memory
+    const std::uint32_t unset = std::numeric_limits<std::uint32_t>::max();
+    std::vector<std::uint32_t> local(rc_.size, unset);
+    auto localize = [&](std::uint32_t& u) {
+      if(local[u] == unset)
+      {
+        local[u] = std::uint32_t(global_of_.size());
+        global_of_.push_back(u);
+      }
+      u = local[u];
+    };
+    for(Foldover_free_tetrahedron& el : tets_)
+      for(std::uint32_t& u : el.x)
+        localize(u);
+    for(Foldover_free_triangle& el : tris_)
+      for(std::uint32_t& u : el.x)
+        localize(u);
   }
 
   const Foldover_free_statistics& statistics() const { return stats_; }
@@ -211,11 +282,12 @@ public:
   // smallest det J over the elements of the energy
   double min_det(const std::vector<double>& x) const
   {
+    const std::vector<double> d = dets(x);
     double m = std::numeric_limits<double>::infinity();
-    for(const Element& el : tets_)
-      m = std::min(m, det3(el, x));
-    for(const Element& el : tris_)
-      m = std::min(m, det2(el, x));
+    for(std::size_t k : tet_logical_)
+      m = std::min(m, d[k]);
+    for(std::size_t k : tri_logical_)
+      m = std::min(m, d[tets_.size() + k]);
     return m;
   }
 
@@ -276,7 +348,7 @@ public:
       else if(eps < 1e-3 && ++stalled >= s_.stall_iterations)
         break;
       const double sigma = std::max(decrease, s_.min_sigma);
-      const double mu = (1. - sigma) * chi(dmin, eps);
+      const double mu = (1. - sigma) * foldover_chi(dmin, eps);
       if(dmin < mu)
         eps = 2. * std::sqrt(mu * (mu - dmin));
       else
@@ -292,62 +364,134 @@ public:
   std::size_t count_inverted(const std::vector<double>& x) const
   {
     std::size_t bad = 0;
-    for(const Element& el : tets_)
-      bad += det3(el, x) > 0. ? 0 : 1;
-    for(const Element& el : tris_)
-      bad += det2(el, x) > 0. ? 0 : 1;
+    for(double d : dets(x))
+      bad += d > 0. ? 0 : 1;
     return bad;
   }
 
-  // the surface triangles (indices into the triangles given to the constructor) with det J <= 0
+  // the surface triangles (indices into the triangles given to the constructor) with det J <= 0,
+  // in the order of their indices
   std::vector<std::size_t> inverted_triangles(const std::vector<double>& x) const
   {
     std::vector<std::size_t> r;
-    for(const Element& el : tris_)
-      if(!(det2(el, x) > 0.))
-        r.push_back(el.face);
+    const std::vector<double> xl = local_unknowns(x);
+    for(std::size_t k : tri_logical_)
+      if(!(foldover_det(tris_[k], xl.data()) > 0.))
+        r.push_back(tri_faces_[k]);
     return r;
   }
 
 private:
-  struct Element
+  // the values of the unknowns the elements refer to (global_of_)
+  std::vector<double> local_unknowns(const std::vector<double>& x) const
   {
-    std::array<std::size_t, 4> v{{0, 0, 0, 0}};
-    std::array<std::array<std::size_t, 3>, 4> x{};  // unknown of each coordinate of each corner
-    std::array<double, 9> minv{};                   // inverse of the reference edge matrix (row major)
-    double weight = 0.;
-    std::size_t face = 0;                           // surface triangle index (triangles only)
-  };
+    std::vector<double> xl(global_of_.size());
+    for(std::size_t l = 0; l < xl.size(); ++l)
+      xl[l] = x[global_of_[l]];
+    return xl;
+  }
+
+  // det J of every element of the energy, in stored order (the tetrahedra, then the triangles)
+  std::vector<double> dets(const std::vector<double>& x) const
+  {
+    const std::size_t nt = tets_.size(), n = nt + tris_.size();
+    std::vector<double> d(n);
+    const std::vector<double> xl = local_unknowns(x);
+    auto compute = [&](std::size_t begin, std::size_t end) {
+      for(std::size_t i = begin; i < end; ++i)
+        d[i] = i < nt ? foldover_det(tets_[i], xl.data()) : foldover_det(tris_[i - nt], xl.data());
+    };
+#ifdef CGAL_LINKED_WITH_TBB
+    if(n > 4096)
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096),
+                        [&](const tbb::blocked_range<std::size_t>& r) { compute(r.begin(), r.end()); });
+    else
+#endif
+      compute(0, n);
+    return d;
+  }
 
   // the unknowns that move in the next minimization and the elements that depend on them
   void select_active(const std::vector<double>& x)
   {
     select_active_elements(x);
-    // the gradient of each movable unknown gathers the buffer entries of the active elements that
-    // touch it, in element order (a fixed order: the sum does not depend on the threads)
+    // the sums below depend only on the active elements and the movable unknowns
+    if(selected_ && active_tets_ == selected_tets_ && active_tris_ == selected_tris_ && movable_ == selected_movable_)
+      return;
+    selected_ = true;
+    selected_tets_ = active_tets_;
+    selected_tris_ = active_tris_;
+    selected_movable_ = movable_;
+    // The energy is the sum of the element terms in the logical order (the tetrahedra, then the
+    // triangles, each in the order given to the constructor), and the gradient of each movable
+    // unknown the sum of its entries in the per-element buffer, in the same order: a fixed order,
+    // so that the result depends neither on the threads nor on the stored order. term_pos_ is the
+    // position of each active element in that order.
     const std::size_t nt = active_tets_.size(), nf = active_tris_.size();
-    gather_offsets_.assign(rc_.size + 1, 0);
-    auto each_entry = [&](auto&& f) {
+    const std::size_t none = std::size_t(-1);
+    std::vector<std::size_t> by_rank; // the active elements (their positions) in the logical order
+    by_rank.reserve(nt + nf);
+    {
+      std::vector<std::size_t> position(tets_.size(), none);
       for(std::size_t i = 0; i < nt; ++i)
-        for(int k = 0; k < 4; ++k)
-          for(int a = 0; a < 3; ++a)
-            f(tets_[active_tets_[i]].x[std::size_t(k)][std::size_t(a)], 12 * i + 3 * std::size_t(k) + std::size_t(a));
+        position[active_tets_[i]] = i;
+      for(std::size_t m : tet_logical_)
+        if(position[m] != none)
+          by_rank.push_back(position[m]);
+      position.assign(tris_.size(), none);
       for(std::size_t i = 0; i < nf; ++i)
-        for(int k = 0; k < 3; ++k)
-          for(int a = 0; a < 2; ++a)
-            f(tris_[active_tris_[i]].x[std::size_t(k)][std::size_t(a)], 12 * nt + 6 * i + 2 * std::size_t(k) + std::size_t(a));
+        position[active_tris_[i]] = nt + i;
+      for(std::size_t m : tri_logical_)
+        if(position[m] != none)
+          by_rank.push_back(position[m]);
+    }
+    term_pos_.resize(nt + nf);
+    for(std::size_t p = 0; p < by_rank.size(); ++p)
+      term_pos_[by_rank[p]] = p;
+    // every (unknown, buffer entry) pair, in the order of the sums
+    auto each_entry = [&](auto&& f) {
+      for(std::size_t i : by_rank)
+      {
+        if(i < nt)
+        {
+          const Foldover_free_tetrahedron& el = tets_[active_tets_[i]];
+          for(std::size_t e = 0; e < 12; ++e)
+            f(global_of_[el.x[e]], 12 * i + e);
+        }
+        else
+        {
+          const Foldover_free_triangle& el = tris_[active_tris_[i - nt]];
+          for(std::size_t e = 0; e < 6; ++e)
+            f(global_of_[el.x[e]], 12 * nt + 6 * (i - nt) + e);
+        }
+      }
     };
-    each_entry([&](std::size_t u, std::size_t) {
-      if(movable_[u])
-        ++gather_offsets_[u + 1];
-    });
-    for(std::size_t u = 0; u < rc_.size; ++u)
-      gather_offsets_[u + 1] += gather_offsets_[u];
+    // the unknowns are gathered in the order of their first buffer entry, which follows the
+    // stored (Morton) order: the buffer is read almost sequentially
+    std::vector<std::size_t> count(rc_.size, 0);
+    gather_unknowns_.clear();
+    auto visit = [&](std::uint32_t l) {
+      const std::uint32_t u = global_of_[l];
+      if(movable_[u] && count[u]++ == 0)
+        gather_unknowns_.push_back(u);
+    };
+    for(std::size_t i = 0; i < nt; ++i)
+      for(std::uint32_t l : tets_[active_tets_[i]].x)
+        visit(l);
+    for(std::size_t i = 0; i < nf; ++i)
+      for(std::uint32_t l : tris_[active_tris_[i]].x)
+        visit(l);
+    std::vector<std::size_t> fill(rc_.size, 0);
+    gather_offsets_.assign(gather_unknowns_.size() + 1, 0);
+    for(std::size_t q = 0; q < gather_unknowns_.size(); ++q)
+    {
+      fill[gather_unknowns_[q]] = gather_offsets_[q];
+      gather_offsets_[q + 1] = gather_offsets_[q] + count[gather_unknowns_[q]];
+    }
     gather_entries_.resize(gather_offsets_.back());
-    std::vector<std::size_t> fill(gather_offsets_.begin(), gather_offsets_.end() - 1);
     each_entry([&](std::size_t u, std::size_t e) {
       if(movable_[u])
-        gather_entries_[fill[u]++] = e;
+        gather_entries_[fill[u]++] = std::uint32_t(e);
     });
   }
 
@@ -388,12 +532,12 @@ private:
     if(vertex_elements_.empty())
     {
       std::size_t nv = 0;
-      for(const Element& el : tets_)
-        for(std::size_t v : el.v)
-          nv = std::max(nv, v + 1);
+      for(const auto& tv : tet_vertices_)
+        for(std::uint32_t v : tv)
+          nv = std::max(nv, std::size_t(v) + 1);
       vertex_elements_.assign(nv, {});
       for(std::size_t i = 0; i < tets_.size(); ++i)
-        for(std::size_t v : tets_[i].v)
+        for(std::uint32_t v : tet_vertices_[i])
           vertex_elements_[v].push_back(i);
     }
     const std::size_t nv = vertex_elements_.size();
@@ -406,21 +550,22 @@ private:
         front.push_back(v);
       }
     };
-    for(const Element& el : tets_)
-      if(det3(el, x) < s_.local_threshold)
-        for(std::size_t v : el.v)
+    const std::vector<double> d = dets(x);
+    for(std::size_t i = 0; i < tets_.size(); ++i)
+      if(d[i] < s_.local_threshold)
+        for(std::uint32_t v : tet_vertices_[i])
           add(v);
-    for(const Element& el : tris_)
-      if(det2(el, x) < s_.local_threshold)
-        for(int k = 0; k < 3; ++k)
-          add(el.v[std::size_t(k)]);
+    for(std::size_t i = 0; i < tris_.size(); ++i)
+      if(d[tets_.size() + i] < s_.local_threshold)
+        for(std::uint32_t v : tri_vertices_[i])
+          add(v);
     for(unsigned int r = 0; r < s_.rings; ++r)
     {
       std::vector<std::size_t> cur;
       cur.swap(front);
       for(std::size_t v : cur)
         for(std::size_t t : vertex_elements_[v])
-          for(std::size_t w : tets_[t].v)
+          for(std::uint32_t w : tet_vertices_[t])
             add(w);
     }
     // unknowns of the vertices outside the region stay where they are
@@ -432,18 +577,17 @@ private:
     for(std::size_t i = 0; i < rc_.size; ++i)
       if(keep[i])
         movable_[i] = 0;
-    auto depends = [&](const Element& el, int corners, int dims) {
-      for(int k = 0; k < corners; ++k)
-        for(int a = 0; a < dims; ++a)
-          if(movable_[el.x[std::size_t(k)][std::size_t(a)]])
-            return true;
+    auto depends = [&](const auto& el) {
+      for(std::uint32_t u : el.x)
+        if(movable_[global_of_[u]])
+          return true;
       return false;
     };
     for(std::size_t i = 0; i < tets_.size(); ++i)
-      if(depends(tets_[i], 4, 3))
+      if(depends(tets_[i]))
         active_tets_.push_back(i);
     for(std::size_t i = 0; i < tris_.size(); ++i)
-      if(depends(tris_[i], 3, 2))
+      if(depends(tris_[i]))
         active_tris_.push_back(i);
   }
 
@@ -501,154 +645,42 @@ private:
     z ^= z >> 31;
     return double(z >> 11) * (1. / 9007199254740992.);
   }
-  // written without cancellation for d < 0
-  static double chi(double d, double eps)
-  {
-    const double r = std::sqrt(eps * eps + d * d);
-    return d >= 0. ? 0.5 * (d + r) : 0.5 * eps * eps / (r - d);
-  }
-  static double chi_derivative(double d, double eps) { return 0.5 + 0.5 * d / std::sqrt(eps * eps + d * d); }
-
-  // J = X * Minv, X the deformed edge matrix (columns x1 - x0, x2 - x0, x3 - x0)
-  static void jacobian3(const Element& el, const std::vector<double>& x, double J[3][3])
-  {
-    double X[3][3];
-    for(int a = 0; a < 3; ++a)
-      for(int k = 0; k < 3; ++k)
-        X[a][k] = x[el.x[std::size_t(k + 1)][a]] - x[el.x[0][a]];
-    for(int a = 0; a < 3; ++a)
-      for(int c = 0; c < 3; ++c)
-        J[a][c] = X[a][0] * el.minv[0 * 3 + c] + X[a][1] * el.minv[1 * 3 + c] + X[a][2] * el.minv[2 * 3 + c];
-  }
-
-  static void jacobian2(const Element& el, const std::vector<double>& x, double J[2][2])
-  {
-    double X[2][2];
-    for(int a = 0; a < 2; ++a)
-      for(int k = 0; k < 2; ++k)
-        X[a][k] = x[el.x[std::size_t(k + 1)][a]] - x[el.x[0][a]];
-    for(int a = 0; a < 2; ++a)
-      for(int c = 0; c < 2; ++c)
-        J[a][c] = X[a][0] * el.minv[0 * 2 + c] + X[a][1] * el.minv[1 * 2 + c];
-  }
-
-  static double det3(const Element& el, const std::vector<double>& x)
-  {
-    double J[3][3];
-    jacobian3(el, x, J);
-    return J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
-           J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
-  }
-
-  static double det2(const Element& el, const std::vector<double>& x)
-  {
-    double J[2][2];
-    jacobian2(el, x, J);
-    return J[0][0] * J[1][1] - J[0][1] * J[1][0];
-  }
-
-  // w * f_eps(J) of a tetrahedron; with `grad`, also its gradient with respect to the 4 x 3
-  // coordinates of its corners (grad[3 k + a]: corner k, axis a)
-  static double tet_term(const Element& el, const std::vector<double>& x, double eps, double theta, double* grad)
-  {
-    double J[3][3];
-    jacobian3(el, x, J);
-    // cofactor matrix (d det / d J)
-    double C[3][3];
-    C[0][0] = J[1][1] * J[2][2] - J[1][2] * J[2][1];
-    C[0][1] = J[1][2] * J[2][0] - J[1][0] * J[2][2];
-    C[0][2] = J[1][0] * J[2][1] - J[1][1] * J[2][0];
-    C[1][0] = J[0][2] * J[2][1] - J[0][1] * J[2][2];
-    C[1][1] = J[0][0] * J[2][2] - J[0][2] * J[2][0];
-    C[1][2] = J[0][1] * J[2][0] - J[0][0] * J[2][1];
-    C[2][0] = J[0][1] * J[1][2] - J[0][2] * J[1][1];
-    C[2][1] = J[0][2] * J[1][0] - J[0][0] * J[1][2];
-    C[2][2] = J[0][0] * J[1][1] - J[0][1] * J[1][0];
-    const double D = J[0][0] * C[0][0] + J[0][1] * C[0][1] + J[0][2] * C[0][2];
-    double tr = 0.;
-    for(int a = 0; a < 3; ++a)
-      for(int c = 0; c < 3; ++c)
-        tr += J[a][c] * J[a][c];
-    const double c = chi(D, eps), cd = chi_derivative(D, eps);
-    const double c23 = std::cbrt(c * c);
-    const double f = (1. - theta) * tr / c23 + theta * (D * D + 1.) / c;
-    if(grad)
-    {
-      // dF/dJ = (1-theta) (2 J / c^(2/3) - 2/3 tr c' / c^(5/3) C) + theta (2 D / c - (D^2+1) c' / c^2) C
-      const double a1 = (1. - theta) * 2. / c23;
-      const double a2 = -(1. - theta) * (2. / 3.) * tr * cd / (c23 * c) + theta * (2. * D / c - (D * D + 1.) * cd / (c * c));
-      double G[3][3];
-      for(int a = 0; a < 3; ++a)
-        for(int k = 0; k < 3; ++k)
-          G[a][k] = el.weight * (a1 * J[a][k] + a2 * C[a][k]);
-      // dF/dX = G * Minv^T: column k is the gradient of corner k + 1
-      for(int a = 0; a < 3; ++a)
-      {
-        double s = 0.;
-        for(int k = 0; k < 3; ++k)
-        {
-          const double gk = G[a][0] * el.minv[k * 3 + 0] + G[a][1] * el.minv[k * 3 + 1] + G[a][2] * el.minv[k * 3 + 2];
-          grad[3 * (k + 1) + a] = gk;
-          s += gk;
-        }
-        grad[a] = -s;
-      }
-    }
-    return el.weight * f;
-  }
-
-  // the same for a surface triangle in its chart plane (grad[2 k + a]: corner k, in-plane axis a)
-  static double tri_term(const Element& el, const std::vector<double>& x, double eps, double theta, double* grad)
-  {
-    double J[2][2];
-    jacobian2(el, x, J);
-    const double C[2][2] = {{J[1][1], -J[1][0]}, {-J[0][1], J[0][0]}};
-    const double D = J[0][0] * J[1][1] - J[0][1] * J[1][0];
-    const double tr = J[0][0] * J[0][0] + J[0][1] * J[0][1] + J[1][0] * J[1][0] + J[1][1] * J[1][1];
-    const double c = chi(D, eps), cd = chi_derivative(D, eps);
-    const double f = (1. - theta) * tr / c + theta * (D * D + 1.) / c;
-    if(grad)
-    {
-      const double a1 = (1. - theta) * 2. / c;
-      const double a2 = -(1. - theta) * tr * cd / (c * c) + theta * (2. * D / c - (D * D + 1.) * cd / (c * c));
-      double G[2][2];
-      for(int a = 0; a < 2; ++a)
-        for(int k = 0; k < 2; ++k)
-          G[a][k] = el.weight * (a1 * J[a][k] + a2 * C[a][k]);
-      for(int a = 0; a < 2; ++a)
-      {
-        double s = 0.;
-        for(int k = 0; k < 2; ++k)
-        {
-          const double gk = G[a][0] * el.minv[k * 2 + 0] + G[a][1] * el.minv[k * 2 + 1];
-          grad[2 * (k + 1) + a] = gk;
-          s += gk;
-        }
-        grad[a] = -s;
-      }
-    }
-    return el.weight * f;
-  }
-
   // E_eps(x), and its gradient in g when g is not null. The element terms are computed in parallel
-  // (TBB, when linked) into per-element buffers, then summed and scattered in element order, so the
-  // result does not depend on the number of threads.
+  // (TBB, when linked) into per-element buffers, in stored order, then summed and gathered in the
+  // logical order (select_active()), so the result does not depend on the number of threads.
   double energy(const std::vector<double>& x, double eps, std::vector<double>* g)
   {
     ++stats_.evaluations;
     const std::size_t nt = active_tets_.size(), nf = active_tris_.size(), n = nt + nf;
     stats_.work += double(n);
     const double theta = s_.theta;
+    xl_.resize(global_of_.size());
+    for(std::size_t l = 0; l < xl_.size(); ++l)
+      xl_[l] = x[global_of_[l]];
+    const double* xd = xl_.data();
     term_.resize(n);
     if(g)
       grad_.resize(12 * nt + 6 * nf);
     auto compute = [&](std::size_t begin, std::size_t end) {
-      for(std::size_t i = begin; i < end; ++i)
+      std::size_t i = begin;
+#ifdef CGAL_POLYCUBE_FOLDOVER_PAIRS
+      // the tetrahedra two at a time (the same values)
+      for(const std::size_t pairs_end = std::min(end, nt); i + 1 < pairs_end; i += 2)
+      {
+        double f[2];
+        foldover_terms(tets_[active_tets_[i]], tets_[active_tets_[i + 1]], xd, eps, theta,
+                       g ? grad_.data() + 12 * i : nullptr, g ? grad_.data() + 12 * (i + 1) : nullptr, f);
+        term_[term_pos_[i]] = f[0];
+        term_[term_pos_[i + 1]] = f[1];
+      }
+#endif
+      for(; i < end; ++i)
       {
         if(i < nt)
-          term_[i] = tet_term(tets_[active_tets_[i]], x, eps, theta, g ? grad_.data() + 12 * i : nullptr);
+          term_[term_pos_[i]] = foldover_term(tets_[active_tets_[i]], xd, eps, theta, g ? grad_.data() + 12 * i : nullptr);
         else
-          term_[i] = tri_term(tris_[active_tris_[i - nt]], x, eps, theta, g ? grad_.data() + 12 * nt + 6 * (i - nt) : nullptr);
+          term_[term_pos_[i]] =
+            foldover_term(tris_[active_tris_[i - nt]], xd, eps, theta, g ? grad_.data() + 12 * nt + 6 * (i - nt) : nullptr);
       }
     };
 #ifdef CGAL_LINKED_WITH_TBB
@@ -663,27 +695,29 @@ private:
       e += term_[i];
     if(!g)
       return e;
+    // an unknown without entry (it does not move) has a zero gradient
+    std::fill(g->begin(), g->end(), 0.);
     auto gather = [&](std::size_t begin, std::size_t end) {
-      for(std::size_t u = begin; u < end; ++u)
+      for(std::size_t q = begin; q < end; ++q)
       {
         double sum = 0.;
-        for(std::size_t i = gather_offsets_[u]; i < gather_offsets_[u + 1]; ++i)
+        for(std::size_t i = gather_offsets_[q]; i < gather_offsets_[q + 1]; ++i)
           sum += grad_[gather_entries_[i]];
-        (*g)[u] = sum;
+        (*g)[gather_unknowns_[q]] = sum;
       }
     };
+    const std::size_t m = gather_unknowns_.size();
 #ifdef CGAL_LINKED_WITH_TBB
     if(n > 4096)
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g->size(), 4096),
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m, 4096),
                         [&](const tbb::blocked_range<std::size_t>& r) { gather(r.begin(), r.end()); });
     else
 #endif
-      gather(0, g->size()); // an unknown that does not move has no entry: its gradient is 0
+      gather(0, m);
     return e;
   }
 
-  // L-BFGS (two-loop recursion, memory 10) with a backtracking Armijo line search, over the
-  // movable unknowns only
+  // L-BFGS (lbfgs_minimizer.h) over the movable unknowns only, within the work and time limits
   template <class TimePoint>
   void minimize(std::vector<double>& x, double eps, std::vector<double>& full_gradient, const TimePoint& start)
   {
@@ -692,115 +726,37 @@ private:
     for(std::size_t i = 0; i < x.size(); ++i)
       if(movable_[i])
         idx.push_back(i);
-    const std::size_t n = idx.size(), m = 10;
-    if(n == 0)
-      return;
-    auto dot = [n](const std::vector<double>& a, const std::vector<double>& b) {
-      double r = 0.;
-      for(std::size_t i = 0; i < n; ++i)
-        r += a[i] * b[i];
-      return r;
-    };
-    std::deque<std::vector<double> > S, Y;
-    std::deque<double> rho;
-    std::vector<double> g(n), gn(n), d(n), alpha(m), xn = x;
-    double e = energy(x, eps, &full_gradient);
-    for(std::size_t i = 0; i < n; ++i)
-      g[i] = full_gradient[idx[i]];
-    for(unsigned int it = 0; it < s_.max_inner_iterations; ++it)
-    {
-      // d = -H g
-      for(std::size_t i = 0; i < n; ++i)
-        d[i] = -g[i];
-      for(std::size_t k = S.size(); k-- > 0;)
-      {
-        alpha[k] = rho[k] * dot(S[k], d);
-        for(std::size_t i = 0; i < n; ++i)
-          d[i] -= alpha[k] * Y[k][i];
-      }
-      const double gg = dot(g, g);
-      if(!(gg > 0.))
-        return;
-      // without curvature pairs, a first step that moves the unknowns by about 1e-3
-      const double gamma = S.empty() ? 1e-3 / std::sqrt(gg) : dot(S.back(), Y.back()) / dot(Y.back(), Y.back());
-      for(std::size_t i = 0; i < n; ++i)
-        d[i] *= gamma;
-      for(std::size_t k = 0; k < S.size(); ++k)
-      {
-        const double b = rho[k] * dot(Y[k], d);
-        for(std::size_t i = 0; i < n; ++i)
-          d[i] += S[k][i] * (alpha[k] - b);
-      }
-      double gd = dot(g, d);
-      if(!(gd < 0.))
-      {
-        // not a descent direction: restart from the gradient
-        S.clear();
-        Y.clear();
-        rho.clear();
-        for(std::size_t i = 0; i < n; ++i)
-          d[i] = -g[i] * 1e-3 / std::sqrt(gg);
-        gd = -1e-3 * std::sqrt(gg);
-      }
-      double step = 1., en = 0.;
-      bool ok = false;
-      for(int ls = 0; ls < 40; ++ls)
-      {
-        for(std::size_t i = 0; i < n; ++i)
-          xn[idx[i]] = x[idx[i]] + step * d[i];
-        en = energy(xn, eps, &full_gradient);
-        if(std::isfinite(en) && en <= e + 1e-4 * step * gd)
-        {
-          ok = true;
-          break;
-        }
-        step *= 0.5;
-      }
-      if(!ok)
-      {
-        for(std::size_t i = 0; i < n; ++i)
-          xn[idx[i]] = x[idx[i]];
-        return;
-      }
-      std::vector<double> sv(n), yv(n);
-      for(std::size_t i = 0; i < n; ++i)
-      {
-        gn[i] = full_gradient[idx[i]];
-        sv[i] = xn[idx[i]] - x[idx[i]];
-        yv[i] = gn[i] - g[i];
-        x[idx[i]] = xn[idx[i]];
-      }
-      const double sy = dot(sv, yv), decrease = e - en;
-      g.swap(gn);
-      e = en;
-      if(sy > 1e-300)
-      {
-        S.push_back(std::move(sv));
-        Y.push_back(std::move(yv));
-        rho.push_back(1. / sy);
-        if(S.size() > m)
-        {
-          S.pop_front();
-          Y.pop_front();
-          rho.pop_front();
-        }
-      }
-      if(decrease <= 1e-10 * std::abs(e))
-        return;
-      if(stats_.work > s_.max_work)
-        return;
-      if((it & 15) == 15 && std::chrono::duration<double>(Clock::now() - start).count() > s_.max_seconds)
-        return;
-    }
+    lbfgs_minimize(
+      x, idx, full_gradient, s_.max_inner_iterations,
+      [&](const std::vector<double>& y, std::vector<double>* gradient) { return energy(y, eps, gradient); },
+      [&](unsigned int it) {
+        return stats_.work > s_.max_work ||
+               ((it & 15) == 15 && std::chrono::duration<double>(Clock::now() - start).count() > s_.max_seconds);
+      });
   }
 
   const Reduced_coordinates& rc_;
   Settings s_;
-  std::vector<Element> tets_, tris_;
-  std::vector<std::size_t> active_tets_, active_tris_;
+  // the elements of the energy, stored in Morton order (deformation_foldover_free_terms.h), with
+  // their points, their index in the logical order (rank) and the stored index of each logical one
+  std::vector<Foldover_free_tetrahedron> tets_;
+  std::vector<Foldover_free_triangle> tris_;
+  std::vector<std::array<std::uint32_t, 4> > tet_vertices_;
+  std::vector<std::array<std::uint32_t, 3> > tri_vertices_;
+  std::vector<std::size_t> tri_faces_;              // surface triangle index of each triangle
+  std::vector<std::uint32_t> global_of_;            // the unknown of each local index of the elements
+  std::vector<double> xl_;                          // the local copy of the unknowns in energy()
+  std::vector<std::size_t> tet_rank_, tri_rank_, tet_logical_, tri_logical_;
+  std::vector<std::size_t> active_tets_, active_tris_; // stored indices, ascending
+  std::vector<std::size_t> term_pos_;               // per active element, its position in the sums
+  bool selected_ = false;                           // the sums were set up for these:
+  std::vector<std::size_t> selected_tets_, selected_tris_;
+  std::vector<char> selected_movable_;
   std::vector<char> movable_;
   std::vector<double> term_, grad_; // per active element: its energy term and its corner gradients
-  std::vector<std::size_t> gather_offsets_, gather_entries_; // per unknown, its entries of grad_ (CSR)
+  std::vector<std::uint32_t> gather_unknowns_;      // the unknowns with entries, in gathering order
+  std::vector<std::size_t> gather_offsets_;         // per gathered unknown, its entries of grad_ (CSR)
+  std::vector<std::uint32_t> gather_entries_;
   std::vector<std::vector<std::size_t> > vertex_elements_;
   Foldover_free_statistics stats_;
 };

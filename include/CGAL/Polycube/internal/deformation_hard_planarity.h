@@ -36,10 +36,27 @@
 #include <utility>
 #include <vector>
 
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/parallel_for.h>
+#endif
+
 namespace CGAL {
 namespace Polycube {
 namespace internal {
 
+// f(0), f(1), f(2): in parallel (TBB, when linked) for independent per-axis work, e.g. the three
+// systems of the hard solve, which are factorized separately. Each call must touch only its
+// axis's data, so that the result does not depend on the threads.
+template <class F>
+void for_each_axis(const F& f)
+{
+#ifdef CGAL_LINKED_WITH_TBB
+  tbb::parallel_for(0, 3, [&f](int a) { f(a); });
+#else
+  for(int a = 0; a < 3; ++a)
+    f(a);
+#endif
+}
 
 typedef CGAL::Exact_predicates_inexact_constructions_kernel Polycube_kernel;
 
@@ -510,8 +527,7 @@ std::size_t enforce_side_orders(Deformation& def, const Chart_decomposition& cd,
   }
   if(best_enforced == 0)
     return 0;
-  for(int a = 0; a < 3; ++a)
-  {
+  for_each_axis([&](int a) {
     const Axis_variables& av = avs[std::size_t(a)];
     std::vector<std::pair<std::size_t, double> > fixed;
     for(std::size_t g = 0; g < av.number_of_groups; ++g)
@@ -519,7 +535,7 @@ std::size_t enforce_side_orders(Deformation& def, const Chart_decomposition& cd,
     const Eigen::VectorXd x = def.solve_reduced(a, av.var, av.number_of_variables, {}, fixed);
     for(std::size_t v = 0; v < h.size(); ++v)
       h[v][a] = x(Eigen::Index(av.var[v]));
-  }
+  });
   return best_enforced;
 }
 
@@ -544,8 +560,8 @@ Planar_untangled hard_planar_solve(const Tetrahedral_mesh& tets, Deformation& de
     for(int a = 0; a < 3; ++a)
       required[std::size_t(a)].insert(required[std::size_t(a)].end(), holes[std::size_t(a)].begin(), holes[std::size_t(a)].end());
   }
-  for(int a = 0; a < 3; ++a)
-  {
+  std::array<std::size_t, 3> violations{{0, 0, 0}};
+  for_each_axis([&](int a) {
     const Axis_variables& av = avs[std::size_t(a)];
     // the orders required by the boundaries, then those of the soft solution that do not contradict them
     if(start)
@@ -560,7 +576,7 @@ Planar_untangled hard_planar_solve(const Tetrahedral_mesh& tets, Deformation& de
       }
       for(std::size_t v = 0; v < h.size(); ++v)
         h[v][a] = z[av.var[v]] / double(count[av.var[v]]);
-      continue;
+      return;
     }
     std::vector<Order_pair> pairs = required[std::size_t(a)];
     std::set<std::pair<std::size_t, std::size_t> > known;
@@ -605,10 +621,11 @@ Planar_untangled hard_planar_solve(const Tetrahedral_mesh& tets, Deformation& de
       if(violated == 0 || !added)
         break;
     }
-    pu.order_violations += violated;
+    violations[std::size_t(a)] = violated;
     for(std::size_t v = 0; v < h.size(); ++v)
       h[v][a] = z(Eigen::Index(av.var[v]));
-  }
+  });
+  pu.order_violations += violations[0] + violations[1] + violations[2];
   if(!start)
   {
     const std::vector<Vec3> hard = h;

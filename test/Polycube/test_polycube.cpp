@@ -871,8 +871,8 @@ TEST(ExactPolycube, InvertedTetrahedraAreCountedAndUntangled)
     }
 }
 
-// the untangler's terms of two tetrahedra at once are those of one at a time, bit for bit, for
-// positive, inverted and flat elements and for large and tiny eps
+// the untangler's terms of two tetrahedra (two triangles) at once are those of one at a time, bit
+// for bit, for positive, inverted and flat elements and for large and tiny eps
 TEST(ExactPolycube, PairedUntanglingTermsAreTheScalarTermsBitForBit)
 {
 #ifndef CGAL_POLYCUBE_FOLDOVER_PAIRS
@@ -920,6 +920,28 @@ TEST(ExactPolycube, PairedUntanglingTermsAreTheScalarTermsBitForBit)
     const double d = I::foldover_det(t0, x.data());
     inverted += d < 0. ? 1 : 0;
     positive += d > 0. ? 1 : 0;
+    // two triangles
+    I::Foldover_free_triangle r0, r1;
+    for(I::Foldover_free_triangle* r : {&r0, &r1})
+    {
+      for(std::size_t e = 0; e < 6; ++e)
+        r->x[e] = std::uint32_t(rng() % x.size());
+      for(double& m : r->minv)
+        m = uni(rng);
+      r->weight = 0.5 + 0.5 * uni(rng);
+    }
+    if(trial % 19 == 0) // corners 1 and 2 on one point: det J = 0
+      for(int a = 0; a < 2; ++a)
+        r0.x[std::size_t(4 + a)] = r0.x[std::size_t(2 + a)];
+    for(double eps : {1., 1e-3, 1e-12})
+    {
+      double g0[6], g1[6], h0[6], h1[6], f[2];
+      const double f0 = I::foldover_term(r0, x.data(), eps, 0.5, g0), f1 = I::foldover_term(r1, x.data(), eps, 0.5, g1);
+      I::foldover_terms(r0, r1, x.data(), eps, 0.5, h0, h1, f);
+      ASSERT_TRUE(same_bits(f[0], f0) && same_bits(f[1], f1)) << trial;
+      for(int e = 0; e < 6; ++e)
+        ASSERT_TRUE(same_bits(h0[e], g0[e]) && same_bits(h1[e], g1[e])) << trial << " " << e;
+    }
   }
   EXPECT_GT(inverted, 100u); // both branches of chi were compared
   EXPECT_GT(positive, 100u);

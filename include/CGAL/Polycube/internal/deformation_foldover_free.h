@@ -664,12 +664,26 @@ private:
     auto compute = [&](std::size_t begin, std::size_t end) {
       std::size_t i = begin;
 #ifdef CGAL_POLYCUBE_FOLDOVER_PAIRS
-      // the tetrahedra two at a time (the same values)
+      // the elements two at a time (the same values)
       for(const std::size_t pairs_end = std::min(end, nt); i + 1 < pairs_end; i += 2)
       {
         double f[2];
         foldover_terms(tets_[active_tets_[i]], tets_[active_tets_[i + 1]], xd, eps, theta,
                        g ? grad_.data() + 12 * i : nullptr, g ? grad_.data() + 12 * (i + 1) : nullptr, f);
+        term_[term_pos_[i]] = f[0];
+        term_[term_pos_[i + 1]] = f[1];
+      }
+      if(i < nt && i + 1 < end) // the last tetrahedron of the range alone
+      {
+        term_[term_pos_[i]] = foldover_term(tets_[active_tets_[i]], xd, eps, theta, g ? grad_.data() + 12 * i : nullptr);
+        ++i;
+      }
+      for(; i + 1 < end; i += 2)
+      {
+        double f[2];
+        const std::size_t j = i - nt;
+        foldover_terms(tris_[active_tris_[j]], tris_[active_tris_[j + 1]], xd, eps, theta,
+                       g ? grad_.data() + 12 * nt + 6 * j : nullptr, g ? grad_.data() + 12 * nt + 6 * (j + 1) : nullptr, f);
         term_[term_pos_[i]] = f[0];
         term_[term_pos_[i + 1]] = f[1];
       }
@@ -697,12 +711,43 @@ private:
       return e;
     // an unknown without entry (it does not move) has a zero gradient
     std::fill(g->begin(), g->end(), 0.);
+    const double* gb = grad_.data();
+    const std::uint32_t* ge = gather_entries_.data();
     auto gather = [&](std::size_t begin, std::size_t end) {
-      for(std::size_t q = begin; q < end; ++q)
+      std::size_t q = begin;
+      // four unknowns at a time: four independent chains of additions (each still summed in
+      // its own order), which the processor overlaps
+      for(; q + 4 <= end; q += 4)
+      {
+        const std::size_t* o = gather_offsets_.data() + q;
+        const std::size_t l0 = o[1] - o[0], l1 = o[2] - o[1], l2 = o[3] - o[2], l3 = o[4] - o[3];
+        const std::size_t common = std::min(std::min(l0, l1), std::min(l2, l3));
+        double s0 = 0., s1 = 0., s2 = 0., s3 = 0.;
+        for(std::size_t t = 0; t < common; ++t)
+        {
+          s0 += gb[ge[o[0] + t]];
+          s1 += gb[ge[o[1] + t]];
+          s2 += gb[ge[o[2] + t]];
+          s3 += gb[ge[o[3] + t]];
+        }
+        for(std::size_t t = common; t < l0; ++t)
+          s0 += gb[ge[o[0] + t]];
+        for(std::size_t t = common; t < l1; ++t)
+          s1 += gb[ge[o[1] + t]];
+        for(std::size_t t = common; t < l2; ++t)
+          s2 += gb[ge[o[2] + t]];
+        for(std::size_t t = common; t < l3; ++t)
+          s3 += gb[ge[o[3] + t]];
+        (*g)[gather_unknowns_[q]] = s0;
+        (*g)[gather_unknowns_[q + 1]] = s1;
+        (*g)[gather_unknowns_[q + 2]] = s2;
+        (*g)[gather_unknowns_[q + 3]] = s3;
+      }
+      for(; q < end; ++q)
       {
         double sum = 0.;
         for(std::size_t i = gather_offsets_[q]; i < gather_offsets_[q + 1]; ++i)
-          sum += grad_[gather_entries_[i]];
+          sum += gb[ge[i]];
         (*g)[gather_unknowns_[q]] = sum;
       }
     };

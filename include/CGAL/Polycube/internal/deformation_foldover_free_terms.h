@@ -230,6 +230,71 @@ inline void foldover_terms(const Foldover_free_tetrahedron& e0, const Foldover_f
     grad1[a] = -sum[1];
   }
 }
+
+// foldover_term() of two triangles at once, the same operations in the same order lane by lane
+inline void foldover_terms(const Foldover_free_triangle& e0, const Foldover_free_triangle& e1, const double* x,
+                           double eps, double theta, double* grad0, double* grad1, double f[2])
+{
+  typedef Foldover_pair P;
+  P J[2][2];
+  {
+    P X[2][2];
+    for(int a = 0; a < 2; ++a)
+      for(int k = 0; k < 2; ++k)
+      {
+        const std::size_t i = std::size_t(2 * (k + 1) + a), o = std::size_t(a);
+        const P p = {x[e0.x[i]], x[e1.x[i]]}, q = {x[e0.x[o]], x[e1.x[o]]};
+        X[a][k] = p - q;
+      }
+    for(int a = 0; a < 2; ++a)
+      for(int c = 0; c < 2; ++c)
+      {
+        const std::size_t c0 = std::size_t(0 * 2 + c), c1 = std::size_t(1 * 2 + c);
+        const P m0 = {e0.minv[c0], e1.minv[c0]}, m1 = {e0.minv[c1], e1.minv[c1]};
+        J[a][c] = X[a][0] * m0 + X[a][1] * m1;
+      }
+  }
+  const P C[2][2] = {{J[1][1], -J[1][0]}, {-J[0][1], J[0][0]}};
+  const P D = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+  const P tr = J[0][0] * J[0][0] + J[0][1] * J[0][1] + J[1][0] * J[1][0] + J[1][1] * J[1][1];
+  const P E = {eps, eps};
+  const P s2 = E * E + D * D;
+  const P r = {std::sqrt(s2[0]), std::sqrt(s2[1])};
+  const P half = {0.5, 0.5};
+  const P c_pos = half * (D + r), c_neg = half * E * E / (r - D);
+  const P c = {D[0] >= 0. ? c_pos[0] : c_neg[0], D[1] >= 0. ? c_pos[1] : c_neg[1]};
+  const P cd = half + half * D / r;
+  const P one = {1., 1.}, omt = {1. - theta, 1. - theta}, th = {theta, theta};
+  const P fv = omt * tr / c + th * (D * D + one) / c;
+  const P w = {e0.weight, e1.weight};
+  const P wf = w * fv;
+  f[0] = wf[0];
+  f[1] = wf[1];
+  if(!grad0)
+    return;
+  const P two = {2., 2.}, neg_omt = {-(1. - theta), -(1. - theta)};
+  const P a1 = omt * two / c;
+  const P a2 = neg_omt * tr * cd / (c * c) + th * (two * D / c - (D * D + one) * cd / (c * c));
+  P G[2][2];
+  for(int a = 0; a < 2; ++a)
+    for(int k = 0; k < 2; ++k)
+      G[a][k] = w * (a1 * J[a][k] + a2 * C[a][k]);
+  for(int a = 0; a < 2; ++a)
+  {
+    P sum = {0., 0.};
+    for(int k = 0; k < 2; ++k)
+    {
+      const std::size_t k0 = std::size_t(k * 2 + 0), k1 = std::size_t(k * 2 + 1);
+      const P m0 = {e0.minv[k0], e1.minv[k0]}, m1 = {e0.minv[k1], e1.minv[k1]};
+      const P gk = G[a][0] * m0 + G[a][1] * m1;
+      grad0[2 * (k + 1) + a] = gk[0];
+      grad1[2 * (k + 1) + a] = gk[1];
+      sum += gk;
+    }
+    grad0[a] = -sum[0];
+    grad1[a] = -sum[1];
+  }
+}
 #endif
 
 // the same for a surface triangle in its chart plane, with f_eps(J) = (1 - theta) * trace(J^T J) /

@@ -108,6 +108,25 @@ struct Foldover_free_statistics
   bool work_cap_reached = false;       // stopped by max_work
 };
 
+// f(begin, end) over the blocks of `grain` of [0, n): in parallel (TBB, when linked) when n is over
+// `serial_below`, else in one call
+template <class F>
+void for_each_block(std::size_t n, std::size_t grain, std::size_t serial_below, const F& f)
+{
+#ifdef CGAL_LINKED_WITH_TBB
+  if(n > serial_below)
+  {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain),
+                      [&f](const tbb::blocked_range<std::size_t>& r) { f(r.begin(), r.end()); });
+    return;
+  }
+#else
+  (void)grain;
+  (void)serial_below;
+#endif
+  f(std::size_t(0), n);
+}
+
 class Foldover_free_untangler
 {
 public:
@@ -401,13 +420,7 @@ private:
       for(std::size_t i = begin; i < end; ++i)
         d[i] = i < nt ? foldover_det(tets_[i], xl.data()) : foldover_det(tris_[i - nt], xl.data());
     };
-#ifdef CGAL_LINKED_WITH_TBB
-    if(n > 4096)
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096),
-                        [&](const tbb::blocked_range<std::size_t>& r) { compute(r.begin(), r.end()); });
-    else
-#endif
-      compute(0, n);
+    for_each_block(n, 4096, 4096, compute);
     return d;
   }
 
@@ -697,13 +710,7 @@ private:
             foldover_term(tris_[active_tris_[i - nt]], xd, eps, theta, g ? grad_.data() + 12 * nt + 6 * (i - nt) : nullptr);
       }
     };
-#ifdef CGAL_LINKED_WITH_TBB
-    if(n > 4096)
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024),
-                        [&](const tbb::blocked_range<std::size_t>& r) { compute(r.begin(), r.end()); });
-    else
-#endif
-      compute(0, n);
+    for_each_block(n, 1024, 4096, compute);
     double e = 0.;
     for(std::size_t i = 0; i < n; ++i)
       e += term_[i];
@@ -751,14 +758,8 @@ private:
         (*g)[gather_unknowns_[q]] = sum;
       }
     };
-    const std::size_t m = gather_unknowns_.size();
-#ifdef CGAL_LINKED_WITH_TBB
-    if(n > 4096)
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m, 4096),
-                        [&](const tbb::blocked_range<std::size_t>& r) { gather(r.begin(), r.end()); });
-    else
-#endif
-      gather(0, m);
+    // in parallel when the elements are (the number of unknowns does not decide)
+    for_each_block(gather_unknowns_.size(), 4096, n > 4096 ? 0 : std::size_t(-1), gather);
     return e;
   }
 

@@ -151,6 +151,19 @@ inline double foldover_term(const Foldover_free_tetrahedron& el, const double* x
 // of each lane, so that foldover_terms() below gives the values of foldover_term() bit for bit
 typedef double Foldover_pair __attribute__((vector_size(16)));
 
+// foldover_chi() and foldover_chi_derivative() of two lanes, as the scalar functions compute them
+inline void foldover_chi(const Foldover_pair& D, double eps, Foldover_pair& c, Foldover_pair& cd)
+{
+  typedef Foldover_pair P;
+  const P E = {eps, eps};
+  const P s2 = E * E + D * D;
+  const P r = {std::sqrt(s2[0]), std::sqrt(s2[1])};
+  const P half = {0.5, 0.5};
+  const P c_pos = half * (D + r), c_neg = half * E * E / (r - D);
+  c = P{D[0] >= 0. ? c_pos[0] : c_neg[0], D[1] >= 0. ? c_pos[1] : c_neg[1]};
+  cd = half + half * D / r;
+}
+
 // foldover_term() of two tetrahedra at once, the same operations in the same order lane by lane
 // (only cbrt is called per lane); f receives the two terms
 inline void foldover_terms(const Foldover_free_tetrahedron& e0, const Foldover_free_tetrahedron& e1, const double* x,
@@ -190,13 +203,8 @@ inline void foldover_terms(const Foldover_free_tetrahedron& e0, const Foldover_f
   for(int a = 0; a < 3; ++a)
     for(int c = 0; c < 3; ++c)
       tr += J[a][c] * J[a][c];
-  const P E = {eps, eps};
-  const P s2 = E * E + D * D;
-  const P r = {std::sqrt(s2[0]), std::sqrt(s2[1])};
-  const P half = {0.5, 0.5};
-  const P c_pos = half * (D + r), c_neg = half * E * E / (r - D);
-  const P c = {D[0] >= 0. ? c_pos[0] : c_neg[0], D[1] >= 0. ? c_pos[1] : c_neg[1]};
-  const P cd = half + half * D / r;
+  P c, cd;
+  foldover_chi(D, eps, c, cd);
   const P cc = c * c;
   const P c23 = {std::cbrt(cc[0]), std::cbrt(cc[1])};
   const P one = {1., 1.}, omt = {1. - theta, 1. - theta}, th = {theta, theta};
@@ -257,13 +265,8 @@ inline void foldover_terms(const Foldover_free_triangle& e0, const Foldover_free
   const P C[2][2] = {{J[1][1], -J[1][0]}, {-J[0][1], J[0][0]}};
   const P D = J[0][0] * J[1][1] - J[0][1] * J[1][0];
   const P tr = J[0][0] * J[0][0] + J[0][1] * J[0][1] + J[1][0] * J[1][0] + J[1][1] * J[1][1];
-  const P E = {eps, eps};
-  const P s2 = E * E + D * D;
-  const P r = {std::sqrt(s2[0]), std::sqrt(s2[1])};
-  const P half = {0.5, 0.5};
-  const P c_pos = half * (D + r), c_neg = half * E * E / (r - D);
-  const P c = {D[0] >= 0. ? c_pos[0] : c_neg[0], D[1] >= 0. ? c_pos[1] : c_neg[1]};
-  const P cd = half + half * D / r;
+  P c, cd;
+  foldover_chi(D, eps, c, cd);
   const P one = {1., 1.}, omt = {1. - theta, 1. - theta}, th = {theta, theta};
   const P fv = omt * tr / c + th * (D * D + one) / c;
   const P w = {e0.weight, e1.weight};

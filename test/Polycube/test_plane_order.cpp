@@ -29,6 +29,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -1271,4 +1272,128 @@ TEST(PieceRelabel, RelabelsTheHoleWallOfAChartWrappingIntoTheHole)
                                           piece.size() + 1)
               .misaligned_pieces,
             0u);
+}
+
+namespace {
+
+// the edge lookups of a triangle soup by a map of the edges (an independent path): the first face
+// holding each directed edge
+struct Edge_map_reference
+{
+  std::map<std::pair<std::size_t, std::size_t>, std::size_t> directed;
+  explicit Edge_map_reference(const std::vector<I::Tri>& tris)
+  {
+    for(std::size_t f = 0; f < tris.size(); ++f)
+      for(std::size_t k = 0; k < 3; ++k)
+        directed.emplace(std::make_pair(tris[f][k], tris[f][(k + 1) % 3]), f);
+  }
+  std::size_t face(std::size_t u, std::size_t v) const
+  {
+    const auto it = directed.find(std::make_pair(u, v));
+    return it == directed.end() ? std::size_t(-1) : it->second;
+  }
+};
+
+// the charts of a soup by a map of the undirected edges: each face is joined to the first face
+// holding the same edge when their labels agree, and neighbours when they do not
+void reference_charts(const std::vector<I::Tri>& tris, const std::vector<std::size_t>& labels,
+                      std::vector<std::size_t>& face_chart, std::vector<std::set<std::size_t> >& neighbors)
+{
+  std::map<std::pair<std::size_t, std::size_t>, std::size_t> first;
+  std::vector<std::size_t> parent(tris.size());
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    parent[f] = f;
+  auto root = [&parent](std::size_t f) {
+    while(parent[f] != f)
+      f = parent[f];
+    return f;
+  };
+  std::vector<std::pair<std::size_t, std::size_t> > across;
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    for(std::size_t k = 0; k < 3; ++k)
+    {
+      const auto e = std::minmax(tris[f][k], tris[f][(k + 1) % 3]);
+      const auto ins = first.emplace(e, f);
+      const std::size_t g = ins.first->second;
+      if(ins.second || g == f)
+        continue;
+      if(labels[g] == labels[f])
+        parent[root(f)] = root(g);
+      else
+        across.emplace_back(g, f);
+    }
+  // charts numbered in the order of their first face
+  std::map<std::size_t, std::size_t> number;
+  face_chart.assign(tris.size(), 0);
+  for(std::size_t f = 0; f < tris.size(); ++f)
+    face_chart[f] = number.emplace(root(f), number.size()).first->second;
+  neighbors.assign(number.size(), {});
+  for(const auto& p : across)
+  {
+    neighbors[face_chart[p.first]].insert(face_chart[p.second]);
+    neighbors[face_chart[p.second]].insert(face_chart[p.first]);
+  }
+}
+
+} // namespace
+
+TEST(TriangleAdjacency, MatchesAnEdgeMapOnClosedAndNonManifoldSoups)
+{
+  std::vector<I::Vec3> points;
+  std::vector<I::Tri> closed;
+  make_torus(24, 8, 2., 0.5, points, closed);
+  // the torus with copies of some faces (edges held twice in one direction), reversed copies,
+  // a face with a repeated vertex and a face on new vertices only
+  std::vector<I::Tri> soup = closed;
+  for(std::size_t f = 0; f < closed.size(); f += 17)
+    soup.push_back(closed[f]);
+  for(std::size_t f = 5; f < closed.size(); f += 23)
+    soup.push_back({{closed[f][0], closed[f][2], closed[f][1]}});
+  soup.push_back({{closed[3][0], closed[3][1], closed[3][0]}});
+  const std::size_t nv = points.size();
+  soup.push_back({{nv + 2, nv, nv + 1}});
+  for(const std::vector<I::Tri>* tris : {&closed, &soup})
+  {
+    const Edge_map_reference ref(*tris);
+    const I::Triangle_adjacency adj(*tris);
+    const I::Vertex_faces vf(*tris);
+    ASSERT_EQ(adj.twin.size(), tris->size());
+    std::size_t unmatched = 0;
+    for(std::size_t f = 0; f < tris->size(); ++f)
+      for(std::size_t k = 0; k < 3; ++k)
+      {
+        const std::size_t u = (*tris)[f][k], v = (*tris)[f][(k + 1) % 3];
+        EXPECT_EQ(adj.twin[f][k], ref.face(v, u)) << "face " << f << " edge " << k;
+        EXPECT_EQ(vf.directed(*tris, u, v), ref.face(u, v));
+        const std::size_t either = std::min(ref.face(u, v), ref.face(v, u));
+        EXPECT_EQ(vf.undirected(*tris, u, v), either);
+        unmatched += adj.twin[f][k] == std::size_t(-1) ? 1 : 0;
+      }
+    EXPECT_EQ(vf.directed(*tris, nv + 5, 0), std::size_t(-1)) << "a vertex without faces";
+    if(tris == &closed)
+      EXPECT_EQ(unmatched, 0u);
+    else
+      EXPECT_GT(unmatched, 0u) << "the reversed copies and the isolated face have unmatched edges";
+
+    // the charts of a labeling in bands, with and without the adjacency (closed surface only)
+    std::vector<std::size_t> labels(tris->size());
+    for(std::size_t f = 0; f < tris->size(); ++f)
+      labels[f] = (f / 29 + f % 3) % 6;
+    const I::Chart_decomposition cd = I::compute_charts(*tris, labels);
+    std::vector<std::size_t> face_chart;
+    std::vector<std::set<std::size_t> > neighbors;
+    reference_charts(*tris, labels, face_chart, neighbors);
+    EXPECT_EQ(cd.face_chart, face_chart);
+    ASSERT_EQ(cd.chart_neighbors.size(), neighbors.size());
+    for(std::size_t c = 0; c < neighbors.size(); ++c)
+      EXPECT_EQ(cd.chart_neighbors[c], std::vector<std::size_t>(neighbors[c].begin(), neighbors[c].end()));
+    if(tris == &closed)
+    {
+      const I::Chart_decomposition with = I::compute_charts(*tris, labels, &adj);
+      EXPECT_EQ(with.face_chart, cd.face_chart);
+      EXPECT_EQ(with.chart_label, cd.chart_label);
+      EXPECT_EQ(with.chart_vertices, cd.chart_vertices);
+      EXPECT_EQ(with.chart_neighbors, cd.chart_neighbors);
+    }
+  }
 }

@@ -962,6 +962,78 @@ TEST(ExactPolycube, MortonOrderOfTheUntanglerElements)
   EXPECT_TRUE(PC::internal::morton_order({}).empty());
 }
 
+// the passes of the L-BFGS two-loop recursion (lbfgs_minimizer.h) are the update of d followed by
+// the dot product summed in order, bit for bit (here in two separate loops)
+TEST(ExactPolycube, LbfgsPassesAreTheUpdateThenTheOrderedDotProduct)
+{
+  namespace I = PC::internal;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> uni(-1., 1.);
+  const std::size_t n = 1001; // odd: the vectorized loops' last element too
+  auto random_vector = [&] {
+    std::vector<double> v(n);
+    for(double& e : v)
+      e = uni(rng) * std::exp(20. * uni(rng));
+    return v;
+  };
+  auto dot = [n](const std::vector<double>& a, const std::vector<double>& b) {
+    double s = 0.;
+    for(std::size_t i = 0; i < n; ++i)
+      s += a[i] * b[i];
+    return s;
+  };
+  auto same_bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; };
+  const std::vector<double> g = random_vector(), s = random_vector(), y = random_vector();
+  const double c = uni(rng);
+  std::vector<double> d(n), e(n);
+  const std::pair<double, double> first = I::lbfgs_negate_dot(d.data(), g.data(), s.data(), n);
+  for(std::size_t i = 0; i < n; ++i)
+    e[i] = -g[i];
+  EXPECT_TRUE(same_bits(first.first, dot(g, g)));
+  EXPECT_TRUE(same_bits(first.second, dot(s, e)));
+  EXPECT_EQ(d, e);
+  const double sub = I::lbfgs_subtract_dot(d.data(), c, y.data(), s.data(), n);
+  for(std::size_t i = 0; i < n; ++i)
+    e[i] -= c * y[i];
+  EXPECT_TRUE(same_bits(sub, dot(s, e)));
+  EXPECT_EQ(d, e);
+  const double scaled = I::lbfgs_scale_dot(d.data(), c, y.data(), n);
+  for(std::size_t i = 0; i < n; ++i)
+    e[i] *= c;
+  EXPECT_TRUE(same_bits(scaled, dot(y, e)));
+  EXPECT_EQ(d, e);
+  const double added = I::lbfgs_add_dot(d.data(), s.data(), c, y.data(), n);
+  for(std::size_t i = 0; i < n; ++i)
+    e[i] += s[i] * c;
+  EXPECT_TRUE(same_bits(added, dot(y, e)));
+  EXPECT_EQ(d, e);
+  double sum = 0.;
+  for(double v : g)
+    sum += v;
+  EXPECT_TRUE(same_bits(I::sum_in_order(g.data(), n), sum));
+  // the accepted step over a subset of the unknowns: s = xn - x, y = gn - g, x = xn
+  std::vector<std::size_t> idx;
+  for(std::size_t i = 0; i < n; i += 3)
+    idx.push_back(i);
+  std::vector<double> x = random_vector(), xn = random_vector(), full = random_vector();
+  const std::vector<double> x0 = x, gk(idx.size(), 0.5);
+  std::vector<double> gn(idx.size()), sv(idx.size()), yv(idx.size());
+  const std::pair<double, double> curvature = I::lbfgs_accept(x, xn, idx, full, gk, gn, sv, yv);
+  double sy = 0., yy = 0.;
+  for(std::size_t k = 0; k < idx.size(); ++k)
+  {
+    EXPECT_EQ(gn[k], full[idx[k]]);
+    EXPECT_EQ(sv[k], xn[idx[k]] - x0[idx[k]]);
+    EXPECT_EQ(yv[k], full[idx[k]] - 0.5);
+    EXPECT_EQ(x[idx[k]], xn[idx[k]]);
+    sy += sv[k] * yv[k];
+    yy += yv[k] * yv[k];
+  }
+  EXPECT_EQ(x[1], x0[1]) << "the other unknowns stay";
+  EXPECT_TRUE(same_bits(curvature.first, sy));
+  EXPECT_TRUE(same_bits(curvature.second, yy));
+}
+
 #ifdef CGAL_LINKED_WITH_TBB
 // the exact PolyCube (hard solves per axis in parallel, untangling energy and gradient in
 // parallel) does not depend on the number of threads

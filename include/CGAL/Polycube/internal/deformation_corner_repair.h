@@ -51,18 +51,12 @@ inline std::size_t repair_corner_sectors(const std::vector<Tri>& tris, std::vect
                                          const std::vector<std::size_t>& faces, std::size_t number_of_vertices,
                                          const Labeling_acceptance& accept = Labeling_acceptance())
 {
-  std::unordered_map<std::uint64_t, std::size_t> edge_face; // directed edge -> face
   std::vector<std::vector<std::size_t> > vertex_faces(number_of_vertices);
   for(std::size_t f = 0; f < tris.size(); ++f)
     for(int k = 0; k < 3; ++k)
-    {
-      edge_face.emplace((std::uint64_t(tris[f][k]) << 32) | std::uint64_t(tris[f][(k + 1) % 3]), f);
       vertex_faces[tris[f][k]].push_back(f);
-    }
-  auto across = [&](std::size_t a, std::size_t b) { // the face holding b -> a
-    const auto it = edge_face.find((std::uint64_t(b) << 32) | std::uint64_t(a));
-    return it == edge_face.end() ? std::size_t(-1) : it->second;
-  };
+  const Vertex_faces incidence(tris);
+  auto across = [&](std::size_t a, std::size_t b) { return incidence.directed(tris, b, a); }; // the face holding b -> a
   const Chart_decomposition cd = compute_charts(tris, labels);
   const std::pair<std::size_t, std::size_t> graph = chart_graph_size(tris, labels);
   const std::size_t collapsing = collapsing_triangles(tris, labels, number_of_vertices).size();
@@ -177,25 +171,16 @@ struct Soup_adjacency
 
   Soup_adjacency(const std::vector<Tri>& tris, std::size_t number_of_vertices)
   {
-    const Triangle_adjacency adjacency(tris);
+    Vertex_faces incidence(tris, number_of_vertices);
     for(std::size_t f = 0; f < tris.size(); ++f)
       for(std::size_t k = 0; k < 3; ++k)
       {
-        const std::size_t g = adjacency.twin[f][k];
+        const std::size_t g = incidence.directed(tris, tris[f][(k + 1) % 3], tris[f][k]); // as Triangle_adjacency
         if(g != std::size_t(-1) && f < g)
           edge_pairs.emplace_back(f, g);
       }
-    vertex_offsets.assign(number_of_vertices + 1, 0);
-    for(const Tri& t : tris)
-      for(std::size_t v : t)
-        ++vertex_offsets[v + 1];
-    for(std::size_t v = 0; v < number_of_vertices; ++v)
-      vertex_offsets[v + 1] += vertex_offsets[v];
-    vertex_faces.resize(vertex_offsets.back());
-    std::vector<std::size_t> fill(vertex_offsets.begin(), vertex_offsets.end() - 1);
-    for(std::size_t f = 0; f < tris.size(); ++f)
-      for(std::size_t v : tris[f])
-        vertex_faces[fill[v]++] = f;
+    vertex_offsets = std::move(incidence.offset);
+    vertex_faces = std::move(incidence.face);
   }
 
   // the first three rules of is_valid_polycube_segmentation (neighbour counts, corner valences,

@@ -52,6 +52,7 @@
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #endif
 
 namespace CGAL {
@@ -125,6 +126,23 @@ void for_each_block(std::size_t n, std::size_t grain, std::size_t serial_below, 
   (void)serial_below;
 #endif
   f(std::size_t(0), n);
+}
+
+// f() and g(), at the same time (TBB, when linked) when `parallel`
+template <class F, class G>
+void both(const F& f, const G& g, bool parallel)
+{
+#ifdef CGAL_LINKED_WITH_TBB
+  if(parallel)
+  {
+    tbb::parallel_invoke(f, g);
+    return;
+  }
+#else
+  (void)parallel;
+#endif
+  f();
+  g();
 }
 
 class Foldover_free_untangler
@@ -668,8 +686,10 @@ private:
     stats_.work += double(n);
     const double theta = s_.theta;
     xl_.resize(global_of_.size());
-    for(std::size_t l = 0; l < xl_.size(); ++l)
-      xl_[l] = x[global_of_[l]];
+    for_each_block(xl_.size(), 8192, 16384, [&](std::size_t begin, std::size_t end) {
+      for(std::size_t l = begin; l < end; ++l)
+        xl_[l] = x[global_of_[l]];
+    });
     const double* xd = xl_.data();
     term_.resize(n);
     if(g)
@@ -711,13 +731,11 @@ private:
       }
     };
     for_each_block(n, 1024, 4096, compute);
-    double e = 0.;
-    for(std::size_t i = 0; i < n; ++i)
-      e += term_[i];
     if(!g)
-      return e;
+      return sum_in_order(term_.data(), n);
     // an unknown without entry (it does not move) has a zero gradient
-    std::fill(g->begin(), g->end(), 0.);
+    for_each_block(g->size(), 16384, 32768,
+                   [g](std::size_t begin, std::size_t end) { std::fill(g->begin() + std::ptrdiff_t(begin), g->begin() + std::ptrdiff_t(end), 0.); });
     const double* gb = grad_.data();
     const std::uint32_t* ge = gather_entries_.data();
     auto gather = [&](std::size_t begin, std::size_t end) {
@@ -758,8 +776,12 @@ private:
         (*g)[gather_unknowns_[q]] = sum;
       }
     };
-    // in parallel when the elements are (the number of unknowns does not decide)
-    for_each_block(gather_unknowns_.size(), 4096, n > 4096 ? 0 : std::size_t(-1), gather);
+    // in parallel when the elements are (the number of unknowns does not decide), beside the sum
+    // of the terms (one chain of additions)
+    double e = 0.;
+    const bool parallel = n > 4096;
+    both([&] { e = sum_in_order(term_.data(), n); },
+         [&] { for_each_block(gather_unknowns_.size(), 4096, parallel ? 0 : std::size_t(-1), gather); }, parallel);
     return e;
   }
 

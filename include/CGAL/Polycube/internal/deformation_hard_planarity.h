@@ -214,21 +214,16 @@ inline std::array<std::vector<Order_pair>, 3> boundary_order_pairs(const Chart_d
     for(std::size_t v : cv)
       ++charts_at[v];
   // directed boundary edges u -> v of A = face_chart of the triangle holding u -> v, B the other side
-  std::unordered_map<std::uint64_t, std::size_t> edge_face;
-  edge_face.reserve(3 * tris.size());
-  for(std::size_t f = 0; f < tris.size(); ++f)
-    for(int k = 0; k < 3; ++k)
-      edge_face.emplace((std::uint64_t(tris[f][k]) << 32) | std::uint64_t(tris[f][(k + 1) % 3]), f);
+  const Triangle_adjacency adjacency(tris);
   // per chart pair (A < B): outgoing boundary edge of each vertex
   std::map<std::pair<std::size_t, std::size_t>, std::multimap<std::size_t, std::size_t> > next;
   for(std::size_t f = 0; f < tris.size(); ++f)
     for(int k = 0; k < 3; ++k)
     {
-      const std::size_t u = tris[f][k], v = tris[f][(k + 1) % 3];
-      const auto it = edge_face.find((std::uint64_t(v) << 32) | std::uint64_t(u));
-      if(it == edge_face.end())
+      const std::size_t u = tris[f][k], v = tris[f][(k + 1) % 3], g = adjacency.twin[f][std::size_t(k)];
+      if(g == std::size_t(-1))
         continue;
-      const std::size_t A = cd.face_chart[f], B = cd.face_chart[it->second];
+      const std::size_t A = cd.face_chart[f], B = cd.face_chart[g];
       if(A < B)
         next[std::make_pair(A, B)].emplace(u, v);
     }

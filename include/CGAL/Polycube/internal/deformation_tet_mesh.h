@@ -269,9 +269,68 @@ inline std::vector<std::pair<std::size_t, std::size_t> > tetrahedral_mesh_edges(
 }
 
 
+// the faces around each vertex of a triangle soup, in ascending order (compressed rows): the
+// lookups of edges by their faces, without a hash table of the edges
+struct Vertex_faces
+{
+  std::vector<std::size_t> offset; // the faces of v are face[offset[v]] .. face[offset[v + 1] - 1]
+  std::vector<std::size_t> face;
+
+  Vertex_faces() = default;
+  // at least number_of_vertices rows (more when the triangles refer to more)
+  explicit Vertex_faces(const std::vector<Tri>& tris, std::size_t number_of_vertices = 0)
+  {
+    std::size_t nv = number_of_vertices;
+    for(const Tri& t : tris)
+      for(std::size_t v : t)
+        nv = std::max(nv, v + 1);
+    offset.assign(nv + 1, 0);
+    for(const Tri& t : tris)
+      for(std::size_t v : t)
+        ++offset[v + 1];
+    for(std::size_t v = 0; v < nv; ++v)
+      offset[v + 1] += offset[v];
+    face.resize(offset[nv]);
+    std::vector<std::size_t> next(offset.begin(), offset.end() - 1);
+    for(std::size_t f = 0; f < tris.size(); ++f)
+      for(std::size_t v : tris[f])
+        face[next[v]++] = f;
+  }
+
+  // the first face (of smallest index) holding the directed edge u -> v, or -1
+  std::size_t directed(const std::vector<Tri>& tris, std::size_t u, std::size_t v) const
+  {
+    if(u + 1 >= offset.size())
+      return std::size_t(-1);
+    for(std::size_t i = offset[u]; i < offset[u + 1]; ++i)
+    {
+      const Tri& t = tris[face[i]];
+      for(int k = 0; k < 3; ++k)
+        if(t[k] == u && t[(k + 1) % 3] == v)
+          return face[i];
+    }
+    return std::size_t(-1);
+  }
+
+  // the first face (of smallest index) holding the edge {u, v} in either direction, or -1
+  std::size_t undirected(const std::vector<Tri>& tris, std::size_t u, std::size_t v) const
+  {
+    if(u + 1 >= offset.size())
+      return std::size_t(-1);
+    for(std::size_t i = offset[u]; i < offset[u + 1]; ++i)
+    {
+      const Tri& t = tris[face[i]];
+      for(int k = 0; k < 3; ++k)
+        if((t[k] == u && t[(k + 1) % 3] == v) || (t[k] == v && t[(k + 1) % 3] == u))
+          return face[i];
+    }
+    return std::size_t(-1);
+  }
+};
+
 // the edge adjacency of a closed triangle soup: `twin[f][k]` is the face across the directed edge
-// tris[f][k] -> tris[f][(k + 1) % 3] (the face holding the edge in the other direction), or -1. Built
-// once for the many labelings of one mesh (the functions below build it when not given).
+// tris[f][k] -> tris[f][(k + 1) % 3] (the first face holding the edge in the other direction), or
+// -1. Built once for the many labelings of one mesh (the functions below build it when not given).
 struct Triangle_adjacency
 {
   std::vector<std::array<std::size_t, 3> > twin;
@@ -279,17 +338,10 @@ struct Triangle_adjacency
   Triangle_adjacency() = default;
   explicit Triangle_adjacency(const std::vector<Tri>& tris) : twin(tris.size())
   {
-    std::unordered_map<std::uint64_t, std::size_t> edge_face; // directed edge -> face
-    edge_face.reserve(3 * tris.size());
+    const Vertex_faces vf(tris);
     for(std::size_t f = 0; f < tris.size(); ++f)
       for(int k = 0; k < 3; ++k)
-        edge_face.emplace((std::uint64_t(tris[f][k]) << 32) | std::uint64_t(tris[f][(k + 1) % 3]), f);
-    for(std::size_t f = 0; f < tris.size(); ++f)
-      for(int k = 0; k < 3; ++k)
-      {
-        const auto it = edge_face.find((std::uint64_t(tris[f][(k + 1) % 3]) << 32) | std::uint64_t(tris[f][k]));
-        twin[f][std::size_t(k)] = it == edge_face.end() ? std::size_t(-1) : it->second;
-      }
+        twin[f][std::size_t(k)] = vf.directed(tris, tris[f][(k + 1) % 3], tris[f][k]);
   }
 };
 
@@ -326,22 +378,18 @@ inline Chart_decomposition compute_charts(const std::vector<Tri>& triangles, con
   }
   else
   {
-    std::unordered_map<std::uint64_t, std::size_t> first_face;
-    first_face.reserve(2 * nf);
+    // each face against the first face holding the same edge (in either direction)
+    const Vertex_faces vf(triangles);
     for(std::size_t f = 0; f < nf; ++f)
       for(int k = 0; k < 3; ++k)
       {
-        const std::uint64_t key = edge_key(triangles[f][k], triangles[f][(k + 1) % 3]);
-        auto it = first_face.find(key);
-        if(it == first_face.end())
-          first_face.emplace(key, f);
+        const std::size_t g = vf.undirected(triangles, triangles[f][k], triangles[f][(k + 1) % 3]);
+        if(g == f)
+          continue;
+        if(labels[g] == labels[f])
+          uf.unite(g, f);
         else
-        {
-          if(labels[it->second] == labels[f])
-            uf.unite(it->second, f);
-          else
-            adjacent.emplace_back(it->second, f);
-        }
+          adjacent.emplace_back(g, f);
       }
   }
   std::vector<std::size_t> root_chart(nf, std::size_t(-1));

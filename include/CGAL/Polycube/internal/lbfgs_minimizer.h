@@ -20,6 +20,93 @@ namespace CGAL {
 namespace Polycube {
 namespace internal {
 
+// The passes of the two-loop recursion. Each returns its dot product, summed in the order of the
+// unknowns. They are kept out of line: inlined into lbfgs_minimize(), GCC 12 keeps the accumulators
+// in memory, which puts a store and a load into each chain of dependent additions (about 1.6 times
+// the time of a pass).
+#if defined(__GNUC__)
+#define CGAL_POLYCUBE_OUT_OF_LINE __attribute__((noinline))
+#else
+#define CGAL_POLYCUBE_OUT_OF_LINE
+#endif
+
+// a[0] + a[1] + ... + a[n - 1], in this order
+CGAL_POLYCUBE_OUT_OF_LINE inline double sum_in_order(const double* a, std::size_t n)
+{
+  double s = 0.;
+  for(std::size_t i = 0; i < n; ++i)
+    s += a[i];
+  return s;
+}
+
+// d = -g; returns (g.g, s.d)
+CGAL_POLYCUBE_OUT_OF_LINE inline std::pair<double, double> lbfgs_negate_dot(double* d, const double* g, const double* s, std::size_t n)
+{
+  double gg = 0., acc = 0.;
+  for(std::size_t i = 0; i < n; ++i)
+  {
+    d[i] = -g[i];
+    gg += g[i] * g[i];
+    acc += s[i] * d[i];
+  }
+  return std::make_pair(gg, acc);
+}
+
+// d -= a * y; returns s.d
+CGAL_POLYCUBE_OUT_OF_LINE inline double lbfgs_subtract_dot(double* d, double a, const double* y, const double* s, std::size_t n)
+{
+  double acc = 0.;
+  for(std::size_t i = 0; i < n; ++i)
+  {
+    d[i] -= a * y[i];
+    acc += s[i] * d[i];
+  }
+  return acc;
+}
+
+// d *= gamma; returns y.d
+CGAL_POLYCUBE_OUT_OF_LINE inline double lbfgs_scale_dot(double* d, double gamma, const double* y, std::size_t n)
+{
+  double acc = 0.;
+  for(std::size_t i = 0; i < n; ++i)
+  {
+    d[i] *= gamma;
+    acc += y[i] * d[i];
+  }
+  return acc;
+}
+
+// d += s * c; returns y.d
+CGAL_POLYCUBE_OUT_OF_LINE inline double lbfgs_add_dot(double* d, const double* s, double c, const double* y, std::size_t n)
+{
+  double acc = 0.;
+  for(std::size_t i = 0; i < n; ++i)
+  {
+    d[i] += s[i] * c;
+    acc += y[i] * d[i];
+  }
+  return acc;
+}
+
+// x = xn over idx, with the new gradient gn, s = xn - x and y = gn - g; returns (s.y, y.y)
+CGAL_POLYCUBE_OUT_OF_LINE inline std::pair<double, double> lbfgs_accept(std::vector<double>& x, const std::vector<double>& xn,
+                                              const std::vector<std::size_t>& idx, const std::vector<double>& full_gradient,
+                                              const std::vector<double>& g, std::vector<double>& gn, std::vector<double>& s,
+                                              std::vector<double>& y)
+{
+  double sy = 0., yy = 0.;
+  for(std::size_t i = 0; i < idx.size(); ++i)
+  {
+    gn[i] = full_gradient[idx[i]];
+    s[i] = xn[idx[i]] - x[idx[i]];
+    y[i] = gn[i] - g[i];
+    x[idx[i]] = xn[idx[i]];
+    sy += s[i] * y[i];
+    yy += y[i] * y[i];
+  }
+  return std::make_pair(sy, yy);
+}
+
 // Minimizes energy(x) over the unknowns x[idx[i]] (the others stay), from x, for at most
 // max_iterations iterations. energy(y, &gradient) returns the energy at y and writes its gradient
 // over all unknowns (gradient has the size of x); stop(it) is asked after each iteration whether
@@ -46,55 +133,23 @@ void lbfgs_minimize(std::vector<double>& x, const std::vector<std::size_t>& idx,
     // that follows it (every dot product summed in the order of the unknowns): the dot products
     // are chains of dependent additions, the updates ride along.
     const std::size_t ms = S.size();
-    double gg = 0., acc = 0.;
-    {
-      const double* sk = ms > 0 ? S[ms - 1].data() : g.data();
-      for(std::size_t i = 0; i < n; ++i)
-      {
-        d[i] = -g[i];
-        gg += g[i] * g[i];
-        acc += sk[i] * d[i];
-      }
-    }
+    const std::pair<double, double> first = lbfgs_negate_dot(d.data(), g.data(), ms > 0 ? S[ms - 1].data() : g.data(), n);
+    const double gg = first.first;
+    double acc = first.second;
     if(!(gg > 0.))
       return;
     for(std::size_t k = ms; k-- > 0;)
     {
       alpha[k] = rho[k] * acc; // alpha_k = rho_k s_k.d
-      const double ak = alpha[k];
-      const double* yk = Y[k].data();
-      const double* sp = k > 0 ? S[k - 1].data() : g.data();
-      double next = 0.;
-      for(std::size_t i = 0; i < n; ++i)
-      {
-        d[i] -= ak * yk[i];
-        next += sp[i] * d[i];
-      }
-      acc = next;
+      acc = lbfgs_subtract_dot(d.data(), alpha[k], Y[k].data(), k > 0 ? S[k - 1].data() : g.data(), n);
     }
     // without curvature pairs, a first step that moves the unknowns by about 1e-3
     const double gamma = ms == 0 ? 1e-3 / std::sqrt(gg) : SY.back() / YY.back();
-    {
-      const double* y0 = ms > 0 ? Y[0].data() : g.data();
-      acc = 0.;
-      for(std::size_t i = 0; i < n; ++i)
-      {
-        d[i] *= gamma;
-        acc += y0[i] * d[i];
-      }
-    }
+    acc = lbfgs_scale_dot(d.data(), gamma, ms > 0 ? Y[0].data() : g.data(), n);
     for(std::size_t k = 0; k < ms; ++k)
     {
       const double c = alpha[k] - rho[k] * acc; // alpha_k - rho_k y_k.d
-      const double* sk = S[k].data();
-      const double* yn = k + 1 < ms ? Y[k + 1].data() : g.data();
-      double next = 0.;
-      for(std::size_t i = 0; i < n; ++i)
-      {
-        d[i] += sk[i] * c;
-        next += yn[i] * d[i];
-      }
-      acc = next;
+      acc = lbfgs_add_dot(d.data(), S[k].data(), c, k + 1 < ms ? Y[k + 1].data() : g.data(), n);
     }
     double gd = acc; // g.d
     if(!(gd < 0.))
@@ -131,16 +186,8 @@ void lbfgs_minimize(std::vector<double>& x, const std::vector<std::size_t>& idx,
     }
     sv.resize(n);
     yv.resize(n);
-    double sy = 0., yy = 0.;
-    for(std::size_t i = 0; i < n; ++i)
-    {
-      gn[i] = full_gradient[idx[i]];
-      sv[i] = xn[idx[i]] - x[idx[i]];
-      yv[i] = gn[i] - g[i];
-      x[idx[i]] = xn[idx[i]];
-      sy += sv[i] * yv[i];
-      yy += yv[i] * yv[i];
-    }
+    const std::pair<double, double> curvature = lbfgs_accept(x, xn, idx, full_gradient, g, gn, sv, yv);
+    const double sy = curvature.first, yy = curvature.second;
     const double decrease = e - en;
     g.swap(gn);
     e = en;

@@ -141,20 +141,24 @@ inline std::vector<Chart_side> chart_sides(const Chart_loops& cl, const Chart_de
                                            const std::vector<Vec3>& ref, const Triangle_adjacency* adjacency = nullptr)
 {
   // directed edge -> face; only the edges between two charts are looked up, so with the adjacency
-  // only those are stored
+  // only those are stored, and without it the faces around the vertices are searched
   std::unordered_map<std::uint64_t, std::size_t> edge_face;
-  for(std::size_t f = 0; f < tris.size(); ++f)
-    for(std::size_t k = 0; k < 3; ++k)
-    {
-      if(adjacency)
+  Vertex_faces incidence;
+  if(adjacency)
+  {
+    for(std::size_t f = 0; f < tris.size(); ++f)
+      for(std::size_t k = 0; k < 3; ++k)
       {
         const std::size_t g = adjacency->twin[f][k];
-        if(g == std::size_t(-1) || cd.face_chart[g] == cd.face_chart[f])
-          continue;
+        if(g != std::size_t(-1) && cd.face_chart[g] != cd.face_chart[f])
+          edge_face.emplace((std::uint64_t(tris[f][k]) << 32) | std::uint64_t(tris[f][(k + 1) % 3]), f);
       }
-      edge_face.emplace((std::uint64_t(tris[f][k]) << 32) | std::uint64_t(tris[f][(k + 1) % 3]), f);
-    }
-  auto face_of = [&edge_face](std::size_t u, std::size_t v) {
+  }
+  else
+    incidence = Vertex_faces(tris);
+  auto face_of = [&](std::size_t u, std::size_t v) {
+    if(!adjacency)
+      return incidence.directed(tris, u, v);
     const auto it = edge_face.find((std::uint64_t(u) << 32) | std::uint64_t(v));
     return it == edge_face.end() ? std::size_t(-1) : it->second;
   };

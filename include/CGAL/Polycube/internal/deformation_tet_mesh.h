@@ -300,20 +300,19 @@ struct Vertex_faces
   // the first face (of smallest index) holding the directed edge u -> v, or -1
   std::size_t directed(const std::vector<Tri>& tris, std::size_t u, std::size_t v) const
   {
-    if(u + 1 >= offset.size())
-      return std::size_t(-1);
-    for(std::size_t i = offset[u]; i < offset[u + 1]; ++i)
-    {
-      const Tri& t = tris[face[i]];
-      for(int k = 0; k < 3; ++k)
-        if(t[k] == u && t[(k + 1) % 3] == v)
-          return face[i];
-    }
-    return std::size_t(-1);
+    return first_face(tris, u, [u, v](std::size_t a, std::size_t b) { return a == u && b == v; });
   }
 
   // the first face (of smallest index) holding the edge {u, v} in either direction, or -1
   std::size_t undirected(const std::vector<Tri>& tris, std::size_t u, std::size_t v) const
+  {
+    return first_face(tris, u, [u, v](std::size_t a, std::size_t b) { return (a == u && b == v) || (a == v && b == u); });
+  }
+
+private:
+  // the first face around u with a directed edge a -> b for which is_edge(a, b) holds, or -1
+  template <class Is_edge>
+  std::size_t first_face(const std::vector<Tri>& tris, std::size_t u, const Is_edge& is_edge) const
   {
     if(u + 1 >= offset.size())
       return std::size_t(-1);
@@ -321,7 +320,7 @@ struct Vertex_faces
     {
       const Tri& t = tris[face[i]];
       for(int k = 0; k < 3; ++k)
-        if((t[k] == u && t[(k + 1) % 3] == v) || (t[k] == v && t[(k + 1) % 3] == u))
+        if(is_edge(t[k], t[(k + 1) % 3]))
           return face[i];
     }
     return std::size_t(-1);
